@@ -1,8 +1,11 @@
 #include "pipeline/pipeline.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "geometry/rigid.hpp"
+#include "pipeline/instrument_checks.hpp"
 
 namespace tofnav::pipeline {
 namespace {
@@ -57,6 +60,9 @@ Pipeline::Pipeline(const sensor::SourceInfo& info, PipelineConfig config)
   }
   if (config_.instrument) {
     instrument_ = std::make_unique<pose::InstrumentTracker>(config_.instrument, config_.pose);
+    if (drf_ && config_.background.enabled) {
+      background_ = std::make_unique<segment::ReferenceVoxelBackground>(config_.background.voxels);
+    }
   }
 }
 
@@ -96,10 +102,66 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
   }
 
   if (instrument_) {
+    const bool reference = drf_ && r.reference_status == TrackStatus::tracking;
+    const Eigen::Isometry3d camera_to_reference = r.reference_to_camera.inverse();
+    // The foreground: what the static scene learnt in the reference frame does not explain.
+    t = std::chrono::steady_clock::now();
+    Image8 foreground;
+    pose::FrameHints hints;
+    if (background_ && background_->frames_learnt() >= config_.background.min_learnt) {
+      if (reference) {
+        foreground = background_->foreground(cloud, camera_to_reference);
+        r.foreground_used = true;
+      } else {
+        foreground = Image8(cloud.width, cloud.height);  // nothing to search: track only
+      }
+      hints.foreground = &foreground.pixels;
+      hints.foreground_only = true;
+    }
+    r.times.background_ms = ms_since(t);
+
     t = std::chrono::steady_clock::now();
     r.has_instrument = true;
-    r.instrument = instrument_->process(cloud, rig_.depth, frame.t_ms);
+    r.instrument = instrument_->process(cloud, rig_.depth, frame.t_ms, hints);
     r.times.pose_ms = ms_since(t);
+
+    t = std::chrono::steady_clock::now();
+    const bool posed = r.instrument.status == TrackStatus::tracking ||
+                       r.instrument.status == TrackStatus::unverified;
+    if (r.foreground_used && r.instrument.status == TrackStatus::tracking) {
+      r.instrument_foreground_share =
+          foreground_share(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth,
+                           foreground, std::max(6.0, 2.5 * r.instrument.inlier_rms_mm));
+      if (r.instrument_foreground_share < config_.background.min_foreground_share) {
+        // Resting on static background: not the instrument. Search afresh next frame.
+        r.instrument.status = TrackStatus::unverified;
+        instrument_->reset();
+      }
+    }
+    if (r.instrument.status == TrackStatus::tracking) {
+      pose::VerifyParams verify = config_.pose.verify;
+      verify.tolerance_mm = std::max(verify.tolerance_mm, 2.5 * r.instrument.inlier_rms_mm);
+      r.instrument_flip_ratio =
+          flip_ratio(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth, verify);
+      const double limit = r.instrument.redetected ? config_.acquisition.max_flip_ratio
+                                                   : config_.acquisition.max_tracked_flip_ratio;
+      if (r.instrument_flip_ratio >= limit) {
+        r.instrument.status = TrackStatus::unverified;  // cannot tell the ends apart
+        instrument_->reset();
+      }
+    }
+    if (background_ && reference && reference_frames_++ % config_.background.learn_every == 0) {
+      if (posed) {
+        const Image8 exclude =
+            instrument_pixels(*config_.instrument, r.instrument.model_to_camera, rig_.depth,
+                              config_.background.instrument_margin_mm);
+        background_->learn(cloud, rig_.depth, camera_to_reference, &exclude);
+      } else {
+        background_->learn(cloud, rig_.depth, camera_to_reference);
+      }
+    }
+    r.times.background_ms += ms_since(t);
+
     if (drf_ && r.instrument.status == TrackStatus::tracking &&
         r.reference_status == TrackStatus::tracking) {
       r.impactor_to_reference = r.reference_to_camera.inverse() * r.instrument.model_to_camera;

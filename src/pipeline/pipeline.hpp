@@ -25,6 +25,7 @@
 #include "drf/marker_geometry.hpp"
 #include "drf/tracker.hpp"
 #include "pose/tracker.hpp"
+#include "segment/voxel_background.hpp"
 #include "sensor/frame_source.hpp"
 
 namespace tofnav::pipeline {
@@ -33,6 +34,7 @@ struct StageTimes {
   double cloud_ms = 0;  ///< back-projection
   double drf_ms = 0;    ///< marker tools
   double pose_ms = 0;   ///< markerless instrument
+  double background_ms = 0;  ///< foreground mask + learning the background
   double total_ms = 0;
 };
 
@@ -59,6 +61,17 @@ struct FrameResult {
   pose::PoseResult instrument;
   /// Impactor model -> reference, when both poses are `tracking` in this frame.
   std::optional<Eigen::Isometry3d> impactor_to_reference;
+  /// The instrument search was restricted to what the reference-frame background does not
+  /// explain (see BackgroundConfig); false before the background is learnt or while the
+  /// reference is not tracked.
+  bool foreground_used = false;
+  /// Share of the instrument pose's supported surface points that lie on foreground (-1 when
+  /// not computed); a pose resting on static background is downgraded to `unverified`.
+  double instrument_foreground_share = -1;
+  /// Depth evidence of the instrument pose turned end over end (180 deg about an axis across
+  /// its symmetry axis) / that of the pose itself (see flip_ratio); -1 when not computed.
+  /// Near or above 1 the view cannot tell the ends apart (the shaft alone in view).
+  double instrument_flip_ratio = -1;
   StageTimes times;
   int valid_points = 0;
   /// The source's ground truth of this frame, passed through for evaluation.
@@ -76,6 +89,34 @@ class ResultSink {
   virtual void frame_error(int /*index*/, const std::string& /*message*/) {}
 };
 
+/// The static scene (anatomy, drapes, table), learnt as voxels in the reference (DRF) frame
+/// from every frame in which the reference is tracked, so that it holds for a fixed and for a
+/// handheld camera. The instrument is searched only where the scene is not static background,
+/// and a pose whose support lies mostly on static background (the cup "found" in the pelvis or
+/// the drapes) is not accepted. The pixels around a tracked instrument are not learnt. Once the
+/// background is learnt, no detection from scratch runs while the reference is not tracked
+/// (there is no foreground then, and no reading could be shown); tracking goes on.
+struct BackgroundConfig {
+  bool enabled = true;
+  segment::VoxelBackgroundParams voxels{10.0, 5, 0.6, 2};
+  int learn_every = 2;   ///< learn every n-th frame with the reference tracked
+  int min_learnt = 12;   ///< learnt frames before the mask is used
+  double instrument_margin_mm = 20;  ///< around a tracked instrument nothing is learnt
+  /// A tracked instrument pose needs at least this share of its supported points on
+  /// foreground (the cup seated in the acetabulum has its rim near background; its shaft
+  /// and handle are not).
+  double min_foreground_share = 0.35;
+};
+
+/// Checks of a newly detected instrument pose before it is accepted as `tracking`.
+struct AcquisitionConfig {
+  /// A re-detected pose whose end-over-end flip ranks at least this share of its own rank is
+  /// ambiguous and stays `unverified` (a flipped cup reads as 180 - inclination, -anteversion).
+  double max_flip_ratio = 0.8;
+  /// A tracked pose whose flip explains the depth better than this is dropped (re-detected).
+  double max_tracked_flip_ratio = 1.05;
+};
+
 struct PipelineConfig {
   std::vector<drf::MarkerGeometry> tools;  ///< marker tools; empty = no DRF stage
   std::string reference;                   ///< name of the reference DRF among `tools`
@@ -84,6 +125,8 @@ struct PipelineConfig {
   /// Markerless instrument model; null = no instrument stage.
   std::shared_ptr<const pose::Model> instrument;
   pose::TrackerParams pose;
+  BackgroundConfig background;
+  AcquisitionConfig acquisition;
 };
 
 class Pipeline {
@@ -101,6 +144,8 @@ class Pipeline {
   PipelineConfig config_;
   std::unique_ptr<drf::DrfTracker> drf_;
   std::unique_ptr<pose::InstrumentTracker> instrument_;
+  std::unique_ptr<segment::ReferenceVoxelBackground> background_;
+  int reference_frames_ = 0;  ///< frames with the reference tracked (learning cadence)
 };
 
 /// Row-major 16 numbers of a pose (the JSON convention of the recording format).

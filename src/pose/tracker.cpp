@@ -136,11 +136,11 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& cloud,
   if (!tracked) {
     out.redetected = true;
     bool have_pose = false;
-    const int masks = hints.foreground != nullptr ? 2 : 1;
+    const int masks = hints.foreground != nullptr && !hints.foreground_only ? 2 : 1;
     const int rounds = std::max(1, params_.detection_rounds);
     for (int attempt = 0; attempt < masks * rounds && !tracked; ++attempt) {
       // With a foreground: first the foreground alone, then the whole cloud.
-      const auto* mask = attempt < rounds && masks == 2 ? hints.foreground : nullptr;
+      const auto* mask = attempt < rounds || hints.foreground_only ? hints.foreground : nullptr;
       DetectorParams detector = params_.detector;
       detector.max_depth_mm = std::min(detector.max_depth_mm, params_.max_depth_mm);
       detector.seed += static_cast<std::uint64_t>(attempt) * 7919u + ++detections_;

@@ -28,6 +28,9 @@ struct FrameHints {
   const std::vector<std::uint8_t>* foreground = nullptr;
   /// A pose prediction from elsewhere (e.g. the pipeline); used before the tracker's own.
   std::optional<Eigen::Isometry3d> predicted_model_to_camera;
+  /// The foreground is trusted: re-detection searches it alone, without the fallback to the
+  /// whole cloud (which finds the instrument "in" static background the mask has removed).
+  bool foreground_only = false;
 };
 
 struct PoseResult {

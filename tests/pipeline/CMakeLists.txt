@@ -1,5 +1,5 @@
 tofnav_add_test(pipeline_tests
-  SOURCES frame_loop_test.cpp navigation_run_test.cpp
+  SOURCES frame_loop_test.cpp navigation_run_test.cpp instrument_checks_test.cpp
   DEPS tofnav::pipeline tofnav::nav_io)
 
 # `tofnav navigate` under SIGKILL: runs the real binary on a simulated recording.

@@ -4,6 +4,7 @@
 // journaled in the session database as it happens (kill -9 safe, --resume continues).
 #include "commands/navigate.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -73,6 +74,24 @@ json frame_json(const pipeline::NavigationFrameReport& f) {
     j["reference_status"] = status_name(f.result->reference_status);
     j["impactor_status"] = status_name(f.result->instrument.status);
     j["ms"] = f.result->times.total_ms;
+    if (f.result->instrument.redetected) j["impactor_redetected"] = true;
+    if (f.result->instrument_foreground_share >= 0) {
+      j["impactor_foreground_share"] = f.result->instrument_foreground_share;
+    }
+    if (f.result->instrument_flip_ratio >= 0) {
+      j["impactor_flip_ratio"] = f.result->instrument_flip_ratio;
+    }
+    if (f.result->truth) {
+      const auto& objects = f.result->truth->objects;
+      if (const auto it = objects.find("impactor"); it != objects.end()) {
+        j["impactor_visible"] = it->second.visible_fraction;
+        if (f.result->instrument.status != TrackStatus::lost) {
+          const double c = f.result->instrument.axis_camera.normalized().dot(
+              it->second.to_camera.linear().col(2).normalized());
+          j["impactor_axis_error_deg"] = nav::degrees(std::acos(std::clamp(c, -1.0, 1.0)));
+        }
+      }
+    }
     json tools = json::object();
     for (const pipeline::ToolPose& t : f.result->tools) tools[t.name] = status_name(t.status);
     j["tools"] = tools;

@@ -1,0 +1,85 @@
+#include "pipeline/instrument_checks.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace tofnav::pipeline {
+
+Image8 instrument_pixels(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+                         const camera::PinholeCamera& camera, double margin_mm) {
+  Image8 mask(camera.width, camera.height);
+  const auto& indices = model.verify_points;
+  const std::size_t n = indices.empty() ? model.points.size() : indices.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = indices.empty() ? k : indices[k];
+    const Eigen::Vector3d p = model_to_camera * model.points[i].cast<double>();
+    if (p.z() <= 1.0) continue;
+    const Eigen::Vector2d px = camera.project(p);
+    const int r = static_cast<int>(std::ceil(margin_mm * camera.fx / p.z()));
+    const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
+    if (u + r < 0 || v + r < 0 || u - r >= camera.width || v - r >= camera.height) continue;
+    for (int y = std::max(0, v - r); y <= std::min(camera.height - 1, v + r); ++y) {
+      std::uint8_t* row = mask.row(y);
+      for (int x = std::max(0, u - r); x <= std::min(camera.width - 1, u + r); ++x) row[x] = 255;
+    }
+  }
+  return mask;
+}
+
+double foreground_share(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+                        const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
+                        const Image8& foreground, double tolerance_mm) {
+  int supported = 0, on_foreground = 0;
+  const auto& indices = model.verify_points;
+  const std::size_t n = indices.empty() ? model.points.size() : indices.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = indices.empty() ? k : indices[k];
+    const Eigen::Vector3d p = model_to_camera * model.points[i].cast<double>();
+    if (p.z() <= 1.0) continue;
+    const Eigen::Vector3d normal = model_to_camera.linear() * model.normals[i].cast<double>();
+    if (normal.dot(p.normalized()) > -0.05) continue;  // faces away from the camera
+    const Eigen::Vector2d px = camera.project(p);
+    const long u = std::lround(px.x()), v = std::lround(px.y());
+    if (u < 0 || v < 0 || u >= cloud.width || v >= cloud.height) continue;
+    const std::size_t j = std::size_t(v) * cloud.width + std::size_t(u);
+    const Eigen::Vector3f& m = cloud.points[j];
+    if (!camera::OrganizedCloud::valid(m) || std::abs(m.z() - p.z()) > tolerance_mm) continue;
+    ++supported;
+    on_foreground += foreground.pixels[j] != 0;
+  }
+  return supported == 0 ? -1.0 : double(on_foreground) / supported;
+}
+
+namespace {
+/// Depth evidence for a pose: supported points less free-space violations (twice) and
+/// misaligned normals. Unlike Verification::rank it leaves out the silhouette terms, which a
+/// cup seated in the acetabulum fails for either end.
+double evidence(const pose::Verification& v) {
+  return v.supported - 2.0 * v.violated - v.misaligned;
+}
+}  // namespace
+
+double flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+                  const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
+                  const pose::VerifyParams& params) {
+  const double own = evidence(
+      pose::verify_pose(model, model.verify_points, model_to_camera, cloud, camera, params));
+  if (own <= 0) return -1;
+  const Eigen::Vector3d axis = model.symmetry_axis.normalized();
+  Eigen::Vector3d across = axis.unitOrthogonal();
+  double best = -1e300;
+  for (int k = 0; k < 2; ++k) {
+    // Turn about `across` through the model centre: x -> c + R (x - c).
+    const Eigen::Matrix3d turn = Eigen::AngleAxisd(M_PI, across).toRotationMatrix();
+    Eigen::Isometry3d flip = Eigen::Isometry3d::Identity();
+    flip.linear() = turn;
+    flip.translation() = model.centre - turn * model.centre;
+    best = std::max(best, evidence(pose::verify_pose(model, model.verify_points,
+                                                     model_to_camera * flip, cloud, camera,
+                                                     params)));
+    across = axis.cross(across).normalized();
+  }
+  return best / own;
+}
+
+}  // namespace tofnav::pipeline

@@ -1,0 +1,34 @@
+#pragma once
+// Checks of a markerless instrument pose that need more than the pose module sees: the
+// learnt static background and the instrument's end-over-end ambiguity. Used by Pipeline.
+
+#include <Eigen/Geometry>
+
+#include "camera/cloud.hpp"
+#include "camera/pinhole.hpp"
+#include "core/image.hpp"
+#include "pose/model.hpp"
+#include "pose/verify.hpp"
+
+namespace tofnav::pipeline {
+
+/// Pixels within `margin_mm` (at the point's depth) of the instrument's surface points seen
+/// through the camera (255): what is not to be learnt as background.
+Image8 instrument_pixels(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+                         const camera::PinholeCamera& camera, double margin_mm);
+
+/// Share of the instrument's camera-facing surface points that the depth supports (within
+/// `tolerance_mm`) and that lie on foreground (non-zero in `foreground`); -1 when none is
+/// supported.
+double foreground_share(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+                        const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
+                        const Image8& foreground, double tolerance_mm);
+
+/// Depth evidence (supported - 2 violated - misaligned points) of the pose turned end over end
+/// (180 deg about an axis across the symmetry axis, through the model centre; the better of
+/// two such axes) over that of the pose itself; -1 when the pose itself has none.
+double flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+                  const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
+                  const pose::VerifyParams& params);
+
+}  // namespace tofnav::pipeline
