@@ -26,7 +26,7 @@ Image8 instrument_pixels(const pose::Model& model, const Eigen::Isometry3d& mode
   return mask;
 }
 
-double foreground_share(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+std::optional<double> foreground_share(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
                         const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
                         const Image8& foreground, double tolerance_mm) {
   int supported = 0, on_foreground = 0;
@@ -47,7 +47,8 @@ double foreground_share(const pose::Model& model, const Eigen::Isometry3d& model
     ++supported;
     on_foreground += foreground.pixels[j] != 0;
   }
-  return supported == 0 ? -1.0 : double(on_foreground) / supported;
+  if (supported == 0) return std::nullopt;
+  return double(on_foreground) / supported;
 }
 
 namespace {
@@ -59,25 +60,30 @@ double evidence(const pose::Verification& v) {
 }
 }  // namespace
 
-double flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+std::optional<double> flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
                   const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
-                  const pose::VerifyParams& params) {
+                  const pose::VerifyParams& params, const pose::IcpParams* icp) {
   const double own = evidence(
       pose::verify_pose(model, model.verify_points, model_to_camera, cloud, camera, params));
-  if (own <= 0) return -1;
+  if (own <= 0) return std::nullopt;
   const Eigen::Vector3d axis = model.symmetry_axis.normalized();
-  Eigen::Vector3d across = axis.unitOrthogonal();
   double best = -1e300;
-  for (int k = 0; k < 2; ++k) {
-    // Turn about `across` through the model centre: x -> c + R (x - c).
-    const Eigen::Matrix3d turn = Eigen::AngleAxisd(M_PI, across).toRotationMatrix();
-    Eigen::Isometry3d flip = Eigen::Isometry3d::Identity();
-    flip.linear() = turn;
-    flip.translation() = model.centre - turn * model.centre;
-    best = std::max(best, evidence(pose::verify_pose(model, model.verify_points,
-                                                     model_to_camera * flip, cloud, camera,
-                                                     params)));
-    across = axis.cross(across).normalized();
+  // Turned about the bounding-box centre and about the model origin (the cup centre of the
+  // impactor), each about two axes across the symmetry axis: x -> c + R (x - c).
+  for (const Eigen::Vector3d& pivot : {model.centre, Eigen::Vector3d::Zero().eval()}) {
+    Eigen::Vector3d across = axis.unitOrthogonal();
+    for (int k = 0; k < 2; ++k) {
+      const Eigen::Matrix3d turn = Eigen::AngleAxisd(M_PI, across).toRotationMatrix();
+      Eigen::Isometry3d flip = Eigen::Isometry3d::Identity();
+      flip.linear() = turn;
+      flip.translation() = pivot - turn * pivot;
+      Eigen::Isometry3d flipped = model_to_camera * flip;
+      if (icp != nullptr) flipped = pose::refine_icp(model, flipped, cloud, camera, *icp).model_to_camera;
+      best = std::max(best, evidence(pose::verify_pose(model, model.verify_points, flipped, cloud,
+                                                       camera, params)));
+      across = axis.cross(across).normalized();
+    }
+    if ((pivot - Eigen::Vector3d::Zero()).norm() < 1e-9) break;
   }
   return best / own;
 }

@@ -2,11 +2,14 @@
 // Checks of a markerless instrument pose that need more than the pose module sees: the
 // learnt static background and the instrument's end-over-end ambiguity. Used by Pipeline.
 
+#include <optional>
+
 #include <Eigen/Geometry>
 
 #include "camera/cloud.hpp"
 #include "camera/pinhole.hpp"
 #include "core/image.hpp"
+#include "pose/icp.hpp"
 #include "pose/model.hpp"
 #include "pose/verify.hpp"
 
@@ -18,17 +21,19 @@ Image8 instrument_pixels(const pose::Model& model, const Eigen::Isometry3d& mode
                          const camera::PinholeCamera& camera, double margin_mm);
 
 /// Share of the instrument's camera-facing surface points that the depth supports (within
-/// `tolerance_mm`) and that lie on foreground (non-zero in `foreground`); -1 when none is
-/// supported.
-double foreground_share(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+/// `tolerance_mm`) and that lie on foreground (non-zero in `foreground`); nullopt when none
+/// is supported.
+std::optional<double> foreground_share(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
                         const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
                         const Image8& foreground, double tolerance_mm);
 
 /// Depth evidence (supported - 2 violated - misaligned points) of the pose turned end over end
-/// (180 deg about an axis across the symmetry axis, through the model centre; the better of
-/// two such axes) over that of the pose itself; -1 when the pose itself has none.
-double flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+/// over that of the pose itself; nullopt when the pose itself has none. The turns are 180 deg about
+/// two axes across the symmetry axis, through the bounding-box centre and through the model
+/// origin (the impactor's cup centre); with `icp` each turned pose is first refined by ICP.
+/// The best of them counts.
+std::optional<double> flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
                   const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
-                  const pose::VerifyParams& params);
+                  const pose::VerifyParams& params, const pose::IcpParams* icp = nullptr);
 
 }  // namespace tofnav::pipeline

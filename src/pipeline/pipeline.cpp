@@ -122,6 +122,8 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
 
     t = std::chrono::steady_clock::now();
     r.has_instrument = true;
+    hints.allow_detection = detection_cooldown_ <= 0;
+    if (detection_cooldown_ > 0) --detection_cooldown_;
     r.instrument = instrument_->process(cloud, rig_.depth, frame.t_ms, hints);
     r.times.pose_ms = ms_since(t);
 
@@ -132,23 +134,51 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
       r.instrument_foreground_share =
           foreground_share(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth,
                            foreground, std::max(6.0, 2.5 * r.instrument.inlier_rms_mm));
-      if (r.instrument_foreground_share < config_.background.min_foreground_share) {
+      if (r.instrument_foreground_share.value_or(0) < config_.background.min_foreground_share) {
         // Resting on static background: not the instrument. Search afresh next frame.
         r.instrument.status = TrackStatus::unverified;
         instrument_->reset();
       }
     }
-    if (r.instrument.status == TrackStatus::tracking) {
+    // The end-over-end check: on every new acquisition, and now and then while tracking.
+    if (r.instrument.status == TrackStatus::tracking &&
+        (r.instrument.redetected || frame.index % config_.acquisition.tracked_check_every == 0)) {
       pose::VerifyParams verify = config_.pose.verify;
       verify.tolerance_mm = std::max(verify.tolerance_mm, 2.5 * r.instrument.inlier_rms_mm);
-      r.instrument_flip_ratio =
-          flip_ratio(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth, verify);
+      r.instrument_flip_ratio = flip_ratio(*config_.instrument, r.instrument.model_to_camera,
+                                           cloud, rig_.depth, verify, &config_.pose.icp);
       const double limit = r.instrument.redetected ? config_.acquisition.max_flip_ratio
                                                    : config_.acquisition.max_tracked_flip_ratio;
-      if (r.instrument_flip_ratio >= limit) {
+      if (!r.instrument_flip_ratio || *r.instrument_flip_ratio >= limit) {
         r.instrument.status = TrackStatus::unverified;  // cannot tell the ends apart
         instrument_->reset();
       }
+    }
+    // The motion gate against the last accepted axis, in the reference frame.
+    if (r.instrument.status == TrackStatus::tracking && reference &&
+        config_.acquisition.max_turn_rate_deg_s > 0) {
+      const Eigen::Vector3d axis =
+          (camera_to_reference.linear() * r.instrument.axis_camera).normalized();
+      if (accepted_axis_reference_) {
+        const double step = std::acos(std::clamp(axis.dot(*accepted_axis_reference_), -1.0, 1.0)) *
+                            180.0 / M_PI;
+        r.instrument_axis_step_deg = step;
+        const double allowed =
+            config_.acquisition.gate_margin_deg + config_.acquisition.max_turn_rate_deg_s *
+                                                      std::max(0.0, frame.t_ms - accepted_t_ms_) /
+                                                      1000.0;
+        if (step > allowed) {
+          r.instrument.status = TrackStatus::unverified;  // no hand turns the cup that fast
+          instrument_->reset();
+        }
+      }
+      if (r.instrument.status == TrackStatus::tracking) {
+        accepted_axis_reference_ = axis;
+        accepted_t_ms_ = frame.t_ms;
+      }
+    }
+    if (r.instrument.redetected && r.instrument.status != TrackStatus::tracking) {
+      detection_cooldown_ = std::max(0, config_.acquisition.redetect_every - 1);
     }
     if (background_ && reference && reference_frames_++ % config_.background.learn_every == 0) {
       if (posed) {

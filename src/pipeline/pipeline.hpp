@@ -65,13 +65,15 @@ struct FrameResult {
   /// explain (see BackgroundConfig); false before the background is learnt or while the
   /// reference is not tracked.
   bool foreground_used = false;
-  /// Share of the instrument pose's supported surface points that lie on foreground (-1 when
-  /// not computed); a pose resting on static background is downgraded to `unverified`.
-  double instrument_foreground_share = -1;
+  /// Share of the instrument pose's supported surface points that lie on foreground (when
+  /// computed); a pose resting on static background is downgraded to `unverified`.
+  std::optional<double> instrument_foreground_share;
   /// Depth evidence of the instrument pose turned end over end (180 deg about an axis across
-  /// its symmetry axis) / that of the pose itself (see flip_ratio); -1 when not computed.
-  /// Near or above 1 the view cannot tell the ends apart (the shaft alone in view).
-  double instrument_flip_ratio = -1;
+  /// its symmetry axis) / that of the pose itself (see flip_ratio), when computed. Near or
+  /// above 1 the view cannot tell the ends apart (the shaft alone in view).
+  std::optional<double> instrument_flip_ratio;
+  /// Angle of the instrument axis (reference frame) from the last accepted one, when gated.
+  std::optional<double> instrument_axis_step_deg;
   StageTimes times;
   int valid_points = 0;
   /// The source's ground truth of this frame, passed through for evaluation.
@@ -115,6 +117,17 @@ struct AcquisitionConfig {
   double max_flip_ratio = 0.8;
   /// A tracked pose whose flip explains the depth better than this is dropped (re-detected).
   double max_tracked_flip_ratio = 1.05;
+  int tracked_check_every = 5;  ///< frames between end-over-end checks while tracking
+  /// After a detection that found nothing to track, the next detections from scratch run on
+  /// every n-th frame only (tracking from the last pose still runs on every frame): while the
+  /// instrument is away, detection would otherwise dominate the frame time.
+  int redetect_every = 3;
+  /// Motion gate, in the reference frame: the cup's axis cannot turn faster than a hand turns
+  /// it. A pose whose axis is more than `gate_margin_deg` + `max_turn_rate_deg_s` x (time
+  /// since the last accepted pose) away from the last accepted one is not accepted (the
+  /// reversed-axis poses of a half-hidden impactor). 0 = no gate.
+  double max_turn_rate_deg_s = 90;
+  double gate_margin_deg = 20;
 };
 
 struct PipelineConfig {
@@ -146,6 +159,10 @@ class Pipeline {
   std::unique_ptr<pose::InstrumentTracker> instrument_;
   std::unique_ptr<segment::ReferenceVoxelBackground> background_;
   int reference_frames_ = 0;  ///< frames with the reference tracked (learning cadence)
+  int detection_cooldown_ = 0;  ///< frames until detection from scratch may run again
+  /// The last accepted instrument axis in the reference frame, and its time.
+  std::optional<Eigen::Vector3d> accepted_axis_reference_;
+  double accepted_t_ms_ = 0;
 };
 
 /// Row-major 16 numbers of a pose (the JSON convention of the recording format).

@@ -133,7 +133,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& cloud,
   }
 
   // 2. Re-detect (restricted to the foreground when there is one, then without it).
-  if (!tracked) {
+  if (!tracked && hints.allow_detection) {
     out.redetected = true;
     bool have_pose = false;
     const int masks = hints.foreground != nullptr && !hints.foreground_only ? 2 : 1;

@@ -31,6 +31,9 @@ struct FrameHints {
   /// The foreground is trusted: re-detection searches it alone, without the fallback to the
   /// whole cloud (which finds the instrument "in" static background the mask has removed).
   bool foreground_only = false;
+  /// False: only track from the predictions this frame, no detection from scratch (the caller
+  /// paces re-detection while the instrument is away).
+  bool allow_detection = true;
 };
 
 struct PoseResult {

@@ -124,9 +124,17 @@ TEST(InstrumentChecks, AFullViewTellsTheEndsApart) {
   const auto cam = test_camera();
   const Eigen::Isometry3d pose = lying_pose();
   const auto cloud = cast(cam, lollipop_hits(pose));
-  const double ratio = flip_ratio(model, pose, cloud, cam, {});
-  EXPECT_GE(ratio, -1.0);
-  EXPECT_LT(ratio, 0.5) << "the ball end must make the flipped pose clearly worse";
+  for (const bool icp : {false, true}) {
+    const pose::IcpParams params;
+    const auto ratio = flip_ratio(model, pose, cloud, cam, {}, icp ? &params : nullptr);
+    ASSERT_TRUE(ratio);
+    EXPECT_LT(*ratio, 0.5) << "the ball end must make the flipped pose clearly worse (icp "
+                           << icp << ")";
+  }
+  // A pose off the measured surface has no evidence of its own.
+  Eigen::Isometry3d away = pose;
+  away.translation().z() += 100;
+  EXPECT_FALSE(flip_ratio(model, away, cloud, cam, {}));
 }
 
 TEST(InstrumentChecks, TheRodAloneInViewIsAmbiguous) {
@@ -145,8 +153,9 @@ TEST(InstrumentChecks, TheRodAloneInViewIsAmbiguous) {
     });
   }
   const auto cloud = cast(cam, hits);
-  const double ratio = flip_ratio(model, pose, cloud, cam, {});
-  EXPECT_GT(ratio, 0.8) << "with the ends hidden the flip explains the view as well";
+  const auto ratio = flip_ratio(model, pose, cloud, cam, {});
+  ASSERT_TRUE(ratio);
+  EXPECT_GT(*ratio, 0.8) << "with the ends hidden the flip explains the view as well";
 }
 
 TEST(InstrumentChecks, ForegroundShareCountsSupportedPointsOnForeground) {
@@ -155,19 +164,19 @@ TEST(InstrumentChecks, ForegroundShareCountsSupportedPointsOnForeground) {
   const Eigen::Isometry3d pose = lying_pose();
   const auto cloud = cast(cam, lollipop_hits(pose));
   Image8 all(cam.width, cam.height, 255), none(cam.width, cam.height, 0);
-  EXPECT_DOUBLE_EQ(foreground_share(model, pose, cloud, cam, all, 3.0), 1.0);
-  EXPECT_DOUBLE_EQ(foreground_share(model, pose, cloud, cam, none, 3.0), 0.0);
+  EXPECT_DOUBLE_EQ(foreground_share(model, pose, cloud, cam, all, 3.0).value_or(-1), 1.0);
+  EXPECT_DOUBLE_EQ(foreground_share(model, pose, cloud, cam, none, 3.0).value_or(-1), 0.0);
   // Foreground only right of the image centre: the rod's far part, not the ball.
   Image8 right(cam.width, cam.height, 0);
   for (int y = 0; y < cam.height; ++y)
     for (int x = cam.width / 2; x < cam.width; ++x) right(x, y) = 255;
-  const double share = foreground_share(model, pose, cloud, cam, right, 3.0);
+  const double share = foreground_share(model, pose, cloud, cam, right, 3.0).value_or(-1);
   EXPECT_GT(share, 0.1);
   EXPECT_LT(share, 0.9);
   // A pose 100 mm off the measured surface has no support at all.
   Eigen::Isometry3d away = pose;
   away.translation().z() += 100;
-  EXPECT_DOUBLE_EQ(foreground_share(model, away, cloud, cam, all, 3.0), -1.0);
+  EXPECT_FALSE(foreground_share(model, away, cloud, cam, all, 3.0));
 }
 
 TEST(InstrumentChecks, InstrumentPixelsCoverTheProjectedModelWithItsMargin) {

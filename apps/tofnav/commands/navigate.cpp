@@ -75,11 +75,14 @@ json frame_json(const pipeline::NavigationFrameReport& f) {
     j["impactor_status"] = status_name(f.result->instrument.status);
     j["ms"] = f.result->times.total_ms;
     if (f.result->instrument.redetected) j["impactor_redetected"] = true;
-    if (f.result->instrument_foreground_share >= 0) {
-      j["impactor_foreground_share"] = f.result->instrument_foreground_share;
+    if (f.result->instrument_foreground_share) {
+      j["impactor_foreground_share"] = *f.result->instrument_foreground_share;
     }
-    if (f.result->instrument_flip_ratio >= 0) {
-      j["impactor_flip_ratio"] = f.result->instrument_flip_ratio;
+    if (f.result->instrument_axis_step_deg) {
+      j["impactor_axis_step_deg"] = *f.result->instrument_axis_step_deg;
+    }
+    if (f.result->instrument_flip_ratio) {
+      j["impactor_flip_ratio"] = *f.result->instrument_flip_ratio;
     }
     if (f.result->truth) {
       const auto& objects = f.result->truth->objects;
@@ -89,6 +92,9 @@ json frame_json(const pipeline::NavigationFrameReport& f) {
           const double c = f.result->instrument.axis_camera.normalized().dot(
               it->second.to_camera.linear().col(2).normalized());
           j["impactor_axis_error_deg"] = nav::degrees(std::acos(std::clamp(c, -1.0, 1.0)));
+          j["impactor_position_error_mm"] = (f.result->instrument.model_to_camera.translation() -
+                                             it->second.to_camera.translation())
+                                                .norm();
         }
       }
     }
