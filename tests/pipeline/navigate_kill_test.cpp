@@ -2,6 +2,7 @@
 // after its commit returned) is in the journal, and `--resume` completes the session with each
 // frame journaled once. Runs on a simulated thr recording made once for the suite.
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -22,7 +23,10 @@ namespace fs = std::filesystem;
 
 constexpr int kTrials = 10;
 
-const std::string kExe = TOFNAV_EXE;
+// TOFNAV_KILL_EXE overrides the binary (a frozen copy, so that a rebuild during the long run
+// cannot change it between the reference run and the trials).
+const std::string kExe =
+    std::getenv("TOFNAV_KILL_EXE") != nullptr ? std::getenv("TOFNAV_KILL_EXE") : TOFNAV_EXE;
 
 struct Acks {
   std::map<std::int64_t, int> measurements;  // seq -> frame

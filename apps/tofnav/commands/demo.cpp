@@ -26,6 +26,8 @@ struct Options {
   std::string preset = "azure-nfov";
   std::uint64_t seed = 1;
   int frames = 560;
+  bool color = false;
+  int supersampling = 3;
   bool json = false;
 };
 
@@ -42,10 +44,13 @@ int run(const Options& o) {
   req.preset = o.preset;
   req.frames = o.frames;
   req.seed = o.seed;
+  req.color = o.color;
+  req.supersampling = o.supersampling;
   auto source = sim::make_simulated_source(req);
   if (!source) throw CommandError{source.error()};
-  std::fprintf(stderr, "demo: 1/2 simulating %s (%d frames, %s) into %s\n", req.scene.c_str(),
-               req.frames, req.preset.c_str(), recording.string().c_str());
+  std::fprintf(stderr, "demo: 1/2 simulating %s (%d frames, %s, %dx%d supersampling%s) into %s\n",
+               req.scene.c_str(), req.frames, req.preset.c_str(), req.supersampling,
+               req.supersampling, req.color ? ", colour" : "", recording.string().c_str());
   sim::RecordOptions ro;
   ro.overwrite = true;
   ro.progress = [start](int done, int total) {
@@ -84,6 +89,12 @@ const bool registered = register_command(
        cmd.add_option("--seed", o->seed, "Simulator seed")->capture_default_str();
        cmd.add_option("--frames", o->frames, "Frames of the thr scene (560 = all of it)")
            ->capture_default_str();
+       cmd.add_option("--supersampling", o->supersampling,
+                      "n x n sub-samples per ToF pixel (mixed pixels at edges)")
+           ->capture_default_str()
+           ->check(CLI::Range(1, 8));
+       cmd.add_flag("--color", o->color,
+                    "Also render the colour camera (the DRF's second cue; +40 % simulation time)");
        cmd.add_flag("--json", o->json, "Print the final summary as one JSON object");
        return [o] { return run(*o); };
      }});
