@@ -4,49 +4,58 @@
 #include <cmath>
 
 namespace tofnav::pipeline {
+namespace {
+
+/// Calls f(index, point in the camera) for the model's verification points (all points when
+/// it has none) in front of the camera.
+template <class F>
+void for_each_verify_point(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
+                           F&& f) {
+  const auto& indices = model.verify_points;
+  const std::size_t n = indices.empty() ? model.points.size() : indices.size();
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = indices.empty() ? k : indices[k];
+    const Eigen::Vector3d p = model_to_camera * model.points[i].cast<double>();
+    if (p.z() > 1.0) f(i, p);
+  }
+}
+
+}  // namespace
 
 Image8 instrument_pixels(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
                          const camera::PinholeCamera& camera, double margin_mm) {
   Image8 mask(camera.width, camera.height);
-  const auto& indices = model.verify_points;
-  const std::size_t n = indices.empty() ? model.points.size() : indices.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = indices.empty() ? k : indices[k];
-    const Eigen::Vector3d p = model_to_camera * model.points[i].cast<double>();
-    if (p.z() <= 1.0) continue;
+  for_each_verify_point(model, model_to_camera, [&](std::size_t, const Eigen::Vector3d& p) {
     const Eigen::Vector2d px = camera.project(p);
     const int r = static_cast<int>(std::ceil(margin_mm * camera.fx / p.z()));
     const int u = static_cast<int>(std::lround(px.x())), v = static_cast<int>(std::lround(px.y()));
-    if (u + r < 0 || v + r < 0 || u - r >= camera.width || v - r >= camera.height) continue;
+    if (u + r < 0 || v + r < 0 || u - r >= camera.width || v - r >= camera.height) return;
     for (int y = std::max(0, v - r); y <= std::min(camera.height - 1, v + r); ++y) {
       std::uint8_t* row = mask.row(y);
       for (int x = std::max(0, u - r); x <= std::min(camera.width - 1, u + r); ++x) row[x] = 255;
     }
-  }
+  });
   return mask;
 }
 
-std::optional<double> foreground_share(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
-                        const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
-                        const Image8& foreground, double tolerance_mm) {
+std::optional<double> foreground_share(const pose::Model& model,
+                                       const Eigen::Isometry3d& model_to_camera,
+                                       const camera::OrganizedCloud& cloud,
+                                       const camera::PinholeCamera& camera,
+                                       const Image8& foreground, double tolerance_mm) {
   int supported = 0, on_foreground = 0;
-  const auto& indices = model.verify_points;
-  const std::size_t n = indices.empty() ? model.points.size() : indices.size();
-  for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = indices.empty() ? k : indices[k];
-    const Eigen::Vector3d p = model_to_camera * model.points[i].cast<double>();
-    if (p.z() <= 1.0) continue;
+  for_each_verify_point(model, model_to_camera, [&](std::size_t i, const Eigen::Vector3d& p) {
     const Eigen::Vector3d normal = model_to_camera.linear() * model.normals[i].cast<double>();
-    if (normal.dot(p.normalized()) > -0.05) continue;  // faces away from the camera
+    if (normal.dot(p.normalized()) > -0.05) return;  // faces away from the camera
     const Eigen::Vector2d px = camera.project(p);
     const long u = std::lround(px.x()), v = std::lround(px.y());
-    if (u < 0 || v < 0 || u >= cloud.width || v >= cloud.height) continue;
+    if (u < 0 || v < 0 || u >= cloud.width || v >= cloud.height) return;
     const std::size_t j = std::size_t(v) * cloud.width + std::size_t(u);
     const Eigen::Vector3f& m = cloud.points[j];
-    if (!camera::OrganizedCloud::valid(m) || std::abs(m.z() - p.z()) > tolerance_mm) continue;
+    if (!camera::OrganizedCloud::valid(m) || std::abs(m.z() - p.z()) > tolerance_mm) return;
     ++supported;
     on_foreground += foreground.pixels[j] != 0;
-  }
+  });
   if (supported == 0) return std::nullopt;
   return double(on_foreground) / supported;
 }
@@ -61,8 +70,9 @@ double evidence(const pose::Verification& v) {
 }  // namespace
 
 std::optional<double> flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
-                  const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
-                  const pose::VerifyParams& params, const pose::IcpParams* icp) {
+                                 const camera::OrganizedCloud& cloud,
+                                 const camera::PinholeCamera& camera,
+                                 const pose::VerifyParams& params, const pose::IcpParams* icp) {
   const double own = evidence(
       pose::verify_pose(model, model.verify_points, model_to_camera, cloud, camera, params));
   if (own <= 0) return std::nullopt;
@@ -78,7 +88,8 @@ std::optional<double> flip_ratio(const pose::Model& model, const Eigen::Isometry
       flip.linear() = turn;
       flip.translation() = pivot - turn * pivot;
       Eigen::Isometry3d flipped = model_to_camera * flip;
-      if (icp != nullptr) flipped = pose::refine_icp(model, flipped, cloud, camera, *icp).model_to_camera;
+      if (icp != nullptr)
+        flipped = pose::refine_icp(model, flipped, cloud, camera, *icp).model_to_camera;
       best = std::max(best, evidence(pose::verify_pose(model, model.verify_points, flipped, cloud,
                                                        camera, params)));
       across = axis.cross(across).normalized();

@@ -23,9 +23,11 @@ Image8 instrument_pixels(const pose::Model& model, const Eigen::Isometry3d& mode
 /// Share of the instrument's camera-facing surface points that the depth supports (within
 /// `tolerance_mm`) and that lie on foreground (non-zero in `foreground`); nullopt when none
 /// is supported.
-std::optional<double> foreground_share(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
-                        const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
-                        const Image8& foreground, double tolerance_mm);
+std::optional<double> foreground_share(const pose::Model& model,
+                                       const Eigen::Isometry3d& model_to_camera,
+                                       const camera::OrganizedCloud& cloud,
+                                       const camera::PinholeCamera& camera,
+                                       const Image8& foreground, double tolerance_mm);
 
 /// Depth evidence (supported - 2 violated - misaligned points) of the pose turned end over end
 /// over that of the pose itself; nullopt when the pose itself has none. The turns are 180 deg about
@@ -33,7 +35,9 @@ std::optional<double> foreground_share(const pose::Model& model, const Eigen::Is
 /// origin (the impactor's cup centre); with `icp` each turned pose is first refined by ICP.
 /// The best of them counts.
 std::optional<double> flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
-                  const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
-                  const pose::VerifyParams& params, const pose::IcpParams* icp = nullptr);
+                                 const camera::OrganizedCloud& cloud,
+                                 const camera::PinholeCamera& camera,
+                                 const pose::VerifyParams& params,
+                                 const pose::IcpParams* icp = nullptr);
 
 }  // namespace tofnav::pipeline

@@ -145,8 +145,8 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
         (r.instrument.redetected || frame.index % config_.acquisition.tracked_check_every == 0)) {
       pose::VerifyParams verify = config_.pose.verify;
       verify.tolerance_mm = std::max(verify.tolerance_mm, 2.5 * r.instrument.inlier_rms_mm);
-      r.instrument_flip_ratio = flip_ratio(*config_.instrument, r.instrument.model_to_camera,
-                                           cloud, rig_.depth, verify, &config_.pose.icp);
+      r.instrument_flip_ratio = flip_ratio(*config_.instrument, r.instrument.model_to_camera, cloud,
+                                           rig_.depth, verify, &config_.pose.icp);
       const double limit = r.instrument.redetected ? config_.acquisition.max_flip_ratio
                                                    : config_.acquisition.max_tracked_flip_ratio;
       if (!r.instrument_flip_ratio || *r.instrument_flip_ratio >= limit) {
@@ -160,13 +160,12 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
       const Eigen::Vector3d axis =
           (camera_to_reference.linear() * r.instrument.axis_camera).normalized();
       if (accepted_axis_reference_) {
-        const double step = std::acos(std::clamp(axis.dot(*accepted_axis_reference_), -1.0, 1.0)) *
-                            180.0 / M_PI;
+        const double step =
+            std::acos(std::clamp(axis.dot(*accepted_axis_reference_), -1.0, 1.0)) * 180.0 / M_PI;
         r.instrument_axis_step_deg = step;
-        const double allowed =
-            config_.acquisition.gate_margin_deg + config_.acquisition.max_turn_rate_deg_s *
-                                                      std::max(0.0, frame.t_ms - accepted_t_ms_) /
-                                                      1000.0;
+        const double allowed = config_.acquisition.gate_margin_deg +
+                               config_.acquisition.max_turn_rate_deg_s *
+                                   std::max(0.0, frame.t_ms - accepted_t_ms_) / 1000.0;
         if (step > allowed) {
           r.instrument.status = TrackStatus::unverified;  // no hand turns the cup that fast
           instrument_->reset();

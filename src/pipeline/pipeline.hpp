@@ -31,9 +31,9 @@
 namespace tofnav::pipeline {
 
 struct StageTimes {
-  double cloud_ms = 0;  ///< back-projection
-  double drf_ms = 0;    ///< marker tools
-  double pose_ms = 0;   ///< markerless instrument
+  double cloud_ms = 0;       ///< back-projection
+  double drf_ms = 0;         ///< marker tools
+  double pose_ms = 0;        ///< markerless instrument
   double background_ms = 0;  ///< foreground mask + learning the background
   double total_ms = 0;
 };
@@ -101,8 +101,8 @@ class ResultSink {
 struct BackgroundConfig {
   bool enabled = true;
   segment::VoxelBackgroundParams voxels{10.0, 5, 0.6, 2};
-  int learn_every = 2;   ///< learn every n-th frame with the reference tracked
-  int min_learnt = 12;   ///< learnt frames before the mask is used
+  int learn_every = 2;               ///< learn every n-th frame with the reference tracked
+  int min_learnt = 12;               ///< learnt frames before the mask is used
   double instrument_margin_mm = 20;  ///< around a tracked instrument nothing is learnt
   /// A tracked instrument pose needs at least this share of its supported points on
   /// foreground (the cup seated in the acetabulum has its rim near background; its shaft
@@ -158,7 +158,7 @@ class Pipeline {
   std::unique_ptr<drf::DrfTracker> drf_;
   std::unique_ptr<pose::InstrumentTracker> instrument_;
   std::unique_ptr<segment::ReferenceVoxelBackground> background_;
-  int reference_frames_ = 0;  ///< frames with the reference tracked (learning cadence)
+  int reference_frames_ = 0;    ///< frames with the reference tracked (learning cadence)
   int detection_cooldown_ = 0;  ///< frames until detection from scratch may run again
   /// The last accepted instrument axis in the reference frame, and its time.
   std::optional<Eigen::Vector3d> accepted_axis_reference_;

@@ -3,6 +3,8 @@
 
 #include "pipeline/instrument_checks.hpp"
 
+#include "pose/synthetic.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,11 +15,13 @@
 namespace tofnav::pipeline {
 namespace {
 
-constexpr double kBall = 25;                // ball radius, centre at the model origin
-constexpr double kRodHalf = 8;              // rod half width
+constexpr double kBall = 25;                     // ball radius, centre at the model origin
+constexpr double kRodHalf = 8;                   // rod half width
 constexpr double kRodStart = 25, kRodEnd = 185;  // rod along +z
 
-camera::PinholeCamera test_camera() { return camera::PinholeCamera::from_fov(320, 240, 70, 55); }
+camera::PinholeCamera test_camera() {
+  return camera::PinholeCamera::from_fov(320, 240, 70, 55);
+}
 
 pose::Model lollipop() {
   std::vector<Eigen::Vector3f> points, normals;
@@ -51,32 +55,16 @@ pose::Model lollipop() {
   return std::move(*model);
 }
 
-std::optional<double> sphere_hit(const Eigen::Vector3d& ray, const Eigen::Vector3d& c, double r) {
-  const double a = ray.squaredNorm(), b = -2 * ray.dot(c), k = c.squaredNorm() - r * r;
-  const double disc = b * b - 4 * a * k;
-  if (disc < 0) return std::nullopt;
-  const double t = (-b - std::sqrt(disc)) / (2 * a);
-  return t > 0 ? std::optional<double>(t) : std::nullopt;
+/// The ray's first hit of a sphere in front of the camera.
+std::optional<double> ball_hit(const Eigen::Vector3d& ray, const Eigen::Vector3d& c, double r) {
+  const auto t = pose::test::sphere_hit(ray, c, r);
+  return t && *t > 0 ? t : std::nullopt;
 }
 
 /// Box with half sizes h centred at `centre` in the frame `to_camera`.
 std::optional<double> box_hit(const Eigen::Vector3d& ray, const Eigen::Isometry3d& to_camera,
                               const Eigen::Vector3d& centre, const Eigen::Vector3d& h) {
-  const Eigen::Isometry3d inv = to_camera.inverse();
-  const Eigen::Vector3d o = inv.translation() - centre, d = inv.linear() * ray;
-  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < 3; ++k) {
-    if (std::abs(d(k)) < 1e-12) {
-      if (std::abs(o(k)) > h(k)) return std::nullopt;
-      continue;
-    }
-    double a = (-h(k) - o(k)) / d(k), b = (h(k) - o(k)) / d(k);
-    if (a > b) std::swap(a, b);
-    t0 = std::max(t0, a);
-    t1 = std::min(t1, b);
-  }
-  if (t0 > t1 || t0 <= 0) return std::nullopt;
-  return t0;
+  return pose::test::box_hit(ray, to_camera * Eigen::Translation3d(centre), h);
 }
 
 using Hit = std::function<std::optional<double>(const Eigen::Vector3d&)>;
@@ -115,7 +103,7 @@ std::vector<Hit> lollipop_hits(const Eigen::Isometry3d& pose) {
   const Eigen::Vector3d rod_centre(0, 0, (kRodStart + kRodEnd) / 2);
   const Eigen::Vector3d rod_half(kRodHalf, kRodHalf, (kRodEnd - kRodStart) / 2);
   Hit wall = [](const Eigen::Vector3d&) { return std::optional<double>(900.0); };
-  return {[=](const Eigen::Vector3d& r) { return sphere_hit(r, ball, kBall); },
+  return {[=](const Eigen::Vector3d& r) { return ball_hit(r, ball, kBall); },
           [=](const Eigen::Vector3d& r) { return box_hit(r, pose, rod_centre, rod_half); }, wall};
 }
 
@@ -128,8 +116,8 @@ TEST(InstrumentChecks, AFullViewTellsTheEndsApart) {
     const pose::IcpParams params;
     const auto ratio = flip_ratio(model, pose, cloud, cam, {}, icp ? &params : nullptr);
     ASSERT_TRUE(ratio);
-    EXPECT_LT(*ratio, 0.5) << "the ball end must make the flipped pose clearly worse (icp "
-                           << icp << ")";
+    EXPECT_LT(*ratio, 0.5) << "the ball end must make the flipped pose clearly worse (icp " << icp
+                           << ")";
   }
   // A pose off the measured surface has no evidence of its own.
   Eigen::Isometry3d away = pose;

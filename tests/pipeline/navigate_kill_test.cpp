@@ -2,8 +2,8 @@
 // after its commit returned) is in the journal, and `--resume` completes the session with each
 // frame journaled once. Runs on a simulated thr recording made once for the suite.
 #include <chrono>
-#include <cstdlib>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <random>
