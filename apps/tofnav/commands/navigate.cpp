@@ -16,6 +16,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "calib/calibrated_source.hpp"
+#include "calib/rig_calibration.hpp"
 #include "command.hpp"
 #include "drf/marker_geometry_io.hpp"
 #include "io/mesh_io.hpp"
@@ -154,9 +156,19 @@ void print_frame_text(const pipeline::NavigationFrameReport& f) {
 
 int run_navigate(const NavigateOptions& o) {
   const fs::path dir = o.dir;
-  auto source = sensor::open_source(dir);
-  if (!source) throw CommandError{source.error()};
-  const sensor::SourceInfo& info = (*source)->info();
+  auto recording = sensor::open_source(dir);
+  if (!recording) throw CommandError{recording.error()};
+  std::unique_ptr<sensor::FrameSource> source = std::move(*recording);
+  if (!o.calibration.empty()) {
+    // The calibrated rig replaces the recording's, and every depth frame is corrected.
+    auto calibration = calib::load_rig_calibration(o.calibration);
+    if (!calibration) throw CommandError{"--calibration: " + calibration.error()};
+    auto calibrated = calib::with_calibration(std::move(source), std::move(*calibration));
+    if (!calibrated)
+      throw CommandError{"--calibration " + o.calibration + ": " + calibrated.error()};
+    source = std::move(*calibrated);
+  }
+  const sensor::SourceInfo& info = source->info();
   const json meta = simulation_metadata(dir);
 
   const fs::path session =
@@ -239,7 +251,7 @@ int run_navigate(const NavigateOptions& o) {
   const int total = info.frame_count.value_or(0);
   pipeline::LoopOptions loop;  // a replay: every frame, in order
   pipeline::run_frame_loop(
-      **source,
+      *source,
       [&](sensor::Frame&& frame, int) {
         {
           std::lock_guard lock(errors_mutex);
@@ -356,6 +368,9 @@ const bool registered = register_command(
                       "Landmarks (DRF coordinates) from a plan JSON instead of digitising them "
                       "with the pointer");
        cmd.add_option("--model", o->model, "Impactor mesh (PLY/STL); default the recording's");
+       cmd.add_option("--calibration", o->calibration,
+                      "Rig calibration JSON (tofnav calibrate rig/distance): replaces the "
+                      "recording's rig and corrects every depth frame");
        cmd.add_flag("--json", o->json,
                     "One JSON object per frame; the last line is the final summary object");
        cmd.add_flag("--resume", o->resume, "Continue the journal's unfinished session");

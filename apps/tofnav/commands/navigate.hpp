@@ -19,6 +19,7 @@ struct NavigateOptions {
   std::string pointer = "pointer";
   std::string plan;   ///< landmarks from a plan JSON instead of the pointer
   std::string model;  ///< impactor mesh; default the recording's / built-in
+  std::string calibration;  ///< rig calibration JSON (`tofnav calibrate`): rig + depth correction
   bool json = false;
   bool resume = false;
   bool quiet = false;  ///< no per-frame lines (demo)
