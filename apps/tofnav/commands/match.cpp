@@ -1,0 +1,179 @@
+// tofnav match MODEL SCENE [--json] [--truth T]: finds a model (mesh or cloud) in an
+// unorganised scene cloud (PLY or PCD) by point-pair hypothesize-and-test and ICP (issue 4)
+// and prints the pose (model to scene), its fit and the time taken; with --truth, the errors.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "command.hpp"
+#include "io/mesh_io.hpp"
+#include "pose/cloud_match.hpp"
+
+namespace tofnav::app {
+namespace {
+
+struct Options {
+  std::string model, scene, truth, model_unit = "auto", scene_unit = "auto";
+  bool json = false;
+  double inlier_mm = 2.0;
+  int iterations = 0;
+  std::uint64_t seed = 7;
+  std::vector<double> viewpoint{0, 0, 0};
+};
+
+/// Millimetres per unit of the cloud: "mm" 1, "m" 1000, "auto" 1000 when the bounding box
+/// is under 20 units across (a PCL cloud in metres), else 1.
+double unit_scale(const geometry::Mesh& mesh, const std::string& unit, const std::string& name) {
+  if (unit == "mm") return 1;
+  if (unit == "m") return 1000;
+  if (unit != "auto") throw CommandError{name + ": unit must be auto, mm or m (got " + unit + ")"};
+  Eigen::AlignedBox3f box;
+  for (const auto& p : mesh.vertices)
+    if (p.allFinite()) box.extend(p);
+  return !box.isEmpty() && box.diagonal().norm() < 20 ? 1000 : 1;
+}
+
+/// "identity", 16 numbers (row-major, commas or spaces) or a file holding them.
+Eigen::Isometry3d parse_truth(const std::string& text) {
+  if (text == "identity") return Eigen::Isometry3d::Identity();
+  std::string values = text;
+  if (std::ifstream file(text); file) {
+    std::stringstream all;
+    all << file.rdbuf();
+    values = all.str();
+  }
+  for (char& c : values)
+    if (c == ',' || c == '[' || c == ']' || c == ';') c = ' ';
+  std::istringstream in(values);
+  Eigen::Matrix4d m;
+  for (int k = 0; k < 16; ++k) {
+    if (!(in >> m(k / 4, k % 4))) {
+      throw CommandError{"--truth: expected \"identity\", 16 numbers (row-major) or a file of "
+                         "them; got " + std::to_string(k) + " numbers from \"" + text + "\""};
+    }
+  }
+  Eigen::Isometry3d t;
+  t.matrix() = m;
+  const double orth = (m.topLeftCorner<3, 3>().transpose() * m.topLeftCorner<3, 3>() -
+                       Eigen::Matrix3d::Identity()).norm();
+  if (orth > 1e-3 || m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)) == false) {
+    throw CommandError{"--truth: not a rigid transform (rotation not orthonormal or last row "
+                       "not 0 0 0 1)"};
+  }
+  return t;
+}
+
+geometry::Mesh load(const std::string& path) {
+  auto m = io::read_mesh(path);
+  if (!m) throw CommandError{m.error()};
+  return std::move(*m);
+}
+
+int run(const Options& o) {
+  const geometry::Mesh model = load(o.model);
+  const geometry::Mesh scene = load(o.scene);
+  const double model_scale = unit_scale(model, o.model_unit, o.model);
+  const double scene_scale = unit_scale(scene, o.scene_unit, o.scene);
+  pose::CloudMatchParams params;
+  params.viewpoint = Eigen::Vector3f(float(o.viewpoint[0] * scene_scale),
+                                     float(o.viewpoint[1] * scene_scale),
+                                     float(o.viewpoint[2] * scene_scale));
+  params.detect.inlier_mm = o.inlier_mm;
+  params.detect.seed = o.seed;
+  if (o.iterations > 0) params.detect.first_points = o.iterations;
+  auto result = pose::match_cloud(model, model_scale, scene, scene_scale, params);
+  if (!result) throw CommandError{o.model + " in " + o.scene + ": " + result.error()};
+  const pose::CloudMatch& m = *result;
+  const pose::UnorganizedDetection& d = m.detection;
+  if (!d.found) throw CommandError{o.model + " not found in " + o.scene};
+
+  // Back to the scene's unit for the pose; errors in mm and degrees.
+  Eigen::Isometry3d pose = d.model_to_scene;  // mm model -> mm scene
+  Eigen::Isometry3d out_pose = pose;
+  out_pose.linear() = pose.linear() * (model_scale / scene_scale);
+  out_pose.translation() = pose.translation() / scene_scale;
+  nlohmann::ordered_json j;
+  nlohmann::ordered_json matrix = nlohmann::ordered_json::array();
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) matrix.push_back(out_pose(r, c));
+  j["model"] = o.model;
+  j["scene"] = o.scene;
+  j["model_to_scene"] = matrix;
+  j["mm_per_unit"] = {{"model", model_scale}, {"scene", scene_scale}};
+  j["fit"] = {{"inlier_mm", o.inlier_mm},
+              {"inlier_share", d.fit.inlier_share},
+              {"inliers", d.fit.inliers},
+              {"model_points", d.fit.points},
+              {"rms_mm", d.fit.rms_mm},
+              {"icp_rms_mm", d.icp.rms_mm},
+              {"icp_converged", d.icp.converged}};
+  j["search"] = {{"hypotheses", d.hypotheses},
+                 {"verified", d.verified},
+                 {"candidates", d.candidates},
+                 {"scene_points", m.scene.full.size()},
+                 {"sampled_points", m.scene.points.size()},
+                 {"model_step_mm", m.model.sample_step_mm}};
+  j["ms"] = {{"model", m.model_ms},
+             {"scene", m.scene_ms},
+             {"detect", m.detect_ms},
+             {"total", m.total_ms()}};
+  if (!o.truth.empty()) {
+    Eigen::Isometry3d truth = parse_truth(o.truth);  // in the files' units
+    Eigen::Isometry3d truth_mm = truth;
+    truth_mm.linear() = truth.linear() * (scene_scale / model_scale);
+    truth_mm.translation() = truth.translation() * scene_scale;
+    const double rot_deg = Eigen::AngleAxisd(truth_mm.linear().transpose() * pose.linear())
+                               .angle() * 180 / std::numbers::pi;
+    j["error"] = {{"rotation_deg", rot_deg},
+                  {"translation_mm", (pose.translation() - truth_mm.translation()).norm()},
+                  {"centre_mm", (pose * m.model.centre - truth_mm * m.model.centre).norm()}};
+  }
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return 0;
+  }
+  std::printf("model_to_scene (scene units):\n");
+  for (int r = 0; r < 4; ++r) {
+    std::printf("  %12.6f %12.6f %12.6f %14.6f\n", out_pose(r, 0), out_pose(r, 1), out_pose(r, 2),
+                out_pose(r, 3));
+  }
+  std::printf("fit: %.1f %% of %d model points within %.1f mm, RMS %.3f mm\n",
+              100 * d.fit.inlier_share, d.fit.points, o.inlier_mm, d.fit.rms_mm);
+  if (j.contains("error")) {
+    std::printf("error vs truth: rotation %.3f deg, translation %.3f mm, model centre %.3f mm\n",
+                j["error"]["rotation_deg"].get<double>(), j["error"]["translation_mm"].get<double>(),
+                j["error"]["centre_mm"].get<double>());
+  }
+  std::printf("time: %.0f ms (model %.0f, scene %.0f, detection %.0f); %d hypotheses\n",
+              m.total_ms(), m.model_ms, m.scene_ms, m.detect_ms, d.hypotheses);
+  return 0;
+}
+
+const bool registered = register_command(
+    {"match", "Find a model in an unorganised scene cloud (pose, fit, time)", 45,
+     [](CLI::App& cmd) {
+       auto o = std::make_shared<Options>();
+       cmd.add_option("MODEL", o->model, "Model mesh or cloud (PLY, PCD, STL, VTK)")->required();
+       cmd.add_option("SCENE", o->scene, "Scene cloud or mesh (PLY, PCD, ...)")->required();
+       cmd.add_flag("--json", o->json, "Print the result as JSON");
+       cmd.add_option("--truth", o->truth,
+                      "True model-to-scene pose: \"identity\", 16 numbers row-major, or a file");
+       cmd.add_option("--model-unit", o->model_unit, "auto, mm or m (auto: m when < 20 across)");
+       cmd.add_option("--scene-unit", o->scene_unit, "auto, mm or m");
+       cmd.add_option("--viewpoint", o->viewpoint, "Sensor position in the scene (scene units)")
+           ->expected(3);
+       cmd.add_option("--inlier-mm", o->inlier_mm, "Fit: inlier distance (mm)");
+       cmd.add_option("--iterations", o->iterations, "Scene points sampled (default 800)");
+       cmd.add_option("--seed", o->seed, "Random seed");
+       return [o] { return run(*o); };
+     }});
+
+}  // namespace
+}  // namespace tofnav::app

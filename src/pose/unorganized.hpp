@@ -1,0 +1,118 @@
+#pragma once
+// Detection in an unorganised scene cloud (a laser scan, a PCD file, a mesh): the point-pair
+// hypothesize-and-test of detector.hpp (Papazov and Burschka 2010) with a kd-tree in place of
+// the camera. Scene normals by PCA over a radius, oriented towards the viewpoint; scene pairs
+// sampled in 3D at model-typical distances; hypotheses verified by nearest-neighbour support
+// (a model point is supported when a scene point lies within a tolerance and its normal
+// agrees); the best distinct candidates refined by point-to-plane ICP with kd-tree
+// association. Units mm.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "core/result.hpp"
+#include "geometry/mesh.hpp"
+#include "pose/model.hpp"
+#include "pose/point_index.hpp"
+
+namespace tofnav::pose {
+
+/// Unit normals by PCA of the `index` points within `radius_mm` of each of `at`, flipped to
+/// face `viewpoint`; zero where fewer than `min_neighbours` points are found.
+std::vector<Eigen::Vector3f> pca_normals(const PointIndex& index,
+                                         const std::vector<Eigen::Vector3f>& at, double radius_mm,
+                                         const Eigen::Vector3f& viewpoint, int min_neighbours = 5);
+
+struct SceneParams {
+  double step_mm = 4;           ///< voxel step of the sampled scene (use the model's step)
+  double normal_radius_mm = 0;  ///< PCA radius; 0 = 2 x step
+  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();  ///< the sensor, normals face it
+  bool use_cloud_normals = true;  ///< normals stored in the cloud, when present (normalised)
+};
+
+/// The scene: every finite point in a kd-tree (fit, ICP) and a voxel-thinned subset with
+/// normals in a second one (pair sampling, verification).
+struct Scene {
+  PointIndex full{{}};
+  std::vector<Eigen::Vector3f> points;   ///< sampled, with a usable normal
+  std::vector<Eigen::Vector3f> normals;  ///< unit, facing the viewpoint
+  PointIndex sampled{{}};
+  Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
+};
+
+/// `scale` multiplies the coordinates (1000 for a cloud in metres). Errors name the problem.
+Result<Scene> prepare_scene(const geometry::Mesh& cloud, double scale, const SceneParams& params);
+
+/// A model from a mesh (its faces, winding checked against the stored normals), from points
+/// with normals, or from bare points (PCA normals facing `viewpoint`: a partial view captured
+/// from there). `scale` as for prepare_scene.
+Result<Model> build_model_from_cloud(const geometry::Mesh& cloud, double scale,
+                                     const ModelParams& params,
+                                     const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero());
+
+/// How well a posed model fits the scene: model points within `inlier_mm` of their nearest
+/// scene point, and the RMS of those distances.
+struct Fit {
+  int points = 0;
+  int inliers = 0;
+  double inlier_share = 0;  ///< inliers / points
+  double rms_mm = 0;        ///< of the inliers' nearest-point distances
+};
+Fit measure_fit(const Model& model, const Eigen::Isometry3d& model_to_scene,
+                const PointIndex& scene, double inlier_mm = 2.0);
+
+struct CloudIcpParams {
+  int max_iterations = 30;
+  double initial_gate_mm = 12;  ///< pairs farther apart are not used (first iteration)
+  double min_gate_mm = 2;       ///< the gate shrinks to max(this, 3 x RMS)
+  double converged_mm = 0.001;  ///< step (translation, rotation x radius) below it stops
+  int min_inliers = 12;
+};
+struct CloudIcpResult {
+  Eigen::Isometry3d model_to_scene = Eigen::Isometry3d::Identity();
+  bool converged = false;
+  int iterations = 0;
+  int inliers = 0;
+  double rms_mm = 0;  ///< point-to-plane residual RMS of the inliers
+};
+/// Point-to-plane ICP (seed 1.3.3; the model normal as the plane), Gauss-Newton, Tukey
+/// weights, nearest-neighbour association in `scene`, only model points facing `viewpoint`.
+/// `subset` lists the model points used (all when empty).
+CloudIcpResult refine_icp_cloud(const Model& model, const Eigen::Isometry3d& initial,
+                                const PointIndex& scene, const Eigen::Vector3f& viewpoint,
+                                const CloudIcpParams& params = {},
+                                const std::vector<std::uint32_t>& subset = {});
+
+struct UnorganizedParams {
+  int first_points = 800;          ///< scene points sampled as the first of a pair
+  int second_points = 4;           ///< partners tried per first point
+  int max_pairs_per_bucket = 48;   ///< model pairs tried per scene pair (random subset)
+  int quick_points = 24;           ///< facing model points of the cheap first check
+  double quick_min_share = 0.4;    ///< ... of which at least this share must be supported
+  double support_tolerance = 1.5;  ///< x model step: supported within this of a scene point
+  double min_normal_cos = 0.6;     ///< ... whose normal agrees this well
+  int candidates = 12;             ///< distinct hypotheses refined by ICP
+  double distinct_mm = 10;         ///< candidates closer than this (centre) and ...
+  double distinct_deg = 10;        ///< ... this (rotation) are the same
+  double inlier_mm = 2.0;          ///< the fit's inlier distance
+  std::uint64_t seed = 7;
+  CloudIcpParams icp;
+};
+
+struct UnorganizedDetection {
+  bool found = false;
+  Eigen::Isometry3d model_to_scene = Eigen::Isometry3d::Identity();
+  Fit fit;                  ///< of the best pose against the full scene
+  CloudIcpResult icp;       ///< its refinement
+  int hypotheses = 0;       ///< rigid hypotheses tested
+  int verified = 0;         ///< hypotheses that passed the quick check
+  int candidates = 0;       ///< distinct candidates refined
+  double coarse_support = 0;  ///< support share of the best candidate before ICP
+};
+
+UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
+                                        const UnorganizedParams& params = {});
+
+}  // namespace tofnav::pose
