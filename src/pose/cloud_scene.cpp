@@ -2,6 +2,7 @@
 // from meshes, oriented points or bare points.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <unordered_map>
 
@@ -55,7 +56,57 @@ geometry::Mesh scaled_finite(const geometry::Mesh& cloud, double scale) {
   return out;
 }
 
+RangeGrid build_grid(const std::vector<Vector3f>& points, const Vector3f& viewpoint, float step) {
+  RangeGrid g;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Vector3f& p : points) mean += (p - viewpoint).cast<double>().normalized();
+  if (!(mean.norm() > 0)) return g;
+  const Vector3f z = mean.normalized().cast<float>();
+  const Vector3f x = z.unitOrthogonal();
+  g.world_to_view.row(0) = x.transpose();
+  g.world_to_view.row(1) = z.cross(x).transpose();
+  g.world_to_view.row(2) = z.transpose();
+  std::vector<float> depths;
+  Eigen::AlignedBox2f box;
+  for (const Vector3f& p : points) {
+    const Vector3f q = g.world_to_view * (p - viewpoint);
+    if (q.z() <= 0) continue;
+    depths.push_back(q.z());
+    box.extend(Eigen::Vector2f(q.x() / q.z(), q.y() / q.z()));
+  }
+  if (depths.empty()) return g;
+  std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+  g.bin = step / depths[depths.size() / 2];
+  g.u0 = box.min().x();
+  g.v0 = box.min().y();
+  g.width = std::min(4096, static_cast<int>(box.sizes().x() / g.bin) + 1);
+  g.height = std::min(4096, static_cast<int>(box.sizes().y() / g.bin) + 1);
+  g.range.assign(std::size_t(g.width) * g.height, std::numeric_limits<float>::infinity());
+  for (const Vector3f& p : points) {
+    const Vector3f d = p - viewpoint;
+    const Vector3f q = g.world_to_view * d;
+    if (q.z() <= 0) continue;
+    const int u = static_cast<int>((q.x() / q.z() - g.u0) / g.bin);
+    const int v = static_cast<int>((q.y() / q.z() - g.v0) / g.bin);
+    if (u < 0 || v < 0 || u >= g.width || v >= g.height) continue;
+    float& r = g.range[std::size_t(v) * g.width + u];
+    r = std::min(r, d.norm());
+  }
+  return g;
+}
+
 }  // namespace
+
+float RangeGrid::range_at(const Vector3f& d) const {
+  const Vector3f q = world_to_view * d;
+  if (q.z() <= 0 || width == 0) return std::numeric_limits<float>::infinity();
+  const float fu = (q.x() / q.z() - u0) / bin;
+  const float fv = (q.y() / q.z() - v0) / bin;
+  if (!(fu >= 0 && fv >= 0 && fu < float(width) && fv < float(height))) {
+    return std::numeric_limits<float>::infinity();
+  }
+  return range[std::size_t(fv) * width + std::size_t(fu)];
+}
 
 std::vector<Vector3f> pca_normals(const PointIndex& index, const std::vector<Vector3f>& at,
                                   double radius_mm, const Vector3f& viewpoint,
@@ -106,8 +157,10 @@ Result<Scene> prepare_scene(const geometry::Mesh& cloud, double scale, const Sce
       if (n.dot(params.viewpoint - finite.vertices[i]) < 0) n = -n;
       normals.push_back(n);
     }
+    scene.grid = build_grid(finite.vertices, params.viewpoint, float(params.step_mm));
     scene.full = PointIndex(std::move(finite.vertices));
   } else {
+    scene.grid = build_grid(finite.vertices, params.viewpoint, float(params.step_mm));
     scene.full = PointIndex(std::move(finite.vertices));
     const double radius =
         params.normal_radius_mm > 0 ? params.normal_radius_mm : 2.0 * params.step_mm;

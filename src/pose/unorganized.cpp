@@ -34,38 +34,56 @@ bool pair_frame(const Vector3f& p1, const Vector3f& n1, const Vector3f& p2, Isom
 
 struct Hypothesis {
   Isometry3d pose;
-  int supported = 0;
+  double rank = 0;  ///< supported - 2 violated
   double share = 0;
 };
 
 /// Nearest-neighbour support of the facing model points in `indices` (Papazov's
 /// verification without the camera): a point counts when a sampled scene point lies within
-/// `tolerance` and its normal agrees. `limit` facing points at most; stops early once
-/// `needed` supported points cannot be reached (then returns false).
+/// `tolerance` and its normal agrees; it violates free space when the scan's range in its
+/// direction is larger than its own by more than `free_tolerance`. At most `limit` facing
+/// points; with `needed` > 0, stops and returns false as soon as `needed` supported points
+/// cannot be reached or more than `max_violated` are violated.
 struct Support {
-  int facing = 0, supported = 0;
+  int facing = 0, supported = 0, violated = 0;
+  double rank() const { return supported - 2.0 * violated; }
+};
+struct SupportTest {
+  float tolerance_sq, min_cos, free_tolerance;
+  int limit, needed, max_violated;
 };
 bool support(const Model& model, const std::vector<std::uint32_t>& indices, const Isometry3d& pose,
-             const Scene& scene, float tolerance, float min_cos, int limit, int needed,
-             Support& out) {
+             const Scene& scene, const SupportTest& test, Support& out) {
   out = {};
   const Eigen::Matrix3f r = pose.linear().cast<float>();
   const Vector3f t = pose.translation().cast<float>();
-  const float tol_sq = tolerance * tolerance;
-  for (std::uint32_t i : indices) {
+  const int n_indices = static_cast<int>(indices.size());
+  for (int k = 0; k < n_indices; ++k) {
+    const std::uint32_t i = indices[k];
     const Vector3f n = r * model.normals[i];
     const Vector3f p = r * model.points[i] + t;
-    if (n.dot(scene.viewpoint - p) <= 0) continue;
+    const Vector3f d = p - scene.viewpoint;
+    if (n.dot(d) >= 0) continue;
     ++out.facing;
-    std::uint32_t j;
-    float d_sq;
-    if (scene.sampled.nearest(p, j, d_sq) && d_sq <= tol_sq && scene.normals[j].dot(n) >= min_cos) {
-      ++out.supported;
+    const float measured = scene.grid.range_at(d);  // +inf: no measurement, no violation
+    if (std::isfinite(measured) && measured > d.norm() + test.free_tolerance) {
+      ++out.violated;
+    } else {
+      std::uint32_t j;
+      float d_sq;
+      if (scene.sampled.nearest(p, j, d_sq) && d_sq <= test.tolerance_sq &&
+          scene.normals[j].dot(n) >= test.min_cos) {
+        ++out.supported;
+      }
     }
-    if (out.facing >= limit) break;
-    if (needed > 0 && out.supported + (limit - out.facing) < needed) return false;
+    if (out.facing >= test.limit) break;
+    const int left = std::min(test.limit - out.facing, n_indices - k - 1);
+    if (test.needed > 0 && (out.supported + left < test.needed ||
+                            out.violated > test.max_violated)) {
+      return false;
+    }
   }
-  return needed <= 0 || out.supported >= needed;
+  return test.needed <= 0 || out.supported >= test.needed;
 }
 
 double rotation_gap_deg(const Model& model, const Isometry3d& a, const Isometry3d& b) {
@@ -169,8 +187,18 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
   std::vector<std::uint32_t> order = model.verify_points;
   std::shuffle(order.begin(), order.end(), rng);
   const float tolerance = float(params.support_tolerance * model.sample_step_mm);
-  const float min_cos = float(params.min_normal_cos);
-  const int needed = static_cast<int>(std::ceil(params.quick_min_share * params.quick_points));
+  SupportTest quick_test{tolerance * tolerance, float(params.min_normal_cos),
+                         float(params.free_space_tolerance * model.sample_step_mm),
+                         params.quick_points,
+                         static_cast<int>(std::ceil(params.quick_min_share * params.quick_points)),
+                         static_cast<int>(params.max_violation * params.quick_points)};
+  // The second check: more points, and a share near the best seen so far.
+  SupportTest medium_test = quick_test;
+  medium_test.limit = params.medium_points;
+  double best_medium = 0;
+  SupportTest full_test = quick_test;
+  full_test.limit = static_cast<int>(model.verify_points.size());
+  full_test.needed = 0;
   const float min_sq = float(model.pair_min_mm * model.pair_min_mm);
   std::uniform_int_distribution<std::size_t> pick_first(0, scene.points.size() - 1);
 
@@ -211,15 +239,19 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
         const Isometry3d pose = scene_frame * model_frame.inverse();
         ++out.hypotheses;
         Support quick;
-        if (!support(model, order, pose, scene, tolerance, min_cos, params.quick_points, needed,
-                     quick)) {
-          continue;
-        }
+        if (!support(model, order, pose, scene, quick_test, quick)) continue;
+        Support medium;
+        medium_test.needed = static_cast<int>(std::ceil(
+            std::max(params.quick_min_share, params.medium_share_of_best * best_medium) *
+            params.medium_points));
+        medium_test.max_violated = static_cast<int>(params.max_violation * params.medium_points);
+        if (!support(model, order, pose, scene, medium_test, medium)) continue;
+        best_medium = std::max(best_medium, medium.rank() / std::max(1, medium.facing));
         ++out.verified;
         Support full;
-        support(model, model.verify_points, pose, scene, tolerance, min_cos,
-                int(model.verify_points.size()), 0, full);
-        kept.push_back({pose, full.supported,
+        support(model, model.verify_points, pose, scene, full_test, full);
+        if (full.violated > params.max_violation * full.facing) continue;
+        kept.push_back({pose, full.rank(),
                         full.facing > 0 ? double(full.supported) / full.facing : 0.0});
       }
     }
@@ -228,7 +260,7 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
 
   // The best distinct hypotheses, refined on the verification points, then ranked by fit.
   std::sort(kept.begin(), kept.end(),
-            [](const Hypothesis& x, const Hypothesis& y) { return x.supported > y.supported; });
+            [](const Hypothesis& x, const Hypothesis& y) { return x.rank > y.rank; });
   std::vector<Hypothesis> distinct;
   for (const Hypothesis& h : kept) {
     bool same = false;
@@ -242,27 +274,45 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
   out.candidates = static_cast<int>(distinct.size());
   CloudIcpParams coarse = params.icp;
   coarse.max_iterations = std::min(coarse.max_iterations, 15);
+  std::vector<std::uint32_t> all(model.points.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  full_test.limit = static_cast<int>(all.size());
+  // Rank after refinement: model points within the inlier distance, less twice those in free
+  // space.
+  const auto final_rank = [&](const Isometry3d& pose, Fit& fit, Support& free) {
+    fit = measure_fit(model, pose, scene.full, params.inlier_mm);
+    support(model, all, pose, scene, full_test, free);
+    return fit.inliers - 2.0 * free.violated;
+  };
   int best = -1;
+  double best_rank = 0;
   Fit best_fit;
+  Support best_free;
   Isometry3d best_pose = Isometry3d::Identity();
   for (std::size_t c = 0; c < distinct.size(); ++c) {
     const CloudIcpResult r = refine_icp_cloud(model, distinct[c].pose, scene.full, scene.viewpoint,
                                               coarse, model.verify_points);
-    const Fit fit = measure_fit(model, r.model_to_scene, scene.full, params.inlier_mm);
-    if (best < 0 || fit.inliers > best_fit.inliers) {
+    Fit fit;
+    Support free;
+    const double rank = final_rank(r.model_to_scene, fit, free);
+    if (best < 0 || rank > best_rank) {
       best = static_cast<int>(c);
+      best_rank = rank;
       best_fit = fit;
+      best_free = free;
       best_pose = r.model_to_scene;
     }
   }
   out.coarse_support = distinct[best].share;
   out.icp = refine_icp_cloud(model, best_pose, scene.full, scene.viewpoint, params.icp);
   out.model_to_scene = out.icp.model_to_scene;
-  out.fit = measure_fit(model, out.model_to_scene, scene.full, params.inlier_mm);
-  if (out.fit.inliers < best_fit.inliers) {  // the final ICP made it worse: keep the coarse one
-    out.model_to_scene = best_pose;
+  Support free;
+  if (final_rank(out.model_to_scene, out.fit, free) < best_rank) {
+    out.model_to_scene = best_pose;  // the final ICP made it worse: keep the coarse one
     out.fit = best_fit;
+    free = best_free;
   }
+  out.violation_share = free.facing > 0 ? double(free.violated) / free.facing : 0.0;
   out.found = out.fit.inliers > 0;
   return out;
 }

@@ -32,6 +32,19 @@ struct SceneParams {
   bool use_cloud_normals = true;  ///< normals stored in the cloud, when present (normalised)
 };
 
+/// The scan seen from its viewpoint: a virtual pinhole along the mean viewing direction, each
+/// bin holding the nearest range (distance from the viewpoint) measured in it. A model point
+/// whose bin holds a clearly larger range floats in free space (the sensor saw through it).
+struct RangeGrid {
+  Eigen::Matrix3f world_to_view = Eigen::Matrix3f::Identity();  ///< rows: view axes, z = depth
+  float u0 = 0, v0 = 0, bin = 1;  ///< tangent-plane origin and bin size (1 / focal)
+  int width = 0, height = 0;
+  std::vector<float> range;  ///< per bin; +inf where empty
+  /// The nearest range measured in the bin of `p` (relative to the viewpoint); +inf when
+  /// none or outside the grid.
+  float range_at(const Eigen::Vector3f& p_from_viewpoint) const;
+};
+
 /// The scene: every finite point in a kd-tree (fit, ICP) and a voxel-thinned subset with
 /// normals in a second one (pair sampling, verification).
 struct Scene {
@@ -39,6 +52,7 @@ struct Scene {
   std::vector<Eigen::Vector3f> points;   ///< sampled, with a usable normal
   std::vector<Eigen::Vector3f> normals;  ///< unit, facing the viewpoint
   PointIndex sampled{{}};
+  RangeGrid grid;
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
 };
 
@@ -91,8 +105,15 @@ struct UnorganizedParams {
   int max_pairs_per_bucket = 48;   ///< model pairs tried per scene pair (random subset)
   int quick_points = 24;           ///< facing model points of the cheap first check
   double quick_min_share = 0.4;    ///< ... of which at least this share must be supported
+  int medium_points = 96;          ///< facing model points of the second check
+  double medium_share_of_best = 0.8;  ///< ... whose rank share must reach this x the best's
   double support_tolerance = 1.5;  ///< x model step: supported within this of a scene point
   double min_normal_cos = 0.6;     ///< ... whose normal agrees this well
+  /// A facing model point is in free space when the scan's range in its direction exceeds
+  /// its own by more than this x model step; a hypothesis with more than `max_violation`
+  /// of its checked points there is rejected.
+  double free_space_tolerance = 3.0;
+  double max_violation = 0.1;
   int candidates = 12;             ///< distinct hypotheses refined by ICP
   double distinct_mm = 10;         ///< candidates closer than this (centre) and ...
   double distinct_deg = 10;        ///< ... this (rotation) are the same
@@ -110,6 +131,7 @@ struct UnorganizedDetection {
   int verified = 0;         ///< hypotheses that passed the quick check
   int candidates = 0;       ///< distinct candidates refined
   double coarse_support = 0;  ///< support share of the best candidate before ICP
+  double violation_share = 0;  ///< facing model points of the final pose in free space
 };
 
 UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,

@@ -117,6 +117,7 @@ int run(const Options& o) {
   j["search"] = {{"hypotheses", d.hypotheses},
                  {"verified", d.verified},
                  {"candidates", d.candidates},
+                 {"violation_share", d.violation_share},
                  {"scene_points", m.scene.full.size()},
                  {"sampled_points", m.scene.points.size()},
                  {"model_step_mm", m.model.sample_step_mm}};
