@@ -1,5 +1,5 @@
 // pose_peers [--json OUT] [--opencv-step S]: on the UWA rs1 scene with the parasaurolophus
-// (and the PCL milk scene), runs tofnav's unorganised-cloud detection and OpenCV's
+// (and, with --milk, the PCL milk scene), runs tofnav's unorganised-cloud detection and OpenCV's
 // PPF3DDetector + ICP on the same points in the same run, and prints time and fit per engine.
 // Fit is measured the same way for every pose (pose/unorganized.hpp measure_fit: the share of
 // tofnav's model samples within 2 mm of a scene point, and their RMS); with ground truth (milk:
@@ -130,7 +130,7 @@ nlohmann::ordered_json run_case(const Case& c, double opencv_step, int opencv_po
   bool any = false;
   for (const auto& p : best) {
     const Eigen::Isometry3d pose = from_cv(p->pose);
-    const Fit fit = tofnav::pose::measure_fit(m.model, pose, m.scene.full);
+    const Fit fit = tofnav::pose::measure_fit(m.model, pose, m.scene.full, 2.0, m.scene.viewpoint);
     if (!any || fit.inliers > peer.fit.inliers) peer.pose = pose, peer.fit = fit, any = true;
   }
   results.push_back(peer);
@@ -138,8 +138,9 @@ nlohmann::ordered_json run_case(const Case& c, double opencv_step, int opencv_po
   nlohmann::ordered_json out = {{"case", c.name}, {"model", c.model}, {"scene", c.scene},
                                 {"engines", nlohmann::ordered_json::array()}};
   std::printf("\n%s  (fit: model samples within 2 mm of the scene)\n", c.name.c_str());
-  std::printf("%-16s %9s %9s %9s %9s %8s %8s %9s %9s\n", "engine", "train ms", "match ms",
-              "icp ms", "total ms", "inliers", "RMS mm", "rot deg", "trans mm");
+  std::printf("%-16s %9s %9s %9s %9s %8s %8s %8s %8s %9s %9s\n", "engine", "train ms",
+              "match ms", "icp ms", "total ms", "<2 mm", "<1 mm", "RMS mm", "front mm", "rot deg",
+              "trans mm");
   for (const auto& r : results) {
     nlohmann::ordered_json e = {{"engine", r.engine},
                                 {"train_ms", r.train_ms},
@@ -147,7 +148,9 @@ nlohmann::ordered_json run_case(const Case& c, double opencv_step, int opencv_po
                                 {"icp_ms", r.icp_ms},
                                 {"total_ms", r.total_ms()},
                                 {"inlier_share", r.fit.inlier_share},
-                                {"rms_mm", r.fit.rms_mm}};
+                                {"rms_mm", r.fit.rms_mm},
+                                {"share_within_1mm", r.fit.half_share},
+                                {"front_offset_mm", r.fit.front_offset_mm}};
     nlohmann::ordered_json pose = nlohmann::ordered_json::array();
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) pose.push_back(r.pose.matrix()(i, j));
@@ -159,9 +162,10 @@ nlohmann::ordered_json run_case(const Case& c, double opencv_step, int opencv_po
       e["rotation_error_deg"] = rot;
       e["translation_error_mm"] = trans;
     }
-    std::printf("%-16s %9.0f %9.0f %9.0f %9.0f %7.1f%% %8.3f %9.3f %9.3f\n", r.engine.c_str(),
-                r.train_ms, r.match_ms, r.icp_ms, r.total_ms(), 100 * r.fit.inlier_share,
-                r.fit.rms_mm, rot, trans);
+    std::printf("%-16s %9.0f %9.0f %9.0f %9.0f %7.1f%% %7.1f%% %8.3f %8.3f %9.3f %9.3f\n",
+                r.engine.c_str(), r.train_ms, r.match_ms, r.icp_ms, r.total_ms(),
+                100 * r.fit.inlier_share, 100 * r.fit.half_share, r.fit.rms_mm,
+                r.fit.front_offset_mm, rot, trans);
     out["engines"].push_back(e);
   }
   const double ratio = results[1].total_ms() / results[0].total_ms();

@@ -14,7 +14,13 @@ Result<CloudMatch> match_cloud(const geometry::Mesh& model, double model_scale,
                                const CloudMatchParams& params) {
   CloudMatch m;
   auto t0 = std::chrono::steady_clock::now();
-  auto built = build_model_from_cloud(model, model_scale, params.model, params.viewpoint);
+  ModelParams model_params = params.model;
+  if (model_params.verify_step_mm == 0) {
+    const double step = model_params.sample_step_mm > 0 ? model_params.sample_step_mm
+                                                        : default_sample_step(model, model_scale);
+    model_params.verify_step_mm = params.verify_step_factor * step;
+  }
+  auto built = build_model_from_cloud(model, model_scale, model_params, params.viewpoint);
   if (!built) return fail("model: " + built.error());
   m.model = std::move(*built);
   m.model_ms = ms_since(t0);

@@ -13,6 +13,9 @@ struct CloudMatchParams {
     p.symmetric_about_z = false;
     return p;
   }();
+  /// Pairs and verification use model points thinned to this x the sample step (when
+  /// model.verify_step_mm is 0): the pair table grows with its inverse fourth power.
+  double verify_step_factor = 2.5;
   UnorganizedParams detect;
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();  ///< the sensor of the scene (and of a
                                                          ///< bare-point model)

@@ -176,6 +176,13 @@ Result<Scene> prepare_scene(const geometry::Mesh& cloud, double scale, const Sce
   return scene;
 }
 
+double default_sample_step(const geometry::Mesh& cloud, double scale) {
+  Eigen::AlignedBox3f box;
+  for (const Vector3f& p : cloud.vertices)
+    if (p.allFinite()) box.extend(p * float(scale));
+  return box.isEmpty() ? 2.0 : std::clamp(double(box.diagonal().norm()) / 100.0, 2.0, 8.0);
+}
+
 Result<Model> build_model_from_cloud(const geometry::Mesh& cloud, double scale,
                                      const ModelParams& params, const Vector3f& viewpoint) {
   if (!(scale > 0)) return fail("model: scale must be positive");
@@ -198,11 +205,8 @@ Result<Model> build_model_from_cloud(const geometry::Mesh& cloud, double scale,
     return build_model(mesh, params);
   }
   if (!mesh.has_normals()) {
-    Eigen::AlignedBox3f box;
-    for (const Vector3f& p : mesh.vertices) box.extend(p);
-    const double step = params.sample_step_mm > 0
-                            ? params.sample_step_mm
-                            : std::clamp(double(box.diagonal().norm()) / 100.0, 2.0, 8.0);
+    const double step =
+        params.sample_step_mm > 0 ? params.sample_step_mm : default_sample_step(mesh, 1.0);
     const PointIndex index(mesh.vertices);
     mesh.normals = pca_normals(index, mesh.vertices, 2.0 * step, viewpoint);
   }

@@ -98,23 +98,34 @@ double rotation_gap_deg(const Model& model, const Isometry3d& a, const Isometry3
 }  // namespace
 
 Fit measure_fit(const Model& model, const Isometry3d& model_to_scene, const PointIndex& scene,
-                double inlier_mm) {
+                double inlier_mm, const Vector3f& viewpoint) {
   Fit fit;
   fit.points = static_cast<int>(model.points.size());
   const Eigen::Matrix3f r = model_to_scene.linear().cast<float>();
   const Vector3f t = model_to_scene.translation().cast<float>();
   const float gate = float(inlier_mm * inlier_mm);
-  double sq = 0;
-  for (const Vector3f& q : model.points) {
+  double sq = 0, offset = 0;
+  int half = 0, facing = 0;
+  for (std::size_t i = 0; i < model.points.size(); ++i) {
+    const Vector3f p = r * model.points[i] + t;
     std::uint32_t j;
     float d_sq;
-    if (scene.nearest(r * q + t, j, d_sq) && d_sq <= gate) {
-      ++fit.inliers;
-      sq += d_sq;
+    if (!scene.nearest(p, j, d_sq) || d_sq > gate) continue;
+    ++fit.inliers;
+    sq += d_sq;
+    half += 4 * d_sq <= gate;
+    const Vector3f n = r * model.normals[i];
+    if (n.dot(viewpoint - p) > 0) {
+      offset += n.dot(p - scene.points()[j]);
+      ++facing;
     }
   }
-  fit.inlier_share = fit.points > 0 ? double(fit.inliers) / fit.points : 0;
+  if (fit.points > 0) {
+    fit.inlier_share = double(fit.inliers) / fit.points;
+    fit.half_share = double(half) / fit.points;
+  }
   fit.rms_mm = fit.inliers > 0 ? std::sqrt(sq / fit.inliers) : 0;
+  fit.front_offset_mm = facing > 0 ? offset / facing : 0;
   return fit;
 }
 
@@ -140,20 +151,31 @@ CloudIcpResult refine_icp_cloud(const Model& model, const Isometry3d& initial,
       const std::uint32_t i = subset.empty() ? std::uint32_t(k) : subset[k];
       const Vector3f p = r * model.points[i] + t;
       const Vector3f n = r * model.normals[i];
-      if (n.dot(viewpoint - p) <= 0) continue;  // faces away from the sensor
+      if (params.facing_only && n.dot(viewpoint - p) <= 0) continue;  // faces away
       std::uint32_t j;
       float d_sq;
       if (!scene.nearest(p, j, d_sq) || d_sq > gate_sq) continue;
       const Eigen::Vector3d nd = n.cast<double>();
-      const double res = nd.dot((p - scene.points()[j]).cast<double>());
+      const Eigen::Vector3d e = (p - scene.points()[j]).cast<double>();
+      const Eigen::Vector3d arm = p.cast<double>() - c;
+      const double res = params.point_to_point ? e.norm() : nd.dot(e);
       const double u = res / gate;
       if (std::abs(u) >= 1) continue;
       const double w = (1 - u * u) * (1 - u * u);  // Tukey biweight
-      Vector6d jac;
-      jac.head<3>() = (p.cast<double>() - c).cross(nd);
-      jac.tail<3>() = nd;
-      h += w * jac * jac.transpose();
-      g += w * jac * res;
+      if (params.point_to_point) {
+        // e + w x arm + v: the Jacobian [-[arm]x | I].
+        Eigen::Matrix<double, 3, 6> jac;
+        jac.leftCols<3>() << 0, arm.z(), -arm.y(), -arm.z(), 0, arm.x(), arm.y(), -arm.x(), 0;
+        jac.rightCols<3>().setIdentity();
+        h += w * jac.transpose() * jac;
+        g += w * jac.transpose() * e;
+      } else {
+        Vector6d jac;
+        jac.head<3>() = arm.cross(nd);
+        jac.tail<3>() = nd;
+        h += w * jac * jac.transpose();
+        g += w * jac * res;
+      }
       sq += res * res;
       ++inliers;
     }
@@ -280,7 +302,7 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
   // Rank after refinement: model points within the inlier distance, less twice those in free
   // space.
   const auto final_rank = [&](const Isometry3d& pose, Fit& fit, Support& free) {
-    fit = measure_fit(model, pose, scene.full, params.inlier_mm);
+    fit = measure_fit(model, pose, scene.full, params.inlier_mm, scene.viewpoint);
     support(model, all, pose, scene, full_test, free);
     return fit.inliers - 2.0 * free.violated;
   };

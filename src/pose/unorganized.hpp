@@ -66,16 +66,25 @@ Result<Model> build_model_from_cloud(const geometry::Mesh& cloud, double scale,
                                      const ModelParams& params,
                                      const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero());
 
+/// The model sample step build_model uses by default for this cloud: its bounding-box
+/// diagonal (after `scale`) / 100, clamped to 2..8 mm.
+double default_sample_step(const geometry::Mesh& cloud, double scale);
+
 /// How well a posed model fits the scene: model points within `inlier_mm` of their nearest
-/// scene point, and the RMS of those distances.
+/// scene point, the RMS of those distances, the share within half that distance, and, over
+/// the inliers that face `viewpoint`, the mean signed distance along the model normal
+/// (positive: the model floats in front of the scanned surface, negative: sunk into it).
 struct Fit {
   int points = 0;
   int inliers = 0;
   double inlier_share = 0;  ///< inliers / points
   double rms_mm = 0;        ///< of the inliers' nearest-point distances
+  double half_share = 0;    ///< share of the points within inlier_mm / 2
+  double front_offset_mm = 0;
 };
 Fit measure_fit(const Model& model, const Eigen::Isometry3d& model_to_scene,
-                const PointIndex& scene, double inlier_mm = 2.0);
+                const PointIndex& scene, double inlier_mm = 2.0,
+                const Eigen::Vector3f& viewpoint = Eigen::Vector3f::Zero());
 
 struct CloudIcpParams {
   int max_iterations = 30;
@@ -83,6 +92,10 @@ struct CloudIcpParams {
   double min_gate_mm = 2;       ///< the gate shrinks to max(this, 3 x RMS)
   double converged_mm = 0.001;  ///< step (translation, rotation x radius) below it stops
   int min_inliers = 12;
+  /// Point-to-point residuals (the plain distance to the nearest scene point) instead of
+  /// point-to-plane: slower to converge, but what the fit measures.
+  bool point_to_point = false;
+  bool facing_only = true;  ///< only model points facing the viewpoint take part
 };
 struct CloudIcpResult {
   Eigen::Isometry3d model_to_scene = Eigen::Isometry3d::Identity();
@@ -100,7 +113,7 @@ CloudIcpResult refine_icp_cloud(const Model& model, const Eigen::Isometry3d& ini
                                 const std::vector<std::uint32_t>& subset = {});
 
 struct UnorganizedParams {
-  int first_points = 800;          ///< scene points sampled as the first of a pair
+  int first_points = 300;          ///< scene points sampled as the first of a pair
   int second_points = 4;           ///< partners tried per first point
   int max_pairs_per_bucket = 48;   ///< model pairs tried per scene pair (random subset)
   int quick_points = 24;           ///< facing model points of the cheap first check

@@ -112,6 +112,8 @@ int run(const Options& o) {
               {"inliers", d.fit.inliers},
               {"model_points", d.fit.points},
               {"rms_mm", d.fit.rms_mm},
+              {"half_share", d.fit.half_share},
+              {"front_offset_mm", d.fit.front_offset_mm},
               {"icp_rms_mm", d.icp.rms_mm},
               {"icp_converged", d.icp.converged}};
   j["search"] = {{"hypotheses", d.hypotheses},
@@ -145,8 +147,10 @@ int run(const Options& o) {
     std::printf("  %12.6f %12.6f %12.6f %14.6f\n", out_pose(r, 0), out_pose(r, 1), out_pose(r, 2),
                 out_pose(r, 3));
   }
-  std::printf("fit: %.1f %% of %d model points within %.1f mm, RMS %.3f mm\n",
-              100 * d.fit.inlier_share, d.fit.points, o.inlier_mm, d.fit.rms_mm);
+  std::printf("fit: %.1f %% of %d model points within %.1f mm (%.1f %% within %.1f mm), RMS %.3f "
+              "mm, offset in front of the scan %.3f mm\n",
+              100 * d.fit.inlier_share, d.fit.points, o.inlier_mm, 100 * d.fit.half_share,
+              o.inlier_mm / 2, d.fit.rms_mm, d.fit.front_offset_mm);
   if (j.contains("error")) {
     std::printf("error vs truth: rotation %.3f deg, translation %.3f mm, model centre %.3f mm\n",
                 j["error"]["rotation_deg"].get<double>(), j["error"]["translation_mm"].get<double>(),
@@ -171,7 +175,7 @@ const bool registered = register_command(
        cmd.add_option("--viewpoint", o->viewpoint, "Sensor position in the scene (scene units)")
            ->expected(3);
        cmd.add_option("--inlier-mm", o->inlier_mm, "Fit: inlier distance (mm)");
-       cmd.add_option("--iterations", o->iterations, "Scene points sampled (default 800)");
+       cmd.add_option("--iterations", o->iterations, "Scene points sampled as pair starts (default 300)");
        cmd.add_option("--seed", o->seed, "Random seed");
        return [o] { return run(*o); };
      }});
