@@ -14,3 +14,9 @@ if(TARGET tofnav_sim)
     DEPS tofnav::pose tofnav::sim
     LABELS acceptance)
 endif()
+
+# `tofnav match` end to end (runs the built binary).
+tofnav_add_test(pose_match_command_tests SOURCES match_command_test.cpp
+  DEPS nlohmann_json::nlohmann_json)
+add_dependencies(pose_match_command_tests tofnav)
+target_compile_definitions(pose_match_command_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -77,6 +78,8 @@ geometry::Mesh load(const std::string& path) {
 }
 
 int run(const Options& o) {
+  std::optional<Eigen::Isometry3d> truth;  // in the files' units; checked before the work
+  if (!o.truth.empty()) truth = parse_truth(o.truth);
   const geometry::Mesh model = load(o.model);
   const geometry::Mesh scene = load(o.scene);
   const double model_scale = unit_scale(model, o.model_unit, o.model);
@@ -127,11 +130,10 @@ int run(const Options& o) {
              {"scene", m.scene_ms},
              {"detect", m.detect_ms},
              {"total", m.total_ms()}};
-  if (!o.truth.empty()) {
-    Eigen::Isometry3d truth = parse_truth(o.truth);  // in the files' units
-    Eigen::Isometry3d truth_mm = truth;
-    truth_mm.linear() = truth.linear() * (scene_scale / model_scale);
-    truth_mm.translation() = truth.translation() * scene_scale;
+  if (truth) {
+    Eigen::Isometry3d truth_mm = *truth;
+    truth_mm.linear() = truth->linear() * (scene_scale / model_scale);
+    truth_mm.translation() = truth->translation() * scene_scale;
     const double rot_deg = Eigen::AngleAxisd(truth_mm.linear().transpose() * pose.linear())
                                .angle() * 180 / std::numbers::pi;
     j["error"] = {{"rotation_deg", rot_deg},

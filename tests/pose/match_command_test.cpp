@@ -1,0 +1,69 @@
+// `tofnav match` end to end: runs the binary, checks the JSON, the truth errors and failures.
+#include <sys/wait.h>
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/data.hpp"
+
+namespace tofnav {
+namespace {
+
+struct CommandRun {
+  int exit_code = -1;
+  std::string out;
+};
+
+CommandRun run_match(const std::string& args, bool with_stderr = true) {
+  const std::string cmd = std::string(TOFNAV_EXE) + " match " + args + (with_stderr ? " 2>&1" : "");
+  CommandRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+TEST(MatchCommand, MilkJsonWithTruth) {
+  const auto model = test::data_file("pcl-milk-recognition/milk.pcd");
+  const auto scene = test::data_file("pcl-milk-recognition/milk_cartoon_all_small_clorox.pcd");
+  const CommandRun r = run_match(model.string() + " " + scene.string() +
+                                     " --json --truth identity --iterations 150",
+                                 false);
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["mm_per_unit"]["scene"].get<double>(), 1000);  // auto: a cloud in metres
+  EXPECT_EQ(j["model_to_scene"].size(), 16u);
+  EXPECT_LE(j["error"]["rotation_deg"].get<double>(), 2.0);
+  EXPECT_LE(j["error"]["translation_mm"].get<double>(), 2.0);
+  EXPECT_GE(j["fit"]["inlier_share"].get<double>(), 0.95);
+  EXPECT_GT(j["ms"]["total"].get<double>(), 0);
+}
+
+TEST(MatchCommand, HelpAndFailures) {
+  const CommandRun help = run_match("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--truth"), std::string::npos) << help.out;
+
+  const CommandRun missing = run_match("/nonexistent/model.ply /nonexistent/scene.ply");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.out.find("/nonexistent/model.ply"), std::string::npos) << missing.out;
+
+  const auto model = test::data_file("pcl-milk-recognition/milk.pcd");
+  const CommandRun bad_truth =
+      run_match(model.string() + " " + model.string() + " --truth 1,2,3 --iterations 10");
+  EXPECT_NE(bad_truth.exit_code, 0);
+  EXPECT_NE(bad_truth.out.find("--truth"), std::string::npos) << bad_truth.out;
+
+  const CommandRun bad_unit = run_match(model.string() + " " + model.string() + " --scene-unit ft");
+  EXPECT_NE(bad_unit.exit_code, 0);
+  EXPECT_NE(bad_unit.out.find("unit"), std::string::npos) << bad_unit.out;
+}
+
+}  // namespace
+}  // namespace tofnav
