@@ -135,12 +135,13 @@ nlohmann::ordered_json run_case(const Case& c, double opencv_step, int opencv_po
   }
   results.push_back(peer);
 
-  nlohmann::ordered_json out = {{"case", c.name}, {"model", c.model}, {"scene", c.scene},
+  nlohmann::ordered_json out = {{"case", c.name},
+                                {"model", c.model},
+                                {"scene", c.scene},
                                 {"engines", nlohmann::ordered_json::array()}};
   std::printf("\n%s  (fit: model samples within 2 mm of the scene)\n", c.name.c_str());
-  std::printf("%-16s %9s %9s %9s %9s %8s %8s %8s %8s %9s %9s\n", "engine", "train ms",
-              "match ms", "icp ms", "total ms", "<2 mm", "<1 mm", "RMS mm", "front mm", "rot deg",
-              "trans mm");
+  std::printf("%-16s %9s %9s %9s %9s %8s %8s %8s %8s %9s %9s\n", "engine", "train ms", "match ms",
+              "icp ms", "total ms", "<2 mm", "<1 mm", "RMS mm", "front mm", "rot deg", "trans mm");
   for (const auto& r : results) {
     nlohmann::ordered_json e = {{"engine", r.engine},
                                 {"train_ms", r.train_ms},
@@ -170,9 +171,12 @@ nlohmann::ordered_json run_case(const Case& c, double opencv_step, int opencv_po
   }
   const double ratio = results[1].total_ms() / results[0].total_ms();
   const double rot_gap = rotation_deg(results[0].pose, results[1].pose);
-  const double centre_gap = (results[0].pose * m.model.centre - results[1].pose * m.model.centre).norm();
-  std::printf("speed ratio (opencv total / tofnav total): %.1fx; poses differ by %.3f deg, "
-              "%.3f mm at the model centre\n", ratio, rot_gap, centre_gap);
+  const double centre_gap =
+      (results[0].pose * m.model.centre - results[1].pose * m.model.centre).norm();
+  std::printf(
+      "speed ratio (opencv total / tofnav total): %.1fx; poses differ by %.3f deg, "
+      "%.3f mm at the model centre\n",
+      ratio, rot_gap, centre_gap);
   out["speed_ratio"] = ratio;
   out["pose_gap"] = {{"rotation_deg", rot_gap}, {"centre_mm", centre_gap}};
   return out;
@@ -187,11 +191,16 @@ int main(int argc, char** argv) {
   bool milk = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--json" && i + 1 < argc) json_path = argv[++i];
-    else if (a == "--data" && i + 1 < argc) data = argv[++i];
-    else if (a == "--opencv-step" && i + 1 < argc) opencv_step = std::stod(argv[++i]);
-    else if (a == "--opencv-poses" && i + 1 < argc) opencv_poses = std::stoi(argv[++i]);
-    else if (a == "--milk") milk = true;
+    if (a == "--json" && i + 1 < argc)
+      json_path = argv[++i];
+    else if (a == "--data" && i + 1 < argc)
+      data = argv[++i];
+    else if (a == "--opencv-step" && i + 1 < argc)
+      opencv_step = std::stod(argv[++i]);
+    else if (a == "--opencv-poses" && i + 1 < argc)
+      opencv_poses = std::stoi(argv[++i]);
+    else if (a == "--milk")
+      milk = true;
     else {
       std::fprintf(stderr,
                    "usage: pose_peers [--json OUT] [--data DIR] [--opencv-step S (0.025)] "

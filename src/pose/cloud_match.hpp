@@ -18,8 +18,8 @@ struct CloudMatchParams {
   double verify_step_factor = 2.5;
   UnorganizedParams detect;
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();  ///< the sensor of the scene (and of a
-                                                         ///< bare-point model)
-  double scene_normal_radius_mm = 0;  ///< 0 = 2 x model step
+                                                        ///< bare-point model)
+  double scene_normal_radius_mm = 0;                    ///< 0 = 2 x model step
   bool use_cloud_normals = true;
 };
 

@@ -109,8 +109,7 @@ float RangeGrid::range_at(const Vector3f& d) const {
 }
 
 std::vector<Vector3f> pca_normals(const PointIndex& index, const std::vector<Vector3f>& at,
-                                  double radius_mm, const Vector3f& viewpoint,
-                                  int min_neighbours) {
+                                  double radius_mm, const Vector3f& viewpoint, int min_neighbours) {
   std::vector<Vector3f> normals(at.size(), Vector3f::Zero());
   std::vector<std::pair<std::uint32_t, float>> found;
   const auto& points = index.points();

@@ -78,8 +78,8 @@ bool support(const Model& model, const std::vector<std::uint32_t>& indices, cons
     }
     if (out.facing >= test.limit) break;
     const int left = std::min(test.limit - out.facing, n_indices - k - 1);
-    if (test.needed > 0 && (out.supported + left < test.needed ||
-                            out.violated > test.max_violated)) {
+    if (test.needed > 0 &&
+        (out.supported + left < test.needed || out.violated > test.max_violated)) {
       return false;
     }
   }
@@ -189,7 +189,8 @@ CloudIcpResult refine_icp_cloud(const Model& model, const Isometry3d& initial,
     // x -> R(w) (x - c) + c + v, applied after the current pose.
     const Eigen::Vector3d w = step.head<3>();
     Isometry3d delta = Isometry3d::Identity();
-    if (w.norm() > 0) delta.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    if (w.norm() > 0)
+      delta.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
     delta.translation() = c + step.tail<3>() - delta.linear() * c;
     result.model_to_scene = delta * result.model_to_scene;
     gate = std::max(params.min_gate_mm, std::min(gate, 3.0 * result.rms_mm));
@@ -209,7 +210,8 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
   std::vector<std::uint32_t> order = model.verify_points;
   std::shuffle(order.begin(), order.end(), rng);
   const float tolerance = float(params.support_tolerance * model.sample_step_mm);
-  SupportTest quick_test{tolerance * tolerance, float(params.min_normal_cos),
+  SupportTest quick_test{tolerance * tolerance,
+                         float(params.min_normal_cos),
                          float(params.free_space_tolerance * model.sample_step_mm),
                          params.quick_points,
                          static_cast<int>(std::ceil(params.quick_min_share * params.quick_points)),
@@ -254,8 +256,7 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
                 ? pairs[k]
                 : pairs[std::uniform_int_distribution<std::size_t>(0, pairs.size() - 1)(rng)];
         Isometry3d model_frame;
-        if (!pair_frame(model.points[mp.i], model.normals[mp.i], model.points[mp.j],
-                        model_frame)) {
+        if (!pair_frame(model.points[mp.i], model.normals[mp.i], model.points[mp.j], model_frame)) {
           continue;
         }
         const Isometry3d pose = scene_frame * model_frame.inverse();
@@ -263,9 +264,9 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
         Support quick;
         if (!support(model, order, pose, scene, quick_test, quick)) continue;
         Support medium;
-        medium_test.needed = static_cast<int>(std::ceil(
-            std::max(params.quick_min_share, params.medium_share_of_best * best_medium) *
-            params.medium_points));
+        medium_test.needed = static_cast<int>(
+            std::ceil(std::max(params.quick_min_share, params.medium_share_of_best * best_medium) *
+                      params.medium_points));
         medium_test.max_violated = static_cast<int>(params.max_violation * params.medium_points);
         if (!support(model, order, pose, scene, medium_test, medium)) continue;
         best_medium = std::max(best_medium, medium.rank() / std::max(1, medium.facing));
@@ -273,8 +274,8 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
         Support full;
         support(model, model.verify_points, pose, scene, full_test, full);
         if (full.violated > params.max_violation * full.facing) continue;
-        kept.push_back({pose, full.rank(),
-                        full.facing > 0 ? double(full.supported) / full.facing : 0.0});
+        kept.push_back(
+            {pose, full.rank(), full.facing > 0 ? double(full.supported) / full.facing : 0.0});
       }
     }
   }

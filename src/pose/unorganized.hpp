@@ -113,24 +113,24 @@ CloudIcpResult refine_icp_cloud(const Model& model, const Eigen::Isometry3d& ini
                                 const std::vector<std::uint32_t>& subset = {});
 
 struct UnorganizedParams {
-  int first_points = 300;          ///< scene points sampled as the first of a pair
-  int second_points = 4;           ///< partners tried per first point
-  int max_pairs_per_bucket = 48;   ///< model pairs tried per scene pair (random subset)
-  int quick_points = 24;           ///< facing model points of the cheap first check
-  double quick_min_share = 0.4;    ///< ... of which at least this share must be supported
-  int medium_points = 96;          ///< facing model points of the second check
+  int first_points = 300;             ///< scene points sampled as the first of a pair
+  int second_points = 4;              ///< partners tried per first point
+  int max_pairs_per_bucket = 48;      ///< model pairs tried per scene pair (random subset)
+  int quick_points = 24;              ///< facing model points of the cheap first check
+  double quick_min_share = 0.4;       ///< ... of which at least this share must be supported
+  int medium_points = 96;             ///< facing model points of the second check
   double medium_share_of_best = 0.8;  ///< ... whose rank share must reach this x the best's
-  double support_tolerance = 1.5;  ///< x model step: supported within this of a scene point
-  double min_normal_cos = 0.6;     ///< ... whose normal agrees this well
+  double support_tolerance = 1.5;     ///< x model step: supported within this of a scene point
+  double min_normal_cos = 0.6;        ///< ... whose normal agrees this well
   /// A facing model point is in free space when the scan's range in its direction exceeds
   /// its own by more than this x model step; a hypothesis with more than `max_violation`
   /// of its checked points there is rejected.
   double free_space_tolerance = 3.0;
   double max_violation = 0.1;
-  int candidates = 12;             ///< distinct hypotheses refined by ICP
-  double distinct_mm = 10;         ///< candidates closer than this (centre) and ...
-  double distinct_deg = 10;        ///< ... this (rotation) are the same
-  double inlier_mm = 2.0;          ///< the fit's inlier distance
+  int candidates = 12;       ///< distinct hypotheses refined by ICP
+  double distinct_mm = 10;   ///< candidates closer than this (centre) and ...
+  double distinct_deg = 10;  ///< ... this (rotation) are the same
+  double inlier_mm = 2.0;    ///< the fit's inlier distance
   std::uint64_t seed = 7;
   CloudIcpParams icp;
 };
@@ -138,12 +138,12 @@ struct UnorganizedParams {
 struct UnorganizedDetection {
   bool found = false;
   Eigen::Isometry3d model_to_scene = Eigen::Isometry3d::Identity();
-  Fit fit;                  ///< of the best pose against the full scene
-  CloudIcpResult icp;       ///< its refinement
-  int hypotheses = 0;       ///< rigid hypotheses tested
-  int verified = 0;         ///< hypotheses that passed the quick check
-  int candidates = 0;       ///< distinct candidates refined
-  double coarse_support = 0;  ///< support share of the best candidate before ICP
+  Fit fit;                     ///< of the best pose against the full scene
+  CloudIcpResult icp;          ///< its refinement
+  int hypotheses = 0;          ///< rigid hypotheses tested
+  int verified = 0;            ///< hypotheses that passed the quick check
+  int candidates = 0;          ///< distinct candidates refined
+  double coarse_support = 0;   ///< support share of the best candidate before ICP
   double violation_share = 0;  ///< facing model points of the final pose in free space
 };
 

@@ -35,8 +35,9 @@ geometry::Mesh load(const std::string& relative) {
 /// A fixed, generic rigid motion (31 deg about a skew axis, 40 mm away).
 Eigen::Isometry3d motion(double scale_mm) {
   Eigen::Isometry3d a = Eigen::Isometry3d::Identity();
-  a.linear() = Eigen::AngleAxisd(31 * std::numbers::pi / 180, Eigen::Vector3d(1, -2, 0.5).normalized())
-                   .toRotationMatrix();
+  a.linear() =
+      Eigen::AngleAxisd(31 * std::numbers::pi / 180, Eigen::Vector3d(1, -2, 0.5).normalized())
+          .toRotationMatrix();
   a.translation() = Eigen::Vector3d(40, -25, 30) / scale_mm;
   return a;
 }

@@ -32,9 +32,8 @@ CommandRun run_match(const std::string& args, bool with_stderr = true) {
 TEST(MatchCommand, MilkJsonWithTruth) {
   const auto model = test::data_file("pcl-milk-recognition/milk.pcd");
   const auto scene = test::data_file("pcl-milk-recognition/milk_cartoon_all_small_clorox.pcd");
-  const CommandRun r = run_match(model.string() + " " + scene.string() +
-                                     " --json --truth identity --iterations 150",
-                                 false);
+  const CommandRun r = run_match(
+      model.string() + " " + scene.string() + " --json --truth identity --iterations 150", false);
   ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["mm_per_unit"]["scene"].get<double>(), 1000);  // auto: a cloud in metres

@@ -56,17 +56,21 @@ Eigen::Isometry3d parse_truth(const std::string& text) {
   Eigen::Matrix4d m;
   for (int k = 0; k < 16; ++k) {
     if (!(in >> m(k / 4, k % 4))) {
-      throw CommandError{"--truth: expected \"identity\", 16 numbers (row-major) or a file of "
-                         "them; got " + std::to_string(k) + " numbers from \"" + text + "\""};
+      throw CommandError{
+          "--truth: expected \"identity\", 16 numbers (row-major) or a file of "
+          "them; got " +
+          std::to_string(k) + " numbers from \"" + text + "\""};
     }
   }
   Eigen::Isometry3d t;
   t.matrix() = m;
-  const double orth = (m.topLeftCorner<3, 3>().transpose() * m.topLeftCorner<3, 3>() -
-                       Eigen::Matrix3d::Identity()).norm();
+  const double orth =
+      (m.topLeftCorner<3, 3>().transpose() * m.topLeftCorner<3, 3>() - Eigen::Matrix3d::Identity())
+          .norm();
   if (orth > 1e-3 || m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)) == false) {
-    throw CommandError{"--truth: not a rigid transform (rotation not orthonormal or last row "
-                       "not 0 0 0 1)"};
+    throw CommandError{
+        "--truth: not a rigid transform (rotation not orthonormal or last row "
+        "not 0 0 0 1)"};
   }
   return t;
 }
@@ -85,9 +89,9 @@ int run(const Options& o) {
   const double model_scale = unit_scale(model, o.model_unit, o.model);
   const double scene_scale = unit_scale(scene, o.scene_unit, o.scene);
   pose::CloudMatchParams params;
-  params.viewpoint = Eigen::Vector3f(float(o.viewpoint[0] * scene_scale),
-                                     float(o.viewpoint[1] * scene_scale),
-                                     float(o.viewpoint[2] * scene_scale));
+  params.viewpoint =
+      Eigen::Vector3f(float(o.viewpoint[0] * scene_scale), float(o.viewpoint[1] * scene_scale),
+                      float(o.viewpoint[2] * scene_scale));
   params.detect.inlier_mm = o.inlier_mm;
   params.detect.seed = o.seed;
   if (o.iterations > 0) params.detect.first_points = o.iterations;
@@ -134,8 +138,9 @@ int run(const Options& o) {
     Eigen::Isometry3d truth_mm = *truth;
     truth_mm.linear() = truth->linear() * (scene_scale / model_scale);
     truth_mm.translation() = truth->translation() * scene_scale;
-    const double rot_deg = Eigen::AngleAxisd(truth_mm.linear().transpose() * pose.linear())
-                               .angle() * 180 / std::numbers::pi;
+    const double rot_deg =
+        Eigen::AngleAxisd(truth_mm.linear().transpose() * pose.linear()).angle() * 180 /
+        std::numbers::pi;
     j["error"] = {{"rotation_deg", rot_deg},
                   {"translation_mm", (pose.translation() - truth_mm.translation()).norm()},
                   {"centre_mm", (pose * m.model.centre - truth_mm * m.model.centre).norm()}};
@@ -149,14 +154,15 @@ int run(const Options& o) {
     std::printf("  %12.6f %12.6f %12.6f %14.6f\n", out_pose(r, 0), out_pose(r, 1), out_pose(r, 2),
                 out_pose(r, 3));
   }
-  std::printf("fit: %.1f %% of %d model points within %.1f mm (%.1f %% within %.1f mm), RMS %.3f "
-              "mm, offset in front of the scan %.3f mm\n",
-              100 * d.fit.inlier_share, d.fit.points, o.inlier_mm, 100 * d.fit.half_share,
-              o.inlier_mm / 2, d.fit.rms_mm, d.fit.front_offset_mm);
+  std::printf(
+      "fit: %.1f %% of %d model points within %.1f mm (%.1f %% within %.1f mm), RMS %.3f "
+      "mm, offset in front of the scan %.3f mm\n",
+      100 * d.fit.inlier_share, d.fit.points, o.inlier_mm, 100 * d.fit.half_share, o.inlier_mm / 2,
+      d.fit.rms_mm, d.fit.front_offset_mm);
   if (j.contains("error")) {
     std::printf("error vs truth: rotation %.3f deg, translation %.3f mm, model centre %.3f mm\n",
-                j["error"]["rotation_deg"].get<double>(), j["error"]["translation_mm"].get<double>(),
-                j["error"]["centre_mm"].get<double>());
+                j["error"]["rotation_deg"].get<double>(),
+                j["error"]["translation_mm"].get<double>(), j["error"]["centre_mm"].get<double>());
   }
   std::printf("time: %.0f ms (model %.0f, scene %.0f, detection %.0f); %d hypotheses\n",
               m.total_ms(), m.model_ms, m.scene_ms, m.detect_ms, d.hypotheses);
@@ -177,7 +183,8 @@ const bool registered = register_command(
        cmd.add_option("--viewpoint", o->viewpoint, "Sensor position in the scene (scene units)")
            ->expected(3);
        cmd.add_option("--inlier-mm", o->inlier_mm, "Fit: inlier distance (mm)");
-       cmd.add_option("--iterations", o->iterations, "Scene points sampled as pair starts (default 300)");
+       cmd.add_option("--iterations", o->iterations,
+                      "Scene points sampled as pair starts (default 300)");
        cmd.add_option("--seed", o->seed, "Random seed");
        return [o] { return run(*o); };
      }});
