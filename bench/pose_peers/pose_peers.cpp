@@ -185,6 +185,7 @@ nlohmann::ordered_json run_case(const Case& c, double opencv_step, int opencv_po
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);  // each table line as soon as it is known
   std::string json_path, data = TOFNAV_DATA_DIR;
   double opencv_step = 0.025;
   int opencv_poses = 2;
