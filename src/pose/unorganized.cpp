@@ -105,27 +105,30 @@ Fit measure_fit(const Model& model, const Isometry3d& model_to_scene, const Poin
   const Vector3f t = model_to_scene.translation().cast<float>();
   const float gate = float(inlier_mm * inlier_mm);
   double sq = 0, offset = 0;
-  int half = 0, facing = 0;
+  int half = 0, facing = 0, facing_inliers = 0;
   for (std::size_t i = 0; i < model.points.size(); ++i) {
     const Vector3f p = r * model.points[i] + t;
+    const Vector3f n = r * model.normals[i];
+    const bool faces = n.dot(viewpoint - p) > 0;
+    facing += faces;
     std::uint32_t j;
     float d_sq;
     if (!scene.nearest(p, j, d_sq) || d_sq > gate) continue;
     ++fit.inliers;
     sq += d_sq;
     half += 4 * d_sq <= gate;
-    const Vector3f n = r * model.normals[i];
-    if (n.dot(viewpoint - p) > 0) {
+    if (faces) {
       offset += n.dot(p - scene.points()[j]);
-      ++facing;
+      ++facing_inliers;
     }
   }
+  fit.facing_share = facing > 0 ? double(facing_inliers) / facing : 0;
   if (fit.points > 0) {
     fit.inlier_share = double(fit.inliers) / fit.points;
     fit.half_share = double(half) / fit.points;
   }
   fit.rms_mm = fit.inliers > 0 ? std::sqrt(sq / fit.inliers) : 0;
-  fit.front_offset_mm = facing > 0 ? offset / facing : 0;
+  fit.front_offset_mm = facing_inliers > 0 ? offset / facing_inliers : 0;
   return fit;
 }
 
@@ -336,7 +339,7 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
     free = best_free;
   }
   out.violation_share = free.facing > 0 ? double(free.violated) / free.facing : 0.0;
-  out.found = out.fit.inliers > 0;
+  out.found = out.fit.facing_share >= params.min_facing_share;
   return out;
 }
 

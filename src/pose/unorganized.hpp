@@ -81,6 +81,7 @@ struct Fit {
   double rms_mm = 0;        ///< of the inliers' nearest-point distances
   double half_share = 0;    ///< share of the points within inlier_mm / 2
   double front_offset_mm = 0;
+  double facing_share = 0;  ///< inliers among the points facing the viewpoint / those points
 };
 Fit measure_fit(const Model& model, const Eigen::Isometry3d& model_to_scene,
                 const PointIndex& scene, double inlier_mm = 2.0,
@@ -131,6 +132,9 @@ struct UnorganizedParams {
   double distinct_mm = 10;   ///< candidates closer than this (centre) and ...
   double distinct_deg = 10;  ///< ... this (rotation) are the same
   double inlier_mm = 2.0;    ///< the fit's inlier distance
+  /// Found only when at least this share of the model points facing the viewpoint are
+  /// inliers (a visible object explains its visible side; occlusion lowers it).
+  double min_facing_share = 0.25;
   std::uint64_t seed = 7;
   CloudIcpParams icp;
 };

@@ -184,6 +184,18 @@ TEST_F(Rs1, ParasaurolophusFitsTheScan) {
   EXPECT_LE(std::abs(d.fit.front_offset_mm), 0.3);
   EXPECT_LE(d.violation_share, 0.02);
   EXPECT_TRUE(d.icp.converged);
+  EXPECT_GE(d.fit.facing_share, 0.5);  // the visible side explained
+}
+
+// An object that is not there is not found (the milk carton is not in rs1).
+TEST_F(Rs1, AbsentObjectIsNotFound) {
+  const geometry::Mesh milk = load("pcl-milk-recognition/milk.pcd");
+  CloudMatchParams params;
+  params.detect.first_points = kFirstPoints;
+  auto m = match_cloud(milk, 1000, *scene_mesh, 1, params);
+  ASSERT_TRUE(m.ok()) << m.error();
+  EXPECT_FALSE(m->detection.found);
+  EXPECT_LT(m->detection.fit.facing_share, params.detect.min_facing_share);
 }
 
 // Invariance under a known rigid motion A of the model: the pose found for the moved model,

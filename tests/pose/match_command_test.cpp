@@ -59,6 +59,11 @@ TEST(MatchCommand, HelpAndFailures) {
   EXPECT_NE(bad_truth.exit_code, 0);
   EXPECT_NE(bad_truth.out.find("--truth"), std::string::npos) << bad_truth.out;
 
+  const auto rs1 = test::data_file("uwa-scene-rs1/rs1_normals.ply");
+  const CommandRun absent = run_match(model.string() + " " + rs1.string() + " --iterations 50");
+  EXPECT_NE(absent.exit_code, 0);
+  EXPECT_NE(absent.out.find("not found"), std::string::npos) << absent.out;
+
   const CommandRun bad_unit = run_match(model.string() + " " + model.string() + " --scene-unit ft");
   EXPECT_NE(bad_unit.exit_code, 0);
   EXPECT_NE(bad_unit.out.find("unit"), std::string::npos) << bad_unit.out;

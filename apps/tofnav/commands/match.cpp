@@ -99,7 +99,14 @@ int run(const Options& o) {
   if (!result) throw CommandError{o.model + " in " + o.scene + ": " + result.error()};
   const pose::CloudMatch& m = *result;
   const pose::UnorganizedDetection& d = m.detection;
-  if (!d.found) throw CommandError{o.model + " not found in " + o.scene};
+  if (!d.found) {
+    char why[160];
+    std::snprintf(why, sizeof why,
+                  " (best candidate: %.1f %% of the facing model points within %.1f mm of the "
+                  "scene, %.0f %% needed)",
+                  100 * d.fit.facing_share, o.inlier_mm, 100 * params.detect.min_facing_share);
+    throw CommandError{o.model + " not found in " + o.scene + why};
+  }
 
   // Back to the scene's unit for the pose; errors in mm and degrees.
   Eigen::Isometry3d pose = d.model_to_scene;  // mm model -> mm scene
@@ -120,6 +127,7 @@ int run(const Options& o) {
               {"model_points", d.fit.points},
               {"rms_mm", d.fit.rms_mm},
               {"half_share", d.fit.half_share},
+              {"facing_share", d.fit.facing_share},
               {"front_offset_mm", d.fit.front_offset_mm},
               {"icp_rms_mm", d.icp.rms_mm},
               {"icp_converged", d.icp.converged}};
