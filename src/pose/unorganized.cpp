@@ -232,7 +232,10 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
   std::vector<Hypothesis> kept;
   std::vector<std::pair<std::uint32_t, float>> near;
   std::vector<std::uint32_t> partners;
+  double best_share = 0;
   for (int f = 0; f < params.first_points; ++f) {
+    // Papazov's early exit: a hypothesis that explains nearly all its visible side.
+    if (f >= params.early_exit_after && best_share >= params.early_exit_share) break;
     const std::size_t a = pick_first(rng);
     const Vector3f& p1 = scene.points[a];
     const Vector3f& n1 = scene.normals[a];
@@ -277,8 +280,9 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
         Support full;
         support(model, model.verify_points, pose, scene, full_test, full);
         if (full.violated > params.max_violation * full.facing) continue;
-        kept.push_back(
-            {pose, full.rank(), full.facing > 0 ? double(full.supported) / full.facing : 0.0});
+        const double share = full.facing > 0 ? full.rank() / full.facing : 0.0;
+        best_share = std::max(best_share, share);
+        kept.push_back({pose, full.rank(), share});
       }
     }
   }

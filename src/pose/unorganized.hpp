@@ -114,7 +114,11 @@ CloudIcpResult refine_icp_cloud(const Model& model, const Eigen::Isometry3d& ini
                                 const std::vector<std::uint32_t>& subset = {});
 
 struct UnorganizedParams {
-  int first_points = 300;             ///< scene points sampled as the first of a pair
+  int first_points = 300;  ///< scene points sampled as the first of a pair
+  /// Stop sampling, after at least `early_exit_after` first points, once a hypothesis has
+  /// a rank share (supported - 2 violated, over its facing points) of `early_exit_share`.
+  int early_exit_after = 60;
+  double early_exit_share = 0.9;
   int second_points = 4;              ///< partners tried per first point
   int max_pairs_per_bucket = 48;      ///< model pairs tried per scene pair (random subset)
   int quick_points = 24;              ///< facing model points of the cheap first check
@@ -147,7 +151,7 @@ struct UnorganizedDetection {
   int hypotheses = 0;          ///< rigid hypotheses tested
   int verified = 0;            ///< hypotheses that passed the quick check
   int candidates = 0;          ///< distinct candidates refined
-  double coarse_support = 0;   ///< support share of the best candidate before ICP
+  double coarse_support = 0;   ///< rank share of the best candidate before ICP
   double violation_share = 0;  ///< facing model points of the final pose in free space
 };
 
