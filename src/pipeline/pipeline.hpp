@@ -25,14 +25,16 @@
 #include "drf/marker_geometry.hpp"
 #include "drf/tracker.hpp"
 #include "pose/tracker.hpp"
+#include "segment/voxel_background.hpp"
 #include "sensor/frame_source.hpp"
 
 namespace tofnav::pipeline {
 
 struct StageTimes {
-  double cloud_ms = 0;  ///< back-projection
-  double drf_ms = 0;    ///< marker tools
-  double pose_ms = 0;   ///< markerless instrument
+  double cloud_ms = 0;       ///< back-projection
+  double drf_ms = 0;         ///< marker tools
+  double pose_ms = 0;        ///< markerless instrument
+  double background_ms = 0;  ///< foreground mask + learning the background
   double total_ms = 0;
 };
 
@@ -59,6 +61,19 @@ struct FrameResult {
   pose::PoseResult instrument;
   /// Impactor model -> reference, when both poses are `tracking` in this frame.
   std::optional<Eigen::Isometry3d> impactor_to_reference;
+  /// The instrument search was restricted to what the reference-frame background does not
+  /// explain (see BackgroundConfig); false before the background is learnt or while the
+  /// reference is not tracked.
+  bool foreground_used = false;
+  /// Share of the instrument pose's supported surface points that lie on foreground (when
+  /// computed); a pose resting on static background is downgraded to `unverified`.
+  std::optional<double> instrument_foreground_share;
+  /// Depth evidence of the instrument pose turned end over end (180 deg about an axis across
+  /// its symmetry axis) / that of the pose itself (see flip_ratio), when computed. Near or
+  /// above 1 the view cannot tell the ends apart (the shaft alone in view).
+  std::optional<double> instrument_flip_ratio;
+  /// Angle of the instrument axis (reference frame) from the last accepted one, when gated.
+  std::optional<double> instrument_axis_step_deg;
   StageTimes times;
   int valid_points = 0;
   /// The source's ground truth of this frame, passed through for evaluation.
@@ -76,6 +91,45 @@ class ResultSink {
   virtual void frame_error(int /*index*/, const std::string& /*message*/) {}
 };
 
+/// The static scene (anatomy, drapes, table), learnt as voxels in the reference (DRF) frame
+/// from every frame in which the reference is tracked, so that it holds for a fixed and for a
+/// handheld camera. The instrument is searched only where the scene is not static background,
+/// and a pose whose support lies mostly on static background (the cup "found" in the pelvis or
+/// the drapes) is not accepted. The pixels around a tracked instrument are not learnt. Once the
+/// background is learnt, no detection from scratch runs while the reference is not tracked
+/// (there is no foreground then, and no reading could be shown); tracking goes on.
+struct BackgroundConfig {
+  bool enabled = true;
+  segment::VoxelBackgroundParams voxels{10.0, 5, 0.6, 2};
+  int learn_every = 2;               ///< learn every n-th frame with the reference tracked
+  int min_learnt = 12;               ///< learnt frames before the mask is used
+  double instrument_margin_mm = 20;  ///< around a tracked instrument nothing is learnt
+  /// A tracked instrument pose needs at least this share of its supported points on
+  /// foreground (the cup seated in the acetabulum has its rim near background; its shaft
+  /// and handle are not).
+  double min_foreground_share = 0.35;
+};
+
+/// Checks of a newly detected instrument pose before it is accepted as `tracking`.
+struct AcquisitionConfig {
+  /// A re-detected pose whose end-over-end flip ranks at least this share of its own rank is
+  /// ambiguous and stays `unverified` (a flipped cup reads as 180 - inclination, -anteversion).
+  double max_flip_ratio = 0.8;
+  /// A tracked pose whose flip explains the depth better than this is dropped (re-detected).
+  double max_tracked_flip_ratio = 1.05;
+  int tracked_check_every = 5;  ///< frames between end-over-end checks while tracking
+  /// After a detection that found nothing to track, the next detections from scratch run on
+  /// every n-th frame only (tracking from the last pose still runs on every frame): while the
+  /// instrument is away, detection would otherwise dominate the frame time.
+  int redetect_every = 3;
+  /// Motion gate, in the reference frame: the cup's axis cannot turn faster than a hand turns
+  /// it. A pose whose axis is more than `gate_margin_deg` + `max_turn_rate_deg_s` x (time
+  /// since the last accepted pose) away from the last accepted one is not accepted (the
+  /// reversed-axis poses of a half-hidden impactor). 0 = no gate.
+  double max_turn_rate_deg_s = 90;
+  double gate_margin_deg = 20;
+};
+
 struct PipelineConfig {
   std::vector<drf::MarkerGeometry> tools;  ///< marker tools; empty = no DRF stage
   std::string reference;                   ///< name of the reference DRF among `tools`
@@ -84,6 +138,8 @@ struct PipelineConfig {
   /// Markerless instrument model; null = no instrument stage.
   std::shared_ptr<const pose::Model> instrument;
   pose::TrackerParams pose;
+  BackgroundConfig background;
+  AcquisitionConfig acquisition;
 };
 
 class Pipeline {
@@ -101,6 +157,12 @@ class Pipeline {
   PipelineConfig config_;
   std::unique_ptr<drf::DrfTracker> drf_;
   std::unique_ptr<pose::InstrumentTracker> instrument_;
+  std::unique_ptr<segment::ReferenceVoxelBackground> background_;
+  int reference_frames_ = 0;    ///< frames with the reference tracked (learning cadence)
+  int detection_cooldown_ = 0;  ///< frames until detection from scratch may run again
+  /// The last accepted instrument axis in the reference frame, and its time.
+  std::optional<Eigen::Vector3d> accepted_axis_reference_;
+  double accepted_t_ms_ = 0;
 };
 
 /// Row-major 16 numbers of a pose (the JSON convention of the recording format).

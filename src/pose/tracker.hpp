@@ -28,6 +28,12 @@ struct FrameHints {
   const std::vector<std::uint8_t>* foreground = nullptr;
   /// A pose prediction from elsewhere (e.g. the pipeline); used before the tracker's own.
   std::optional<Eigen::Isometry3d> predicted_model_to_camera;
+  /// The foreground is trusted: re-detection searches it alone, without the fallback to the
+  /// whole cloud (which finds the instrument "in" static background the mask has removed).
+  bool foreground_only = false;
+  /// False: only track from the predictions this frame, no detection from scratch (the caller
+  /// paces re-detection while the instrument is away).
+  bool allow_detection = true;
 };
 
 struct PoseResult {

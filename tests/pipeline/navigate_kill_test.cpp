@@ -3,6 +3,7 @@
 // frame journaled once. Runs on a simulated thr recording made once for the suite.
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <random>
@@ -22,7 +23,10 @@ namespace fs = std::filesystem;
 
 constexpr int kTrials = 10;
 
-const std::string kExe = TOFNAV_EXE;
+// TOFNAV_KILL_EXE overrides the binary (a frozen copy, so that a rebuild during the long run
+// cannot change it between the reference run and the trials).
+const std::string kExe =
+    std::getenv("TOFNAV_KILL_EXE") != nullptr ? std::getenv("TOFNAV_KILL_EXE") : TOFNAV_EXE;
 
 struct Acks {
   std::map<std::int64_t, int> measurements;  // seq -> frame
