@@ -1,6 +1,10 @@
 tofnav_add_test(pose_tests
   SOURCES normals_test.cpp icp_test.cpp
   DEPS tofnav::pose)
+# Unorganised clouds: kd-tree, normals, real data (PCL milk, UWA rs1).
+tofnav_add_test(pose_cloud_tests
+  SOURCES cloud_match_test.cpp
+  DEPS tofnav::pose tofnav::io)
 if(TARGET tofnav_sim)
   tofnav_add_test(pose_sim_tests
     SOURCES detection_test.cpp
@@ -10,3 +14,9 @@ if(TARGET tofnav_sim)
     DEPS tofnav::pose tofnav::sim
     LABELS acceptance)
 endif()
+
+# `tofnav match` end to end (runs the built binary).
+tofnav_add_test(pose_match_command_tests SOURCES match_command_test.cpp
+  DEPS nlohmann_json::nlohmann_json)
+add_dependencies(pose_match_command_tests tofnav)
+target_compile_definitions(pose_match_command_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")

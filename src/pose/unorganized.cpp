@@ -1,0 +1,350 @@
+// Hypothesize-and-test detection in an unorganised cloud (Papazov and Burschka 2010) with
+// kd-tree verification and point-to-plane ICP; see unorganized.hpp.
+#include "pose/unorganized.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Cholesky>
+
+namespace tofnav::pose {
+namespace {
+
+using Eigen::Isometry3d;
+using Eigen::Vector3f;
+using Matrix6d = Eigen::Matrix<double, 6, 6>;
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+/// The frame of an oriented pair: origin at the midpoint, x along p1 -> p2, y the first
+/// normal made orthogonal to x. False when the normal is (nearly) parallel to the pair.
+bool pair_frame(const Vector3f& p1, const Vector3f& n1, const Vector3f& p2, Isometry3d& frame) {
+  const Eigen::Vector3d x = (p2 - p1).cast<double>().normalized();
+  Eigen::Vector3d y = n1.cast<double>() - n1.cast<double>().dot(x) * x;
+  if (y.norm() < 0.1) return false;
+  y.normalize();
+  frame.setIdentity();
+  frame.linear().col(0) = x;
+  frame.linear().col(1) = y;
+  frame.linear().col(2) = x.cross(y);
+  frame.translation() = 0.5 * (p1 + p2).cast<double>();
+  return true;
+}
+
+struct Hypothesis {
+  Isometry3d pose;
+  double rank = 0;  ///< supported - 2 violated
+  double share = 0;
+};
+
+/// Nearest-neighbour support of the facing model points in `indices` (Papazov's
+/// verification without the camera): a point counts when a sampled scene point lies within
+/// `tolerance` and its normal agrees; it violates free space when the scan's range in its
+/// direction is larger than its own by more than `free_tolerance`. At most `limit` facing
+/// points; with `needed` > 0, stops and returns false as soon as `needed` supported points
+/// cannot be reached or more than `max_violated` are violated.
+struct Support {
+  int facing = 0, supported = 0, violated = 0;
+  double rank() const { return supported - 2.0 * violated; }
+};
+struct SupportTest {
+  float tolerance_sq, min_cos, free_tolerance;
+  int limit, needed, max_violated;
+};
+bool support(const Model& model, const std::vector<std::uint32_t>& indices, const Isometry3d& pose,
+             const Scene& scene, const SupportTest& test, Support& out) {
+  out = {};
+  const Eigen::Matrix3f r = pose.linear().cast<float>();
+  const Vector3f t = pose.translation().cast<float>();
+  const int n_indices = static_cast<int>(indices.size());
+  for (int k = 0; k < n_indices; ++k) {
+    const std::uint32_t i = indices[k];
+    const Vector3f n = r * model.normals[i];
+    const Vector3f p = r * model.points[i] + t;
+    const Vector3f d = p - scene.viewpoint;
+    if (n.dot(d) >= 0) continue;
+    ++out.facing;
+    const float measured = scene.grid.range_at(d);  // +inf: no measurement, no violation
+    if (std::isfinite(measured) && measured > d.norm() + test.free_tolerance) {
+      ++out.violated;
+    } else {
+      std::uint32_t j;
+      float d_sq;
+      if (scene.sampled.nearest(p, j, d_sq) && d_sq <= test.tolerance_sq &&
+          scene.normals[j].dot(n) >= test.min_cos) {
+        ++out.supported;
+      }
+    }
+    if (out.facing >= test.limit) break;
+    const int left = std::min(test.limit - out.facing, n_indices - k - 1);
+    if (test.needed > 0 &&
+        (out.supported + left < test.needed || out.violated > test.max_violated)) {
+      return false;
+    }
+  }
+  return test.needed <= 0 || out.supported >= test.needed;
+}
+
+double rotation_gap_deg(const Model& model, const Isometry3d& a, const Isometry3d& b) {
+  if (model.symmetric) {
+    const Eigen::Vector3d za = a.linear() * model.symmetry_axis;
+    const Eigen::Vector3d zb = b.linear() * model.symmetry_axis;
+    return std::atan2(za.cross(zb).norm(), za.dot(zb)) * 180 / std::numbers::pi;
+  }
+  return Eigen::AngleAxisd(a.linear().transpose() * b.linear()).angle() * 180 / std::numbers::pi;
+}
+
+}  // namespace
+
+Fit measure_fit(const Model& model, const Isometry3d& model_to_scene, const PointIndex& scene,
+                double inlier_mm, const Vector3f& viewpoint) {
+  Fit fit;
+  fit.points = static_cast<int>(model.points.size());
+  const Eigen::Matrix3f r = model_to_scene.linear().cast<float>();
+  const Vector3f t = model_to_scene.translation().cast<float>();
+  const float gate = float(inlier_mm * inlier_mm);
+  double sq = 0, offset = 0;
+  int half = 0, facing = 0, facing_inliers = 0;
+  for (std::size_t i = 0; i < model.points.size(); ++i) {
+    const Vector3f p = r * model.points[i] + t;
+    const Vector3f n = r * model.normals[i];
+    const bool faces = n.dot(viewpoint - p) > 0;
+    facing += faces;
+    std::uint32_t j;
+    float d_sq;
+    if (!scene.nearest(p, j, d_sq) || d_sq > gate) continue;
+    ++fit.inliers;
+    sq += d_sq;
+    half += 4 * d_sq <= gate;
+    if (faces) {
+      offset += n.dot(p - scene.points()[j]);
+      ++facing_inliers;
+    }
+  }
+  fit.facing_share = facing > 0 ? double(facing_inliers) / facing : 0;
+  if (fit.points > 0) {
+    fit.inlier_share = double(fit.inliers) / fit.points;
+    fit.half_share = double(half) / fit.points;
+  }
+  fit.rms_mm = fit.inliers > 0 ? std::sqrt(sq / fit.inliers) : 0;
+  fit.front_offset_mm = facing_inliers > 0 ? offset / facing_inliers : 0;
+  return fit;
+}
+
+CloudIcpResult refine_icp_cloud(const Model& model, const Isometry3d& initial,
+                                const PointIndex& scene, const Vector3f& viewpoint,
+                                const CloudIcpParams& params,
+                                const std::vector<std::uint32_t>& subset) {
+  CloudIcpResult result;
+  result.model_to_scene = initial;
+  double gate = params.initial_gate_mm;
+  const double lever = std::max(1.0, 0.5 * model.diameter);
+  const std::size_t count = subset.empty() ? model.points.size() : subset.size();
+  for (int iteration = 0; iteration < params.max_iterations; ++iteration) {
+    const Eigen::Matrix3f r = result.model_to_scene.linear().cast<float>();
+    const Vector3f t = result.model_to_scene.translation().cast<float>();
+    const Eigen::Vector3d c = result.model_to_scene * model.centre;
+    Matrix6d h = Matrix6d::Zero();
+    Vector6d g = Vector6d::Zero();
+    double sq = 0;
+    int inliers = 0;
+    const float gate_sq = float(gate * gate);
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::uint32_t i = subset.empty() ? std::uint32_t(k) : subset[k];
+      const Vector3f p = r * model.points[i] + t;
+      const Vector3f n = r * model.normals[i];
+      if (params.facing_only && n.dot(viewpoint - p) <= 0) continue;  // faces away
+      std::uint32_t j;
+      float d_sq;
+      if (!scene.nearest(p, j, d_sq) || d_sq > gate_sq) continue;
+      const Eigen::Vector3d nd = n.cast<double>();
+      const Eigen::Vector3d e = (p - scene.points()[j]).cast<double>();
+      const Eigen::Vector3d arm = p.cast<double>() - c;
+      const double res = params.point_to_point ? e.norm() : nd.dot(e);
+      const double u = res / gate;
+      if (std::abs(u) >= 1) continue;
+      const double w = (1 - u * u) * (1 - u * u);  // Tukey biweight
+      if (params.point_to_point) {
+        // e + w x arm + v: the Jacobian [-[arm]x | I].
+        Eigen::Matrix<double, 3, 6> jac;
+        jac.leftCols<3>() << 0, arm.z(), -arm.y(), -arm.z(), 0, arm.x(), arm.y(), -arm.x(), 0;
+        jac.rightCols<3>().setIdentity();
+        h += w * jac.transpose() * jac;
+        g += w * jac.transpose() * e;
+      } else {
+        Vector6d jac;
+        jac.head<3>() = arm.cross(nd);
+        jac.tail<3>() = nd;
+        h += w * jac * jac.transpose();
+        g += w * jac * res;
+      }
+      sq += res * res;
+      ++inliers;
+    }
+    result.iterations = iteration + 1;
+    result.inliers = inliers;
+    if (inliers < params.min_inliers) break;
+    result.rms_mm = std::sqrt(sq / inliers);
+    h.diagonal().array() += 1e-9 * h.trace();
+    const Vector6d step = -h.ldlt().solve(g);
+    if (!step.allFinite()) break;
+    // x -> R(w) (x - c) + c + v, applied after the current pose.
+    const Eigen::Vector3d w = step.head<3>();
+    Isometry3d delta = Isometry3d::Identity();
+    if (w.norm() > 0)
+      delta.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    delta.translation() = c + step.tail<3>() - delta.linear() * c;
+    result.model_to_scene = delta * result.model_to_scene;
+    gate = std::max(params.min_gate_mm, std::min(gate, 3.0 * result.rms_mm));
+    if (step.tail<3>().norm() + w.norm() * lever < params.converged_mm) {
+      result.converged = true;
+      break;
+    }
+  }
+  return result;
+}
+
+UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
+                                        const UnorganizedParams& params) {
+  UnorganizedDetection out;
+  if (scene.points.size() < 2 || model.verify_points.empty()) return out;
+  std::mt19937_64 rng(params.seed);
+  std::vector<std::uint32_t> order = model.verify_points;
+  std::shuffle(order.begin(), order.end(), rng);
+  const float tolerance = float(params.support_tolerance * model.sample_step_mm);
+  SupportTest quick_test{tolerance * tolerance,
+                         float(params.min_normal_cos),
+                         float(params.free_space_tolerance * model.sample_step_mm),
+                         params.quick_points,
+                         static_cast<int>(std::ceil(params.quick_min_share * params.quick_points)),
+                         static_cast<int>(params.max_violation * params.quick_points)};
+  // The second check: more points, and a share near the best seen so far.
+  SupportTest medium_test = quick_test;
+  medium_test.limit = params.medium_points;
+  double best_medium = 0;
+  SupportTest full_test = quick_test;
+  full_test.limit = static_cast<int>(model.verify_points.size());
+  full_test.needed = 0;
+  const float min_sq = float(model.pair_min_mm * model.pair_min_mm);
+  std::uniform_int_distribution<std::size_t> pick_first(0, scene.points.size() - 1);
+
+  std::vector<Hypothesis> kept;
+  std::vector<std::pair<std::uint32_t, float>> near;
+  std::vector<std::uint32_t> partners;
+  double best_share = 0;
+  for (int f = 0; f < params.first_points; ++f) {
+    // Papazov's early exit: a hypothesis that explains nearly all its visible side.
+    if (f >= params.early_exit_after && best_share >= params.early_exit_share) break;
+    const std::size_t a = pick_first(rng);
+    const Vector3f& p1 = scene.points[a];
+    const Vector3f& n1 = scene.normals[a];
+    scene.sampled.within(p1, float(model.pair_max_mm), near);
+    partners.clear();
+    for (const auto& [j, d_sq] : near)
+      if (d_sq >= min_sq) partners.push_back(j);
+    if (partners.empty()) continue;
+    for (int s = 0; s < params.second_points; ++s) {
+      const std::uint32_t b =
+          partners[std::uniform_int_distribution<std::size_t>(0, partners.size() - 1)(rng)];
+      const Vector3f& p2 = scene.points[b];
+      std::uint32_t key;
+      if (!pair_key(p1, n1, p2, scene.normals[b], model, key)) continue;
+      const auto bucket = model.pairs.find(key);
+      if (bucket == model.pairs.end()) continue;
+      Isometry3d scene_frame;
+      if (!pair_frame(p1, n1, p2, scene_frame)) continue;
+      const auto& pairs = bucket->second;
+      const int tries = std::min<int>(params.max_pairs_per_bucket, int(pairs.size()));
+      for (int k = 0; k < tries; ++k) {
+        const ModelPair& mp =
+            int(pairs.size()) <= params.max_pairs_per_bucket
+                ? pairs[k]
+                : pairs[std::uniform_int_distribution<std::size_t>(0, pairs.size() - 1)(rng)];
+        Isometry3d model_frame;
+        if (!pair_frame(model.points[mp.i], model.normals[mp.i], model.points[mp.j], model_frame)) {
+          continue;
+        }
+        const Isometry3d pose = scene_frame * model_frame.inverse();
+        ++out.hypotheses;
+        Support quick;
+        if (!support(model, order, pose, scene, quick_test, quick)) continue;
+        Support medium;
+        medium_test.needed = static_cast<int>(
+            std::ceil(std::max(params.quick_min_share, params.medium_share_of_best * best_medium) *
+                      params.medium_points));
+        medium_test.max_violated = static_cast<int>(params.max_violation * params.medium_points);
+        if (!support(model, order, pose, scene, medium_test, medium)) continue;
+        best_medium = std::max(best_medium, medium.rank() / std::max(1, medium.facing));
+        ++out.verified;
+        Support full;
+        support(model, model.verify_points, pose, scene, full_test, full);
+        if (full.violated > params.max_violation * full.facing) continue;
+        const double share = full.facing > 0 ? full.rank() / full.facing : 0.0;
+        best_share = std::max(best_share, share);
+        kept.push_back({pose, full.rank(), share});
+      }
+    }
+  }
+  if (kept.empty()) return out;
+
+  // The best distinct hypotheses, refined on the verification points, then ranked by fit.
+  std::sort(kept.begin(), kept.end(),
+            [](const Hypothesis& x, const Hypothesis& y) { return x.rank > y.rank; });
+  std::vector<Hypothesis> distinct;
+  for (const Hypothesis& h : kept) {
+    bool same = false;
+    for (const Hypothesis& d : distinct) {
+      same = same || ((h.pose * model.centre - d.pose * model.centre).norm() < params.distinct_mm &&
+                      rotation_gap_deg(model, h.pose, d.pose) < params.distinct_deg);
+    }
+    if (!same) distinct.push_back(h);
+    if (int(distinct.size()) >= params.candidates) break;
+  }
+  out.candidates = static_cast<int>(distinct.size());
+  CloudIcpParams coarse = params.icp;
+  coarse.max_iterations = std::min(coarse.max_iterations, 15);
+  std::vector<std::uint32_t> all(model.points.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  full_test.limit = static_cast<int>(all.size());
+  // Rank after refinement: model points within the inlier distance, less twice those in free
+  // space.
+  const auto final_rank = [&](const Isometry3d& pose, Fit& fit, Support& free) {
+    fit = measure_fit(model, pose, scene.full, params.inlier_mm, scene.viewpoint);
+    support(model, all, pose, scene, full_test, free);
+    return fit.inliers - 2.0 * free.violated;
+  };
+  int best = -1;
+  double best_rank = 0;
+  Fit best_fit;
+  Support best_free;
+  Isometry3d best_pose = Isometry3d::Identity();
+  for (std::size_t c = 0; c < distinct.size(); ++c) {
+    const CloudIcpResult r = refine_icp_cloud(model, distinct[c].pose, scene.full, scene.viewpoint,
+                                              coarse, model.verify_points);
+    Fit fit;
+    Support free;
+    const double rank = final_rank(r.model_to_scene, fit, free);
+    if (best < 0 || rank > best_rank) {
+      best = static_cast<int>(c);
+      best_rank = rank;
+      best_fit = fit;
+      best_free = free;
+      best_pose = r.model_to_scene;
+    }
+  }
+  out.coarse_support = distinct[best].share;
+  out.icp = refine_icp_cloud(model, best_pose, scene.full, scene.viewpoint, params.icp);
+  out.model_to_scene = out.icp.model_to_scene;
+  Support free;
+  if (final_rank(out.model_to_scene, out.fit, free) < best_rank) {
+    out.model_to_scene = best_pose;  // the final ICP made it worse: keep the coarse one
+    out.fit = best_fit;
+    free = best_free;
+  }
+  out.violation_share = free.facing > 0 ? double(free.violated) / free.facing : 0.0;
+  out.found = out.fit.facing_share >= params.min_facing_share;
+  return out;
+}
+
+}  // namespace tofnav::pose
