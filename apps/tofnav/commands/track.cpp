@@ -1,20 +1,29 @@
-// tofnav track DIR [--model MESH] [--json OUT.jsonl] [--report OUT.json]: tracks the cup
-// impactor in every frame of a recording (issue 4). One JSON line per frame; with ground
-// truth in DIR, a report of recognition, false poses, axis and centre errors and timing.
+// tofnav track DIR [--model MESH] [--tools FILE...] [--reference NAME] [--json OUT.jsonl]
+// [--report OUT.json]: tracks the cup impactor (issue 4) and the marker tools, the pelvic DRF
+// among them (issue 5), in every frame of a recording, through the same pipeline::Pipeline as
+// `tofnav navigate`. One JSON line per frame, with `reference_to_camera` (the DRF, filtered)
+// and `impactor_to_reference` when both are tracked in that frame; with ground truth in DIR, a
+// report of recognition, false poses, axis and centre errors, the DRF's rotation (deg) and
+// translation (mm) errors and timing.
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "camera/cloud.hpp"
 #include "command.hpp"
+#include "drf/marker_geometry_io.hpp"
+#include "drf/pose_error.hpp"
 #include "io/mesh_io.hpp"
+#include "pipeline/pipeline.hpp"
 #include "pose/evaluation.hpp"
 #include "pose/tracker.hpp"
 #include "sensor/recording.hpp"
+#include "sim/embedded_data.hpp"
 #include "sim/impactor.hpp"
 
 namespace tofnav::app {
@@ -22,11 +31,47 @@ namespace {
 
 struct Options {
   std::string dir, model, json, report;
+  std::vector<std::string> tools;
+  std::string reference = "pelvic-drf";
 };
 
 nlohmann::ordered_json stats_json(const ErrorStats& s) {
   return {{"mean", s.mean}, {"sd", s.sd}, {"rms", s.rms}, {"p95", s.p95}, {"max", s.max}};
 }
+
+nlohmann::ordered_json pose_json(const Eigen::Isometry3d& pose) {
+  return pipeline::row_major(pose);
+}
+
+drf::MarkerGeometry built_in_tool(const std::string& name) {
+  const std::string file = "markers/" + name + ".json";
+  const auto text = sim::embedded_data(file);
+  if (!text) throw CommandError{"no built-in marker geometry '" + name + "' (data/" + file + ")"};
+  auto g = drf::parse_marker_geometry_json(*text, "built-in data/" + file);
+  if (!g) throw CommandError{g.error()};
+  return *g;
+}
+
+/// The ground-truth object of a marker tool: its own name, else the simulator's ("drf" for the
+/// reference, "femoral_drf" for "femoral-drf").
+const sensor::ObjectTruth* tool_truth(const sensor::FrameTruth& truth, const std::string& tool,
+                                      bool is_reference) {
+  std::string underscored = tool;
+  for (char& c : underscored)
+    if (c == '-') c = '_';
+  for (const std::string& name :
+       {tool, underscored, is_reference ? std::string("drf") : std::string()}) {
+    if (name.empty()) continue;
+    if (auto it = truth.objects.find(name); it != truth.objects.end()) return &it->second;
+  }
+  return nullptr;
+}
+
+/// Rotation and translation errors of one marker tool's `tracking` poses against the truth.
+struct ToolErrors {
+  int frames_with_truth = 0, tracking = 0;
+  std::vector<double> rotation_deg, translation_mm;
+};
 
 int run(const Options& o) {
   auto source = sensor::open_source(o.dir);
@@ -48,8 +93,28 @@ int run(const Options& o) {
   }
   auto model = pose::build_model(mesh);
   if (!model) throw CommandError{model_name + ": " + model.error()};
-  pose::InstrumentTracker tracker(std::make_shared<const pose::Model>(std::move(*model)));
-  const camera::RayTable rays(info.rig.depth);
+
+  pipeline::PipelineConfig config;
+  if (o.tools.empty()) {
+    config.tools = {built_in_tool("pelvic-drf"), built_in_tool("femoral-drf"),
+                    built_in_tool("pointer")};
+  } else {
+    for (const std::string& file : o.tools) {
+      auto g = drf::read_marker_geometry(file);
+      if (!g) throw CommandError{g.error()};
+      config.tools.push_back(*g);
+    }
+  }
+  config.reference = o.reference;
+  for (const drf::MarkerGeometry& g : config.tools) {
+    // Without rim depth a centre lies its plate offset in front of the ring around its blob.
+    if (g.name == o.reference && g.plate_offset)
+      config.drf.centers.fallback_offset = *g.plate_offset;
+  }
+  config.instrument = std::make_shared<const pose::Model>(std::move(*model));
+  auto pipe = pipeline::Pipeline::create(info, std::move(config));
+  if (!pipe) throw CommandError{pipe.error()};
+  const std::vector<drf::MarkerGeometry>& tools = pipe->config().tools;
 
   std::ofstream json;
   if (!o.json.empty()) {
@@ -57,6 +122,7 @@ int run(const Options& o) {
     if (!json) throw CommandError{o.json + ": cannot open for writing"};
   }
   pose::PoseEvaluation evaluation;
+  std::map<std::string, ToolErrors> tool_errors;
   bool any_truth = false;
   int frames = 0, damaged = 0;
   while (auto next = (*source)->next()) {
@@ -71,24 +137,34 @@ int run(const Options& o) {
                          std::to_string(frame.depth.width) + "x" +
                          std::to_string(frame.depth.height) + " differs from the camera's"};
     }
-    const camera::OrganizedCloud cloud =
-        camera::backproject(frame.depth, rays, info.rig.depth_unit_mm);
-    const pose::PoseResult r = tracker.process(cloud, info.rig.depth, frame.t_ms);
+    const pipeline::FrameResult f = pipe->process(frame);
+    const pose::PoseResult& r = f.instrument;
     ++frames;
     if (json.is_open()) {
-      nlohmann::ordered_json m = nlohmann::ordered_json::array();
-      const Eigen::Matrix4d t = r.model_to_camera.matrix();
-      for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) m.push_back(t(i, j));
-      const nlohmann::ordered_json line = {
+      nlohmann::ordered_json line = {
           {"index", frame.index},
           {"t_ms", frame.t_ms},
           {"status", std::string(to_string(r.status))},
-          {"impactor_to_camera", m},
+          {"impactor_to_camera", pose_json(r.model_to_camera)},
           {"axis_camera", {r.axis_camera.x(), r.axis_camera.y(), r.axis_camera.z()}},
           {"score", r.score},
           {"inlier_rms_mm", r.inlier_rms_mm},
-          {"ms", r.ms}};
+          {"ms", r.ms},
+          {"reference_status", std::string(to_string(f.reference_status))},
+          {"reference_to_camera", pose_json(f.reference_to_camera)},
+          {"reference_fre_mm", f.reference_fre_mm},
+          {"reference_markers", f.reference_markers}};
+      line["impactor_to_reference"] =
+          f.impactor_to_reference ? pose_json(*f.impactor_to_reference) : nlohmann::ordered_json();
+      nlohmann::ordered_json tool_lines = nlohmann::ordered_json::object();
+      for (const pipeline::ToolPose& t : f.tools) {
+        tool_lines[t.name] = {{"status", std::string(to_string(t.status))},
+                              {"to_camera", pose_json(t.to_camera)},
+                              {"markers", t.markers_used},
+                              {"fre_mm", t.fre_mm}};
+      }
+      line["tools"] = std::move(tool_lines);
+      line["drf_ms"] = f.times.drf_ms;
       json << line.dump() << '\n';
     }
     const sensor::ObjectTruth* truth = nullptr;
@@ -96,6 +172,18 @@ int run(const Options& o) {
       if (auto it = frame.truth->objects.find("impactor"); it != frame.truth->objects.end()) {
         truth = &it->second;
         any_truth = true;
+      }
+      for (std::size_t k = 0; k < f.tools.size(); ++k) {
+        const pipeline::ToolPose& t = f.tools[k];
+        const sensor::ObjectTruth* tt = tool_truth(*frame.truth, t.name, t.name == o.reference);
+        if (!tt) continue;
+        ToolErrors& e = tool_errors[t.name];
+        ++e.frames_with_truth;
+        if (t.status != TrackStatus::tracking) continue;
+        ++e.tracking;
+        const drf::PoseError err = drf::pose_error(t.to_camera, tt->to_camera);
+        e.rotation_deg.push_back(err.rotation_deg);
+        e.translation_mm.push_back(err.translation_mm);
       }
     }
     evaluation.add(r.status, r.model_to_camera, truth ? &truth->to_camera : nullptr,
@@ -108,7 +196,7 @@ int run(const Options& o) {
     if (!any_truth) {
       throw CommandError{o.dir + ": no ground truth for \"impactor\" in the recording; no report"};
     }
-    const nlohmann::ordered_json report = {
+    nlohmann::ordered_json report = {
         {"frames", rep.frames},
         {"visible_frames", rep.visible_frames},
         {"recognition_rate", rep.recognition_rate},
@@ -116,6 +204,29 @@ int run(const Options& o) {
         {"axis_error_deg", stats_json(rep.axis_error_deg)},
         {"position_error_mm", stats_json(rep.position_error_mm)},
         {"ms_per_frame", {{"median", rep.ms_median}, {"p95", rep.ms_p95}}}};
+    // The marker tools, the reference first: errors of the filtered pose over `tracking` frames.
+    nlohmann::ordered_json tool_report = nlohmann::ordered_json::object();
+    for (const drf::MarkerGeometry& g : tools) {
+      const auto it = tool_errors.find(g.name);
+      if (it == tool_errors.end()) continue;
+      const ToolErrors& e = it->second;
+      const ErrorStats rot = summarize(e.rotation_deg), trans = summarize(e.translation_mm);
+      const nlohmann::ordered_json entry = {{"frames_with_truth", e.frames_with_truth},
+                                            {"tracking_frames", e.tracking},
+                                            {"rotation_error_deg", stats_json(rot)},
+                                            {"translation_error_mm", stats_json(trans)}};
+      if (g.name == o.reference) {
+        report["reference_rotation_error_deg"] = stats_json(rot);
+        report["reference_translation_error_mm"] = stats_json(trans);
+        report["reference_tracking_frames"] = e.tracking;
+        std::fprintf(stderr,
+                     "track: reference %s tracking in %d frames, rotation RMS %.3f deg, "
+                     "translation RMS %.3f mm\n",
+                     g.name.c_str(), e.tracking, rot.rms, trans.rms);
+      }
+      tool_report[g.name] = entry;
+    }
+    report["tools"] = std::move(tool_report);
     std::ofstream out(o.report);
     if (!out) throw CommandError{o.report + ": cannot open for writing"};
     out << report.dump(2) << '\n';
@@ -129,14 +240,21 @@ int run(const Options& o) {
 }
 
 const bool registered = register_command(
-    {"track", "Track the cup impactor in a recording (pose per frame, report vs truth)", 40,
-     [](CLI::App& cmd) {
+    {"track",
+     "Track the cup impactor and the marker tools (DRF) in a recording (pose per frame, report vs "
+     "truth)",
+     40, [](CLI::App& cmd) {
        auto o = std::make_shared<Options>();
        cmd.add_option("DIR", o->dir, "Recording folder")->required();
        cmd.add_option("--model", o->model,
                       "Impactor mesh (default: the recording's, else the built-in one)");
        cmd.add_option("--json", o->json, "Write one JSON line per frame to this file");
        cmd.add_option("--report", o->report, "Write the accuracy report (needs ground truth)");
+       cmd.add_option("--tools", o->tools,
+                      "Marker geometry files (JSON or Atracsys .ini); default the built-in "
+                      "pelvic-drf, femoral-drf and pointer");
+       cmd.add_option("--reference", o->reference, "Name of the reference DRF among the tools")
+           ->capture_default_str();
        return [o] { return run(*o); };
      }});
 
