@@ -25,6 +25,9 @@ struct MarkerGeometry {
   /// -plate_offset of the tool frame, facing +Z), mm; the tracker then takes the centres'
   /// depth from the plate (plate_fit.hpp). Unset: no usable plate.
   std::optional<double> plate_offset;
+  /// The plate extends this far beyond the markers' bounding box in the tool's XY, mm (its
+  /// outline, for the plate fits). Unset: only the bounding box is taken as plate.
+  std::optional<double> plate_margin;
 
   double sphere_radius() const { return 0.5 * sphere_diameter; }
   double distance(int a, int b) const { return (markers[a] - markers[b]).norm(); }

@@ -93,6 +93,11 @@ Result<MarkerGeometry> parse_marker_geometry_json(std::string_view text,
       return fail(source + ": field 'plate_offset_mm': not a positive number");
     g.plate_offset = doc["plate_offset_mm"].get<double>();
   }
+  if (doc.contains("plate_margin_mm") && !doc["plate_margin_mm"].is_null()) {
+    if (!doc["plate_margin_mm"].is_number() || !(doc["plate_margin_mm"].get<double>() >= 0.0))
+      return fail(source + ": field 'plate_margin_mm': not a non-negative number");
+    g.plate_margin = doc["plate_margin_mm"].get<double>();
+  }
   if (auto st = validate(g); !st) return fail(source + ": " + st.error());
   return g;
 }

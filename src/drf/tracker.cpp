@@ -43,9 +43,10 @@ DrfFrameResult DrfTracker::process(const Image16& amplitude,
       locate_markers(blobs.blobs, cloud, camera_,
                      tools_[static_cast<std::size_t>(reference_)].sphere_radius(), params_.centers);
   std::vector<MeasuredMarker> centers;
+  std::vector<Eigen::Vector2d> blob_px;
   for (const auto& c : out.centers)
-    if (c.ok) centers.push_back(c.marker);
-  return finish(centers, t_ms, std::move(out), &cloud);
+    if (c.ok) centers.push_back(c.marker), blob_px.push_back(c.blob.center);
+  return finish(centers, t_ms, std::move(out), &cloud, &blob_px, &amplitude);
 }
 
 DrfFrameResult DrfTracker::process(const Image16& amplitude,
@@ -59,6 +60,7 @@ DrfFrameResult DrfTracker::process(const Image16& amplitude,
       locate_markers(blobs.blobs, cloud, camera_,
                      tools_[static_cast<std::size_t>(reference_)].sphere_radius(), params_.centers);
   std::vector<MeasuredMarker> centers;
+  std::vector<Eigen::Vector2d> blob_px;
   const BlobDetection color_blobs = rig.has_color() && !color.empty()
                                         ? detect_blobs(luminance16(color), params_.color_blobs)
                                         : BlobDetection{};
@@ -83,8 +85,10 @@ DrfFrameResult DrfTracker::process(const Image16& amplitude,
       }
     }
     centers.push_back(c.marker);
+    // The model fit takes the centre's ray: the colour-refined one where there was a colour blob.
+    blob_px.push_back(camera_.project(c.marker.position));
   }
-  return finish(centers, t_ms, std::move(out), &cloud);
+  return finish(centers, t_ms, std::move(out), &cloud, &blob_px, &amplitude);
 }
 
 DrfFrameResult DrfTracker::process_centers(const std::vector<MeasuredMarker>& centers,
@@ -129,7 +133,9 @@ MarkerPoseFit refine_on_plate(const MarkerGeometry& tool, const ToolMatch& m,
 }  // namespace
 
 DrfFrameResult DrfTracker::finish(const std::vector<MeasuredMarker>& centers, double t_ms,
-                                  DrfFrameResult out, const camera::OrganizedCloud* cloud) {
+                                  DrfFrameResult out, const camera::OrganizedCloud* cloud,
+                                  const std::vector<Eigen::Vector2d>* blob_px,
+                                  const Image16* amplitude) {
   out.t_ms = t_ms;
   // Priors from the filters' predictions, for three-marker matches.
   std::vector<std::optional<ToolPrior>> priors(tools_.size());
@@ -154,9 +160,18 @@ DrfFrameResult DrfTracker::finish(const std::vector<MeasuredMarker>& centers, do
     r.reason = m.reason;
     PoseEstimate e;
     if (m.found) {
-      const MarkerPoseFit fit = cloud ? refine_on_plate(tools_[k], m, centers, *cloud, camera_,
-                                                        params_.plate, params_.match.model_sigma)
-                                      : m.fit;
+      MarkerPoseFit fit = cloud ? refine_on_plate(tools_[k], m, centers, *cloud, camera_,
+                                                  params_.plate, params_.match.model_sigma)
+                                : m.fit;
+      if (cloud && blob_px && amplitude && params_.model_fit.enabled && tools_[k].plate_offset) {
+        const ModelFit mf =
+            fit_tool_model(tools_[k], fit.tool_to_camera, m.measured_index, *blob_px, *cloud,
+                           *amplitude, camera_, params_.model_fit);
+        if (mf.ok) {
+          fit = mf.fit;
+          r.model_fitted = true;
+        }
+      }
       r.raw_to_camera = fit.tool_to_camera;
       r.fre_mm = fit.fre;
       r.markers_used = m.markers_used;

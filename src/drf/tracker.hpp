@@ -22,6 +22,7 @@
 #include "drf/correspondence.hpp"
 #include "drf/marker_centers.hpp"
 #include "drf/marker_geometry.hpp"
+#include "drf/model_fit.hpp"
 #include "drf/plate_fit.hpp"
 #include "drf/pose_filter.hpp"
 
@@ -35,6 +36,9 @@ struct TrackerParams {
   /// Centre depths from the tools' plates (tools with MarkerGeometry::plate_offset), refining
   /// each found tool's pose; see plate_fit.hpp.
   PlateParams plate;
+  /// Then the whole rigid model fitted to the matched blobs' rays and the plate's pixels at
+  /// once (model_fit.hpp), for tools with a plate; its covariance is what the filter gets.
+  ModelFitParams model_fit;
   /// Depth calibration: the sensor's systematic radial distance error e(d) (mm) at measured
   /// radial distance d (mm). When set, every cloud point is moved along its ray to d - e(d)
   /// before use. The calibration module provides it for a real sensor; the simulator's tests
@@ -61,7 +65,8 @@ struct ToolResult {
   double fre_mm = 0.0;   ///< of the raw fit
   int markers_used = 0;  ///< 0 when not found this frame
   bool measurement_accepted = false;
-  std::string reason;  ///< why not found, from the matcher
+  bool model_fitted = false;  ///< the raw pose is the whole-model fit's (model_fit.hpp)
+  std::string reason;         ///< why not found, from the matcher
 };
 
 struct DrfFrameResult {
@@ -100,8 +105,12 @@ class DrfTracker {
   const std::vector<MarkerGeometry>& tools() const { return tools_; }
 
  private:
+  /// `blob_px[i]`: the blob centre (px) of `centers[i]`, and `amplitude` its image, when the
+  /// centres come from this camera's blobs (else null: no model fit).
   DrfFrameResult finish(const std::vector<MeasuredMarker>& centers, double t_ms, DrfFrameResult out,
-                        const camera::OrganizedCloud* cloud = nullptr);
+                        const camera::OrganizedCloud* cloud = nullptr,
+                        const std::vector<Eigen::Vector2d>* blob_px = nullptr,
+                        const Image16* amplitude = nullptr);
   /// The cloud with the distance calibration applied (or `cloud` itself without one).
   const camera::OrganizedCloud& corrected(const camera::OrganizedCloud& cloud);
 
