@@ -181,10 +181,17 @@ ToolMatch match_tool(const MarkerGeometry& tool, std::span<const MeasuredMarker>
 
 MatchResult match_tools(std::span<const MarkerGeometry> tools,
                         std::span<const MeasuredMarker> measured, const MatchParams& params,
-                        std::span<const std::optional<ToolPrior>> priors) {
+                        std::span<const std::optional<ToolPrior>> priors,
+                        std::span<const std::vector<MeasuredMarker>> per_tool) {
   if (!priors.empty() && priors.size() != tools.size()) {
     throw std::invalid_argument("match_tools: priors must be empty or one per tool");
   }
+  if (!per_tool.empty() && per_tool.size() != tools.size()) {
+    throw std::invalid_argument("match_tools: per_tool must be empty or one per tool");
+  }
+  for (const auto& v : per_tool)
+    if (!v.empty() && v.size() != measured.size())
+      throw std::invalid_argument("match_tools: a per_tool set differs in size from measured");
   MatchResult result;
   result.tools.resize(tools.size());
   result.owner.assign(measured.size(), -1);
@@ -201,7 +208,16 @@ MatchResult match_tools(std::span<const MarkerGeometry> tools,
     for (std::size_t k = 0; k < tools.size(); ++k) {
       if (resolved[k]) continue;
       const ToolPrior* prior = priors.empty() || !priors[k] ? nullptr : &*priors[k];
-      ToolMatch m = match_tool(tools[k], measured, available, params, prior, allow_three);
+      const bool placed = !per_tool.empty() && !per_tool[k].empty();
+      ToolMatch m =
+          match_tool(tools[k], placed ? std::span<const MeasuredMarker>(per_tool[k]) : measured,
+                     available, params, prior, allow_three);
+      if (placed) {
+        // The centres' own depths too; the match with more markers wins (a lagging prediction
+        // scales the placed distances and can cost a marker), the placed one on a tie.
+        ToolMatch own = match_tool(tools[k], measured, available, params, prior, allow_three);
+        if (own.found && (!m.found || own.markers_used > m.markers_used)) m = std::move(own);
+      }
       if (!m.found) {
         result.tools[k] = std::move(m);
         continue;

@@ -79,9 +79,13 @@ struct MatchResult {
 };
 
 /// `priors`: empty, or one per tool (std::nullopt where the tool has no prediction).
+/// `per_tool`: empty, or one per tool: the same centres (same order, same count as
+/// `measured`) placed for that tool, e.g. on its predicted plate (DrfTracker); a tool whose
+/// vector is non-empty is matched against both, and the match with more markers is kept.
 MatchResult match_tools(std::span<const MarkerGeometry> tools,
                         std::span<const MeasuredMarker> measured, const MatchParams& params = {},
-                        std::span<const std::optional<ToolPrior>> priors = {});
+                        std::span<const std::optional<ToolPrior>> priors = {},
+                        std::span<const std::vector<MeasuredMarker>> per_tool = {});
 
 /// One tool against the centres still free (`available[i]` true); does not resolve conflicts.
 /// Three-marker assignments count only when `allow_three` or when they agree with `prior`.

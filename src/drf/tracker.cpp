@@ -104,7 +104,8 @@ MarkerPoseFit refine_on_plate(const MarkerGeometry& tool, const ToolMatch& m,
                               const std::vector<MeasuredMarker>& centers,
                               const camera::OrganizedCloud& cloud,
                               const camera::PinholeCamera& camera, const PlateParams& params,
-                              double model_sigma) {
+                              double model_sigma, bool& refined_any) {
+  refined_any = false;
   MarkerPoseFit fit = m.fit;
   if (!params.enabled || !tool.plate_offset) return fit;
   for (int pass = 0; pass < 2; ++pass) {
@@ -126,6 +127,7 @@ MarkerPoseFit refine_on_plate(const MarkerGeometry& tool, const ToolMatch& m,
     const MarkerPoseFit refined = fit_marker_pose(model, measured, model_sigma);
     if (!refined.ok) break;
     fit = refined;
+    refined_any = true;
   }
   return fit;
 }
@@ -146,7 +148,42 @@ DrfFrameResult DrfTracker::finish(const std::vector<MeasuredMarker>& centers, do
     if (p.status == TrackStatus::lost) continue;
     priors[k] = ToolPrior{p.pose, p.covariance};
   }
-  const MatchResult match = match_tools(tools_, centers, params_.match, priors);
+  // A predicted tool with a plate: every centre also placed on that tool's predicted marker
+  // plane (blob ray meets the plane of the sphere centres), so a centre whose own depth is
+  // spoiled (a hand beside the sphere, a tilted plate's edge in the ring) still shows the
+  // tool's distances. The lateral positions are the blobs' as before.
+  std::vector<std::vector<MeasuredMarker>> placed(tools_.size());
+  for (std::size_t k = 0; k < tools_.size() && params_.place_on_predicted_plane; ++k) {
+    if (!priors[k] || !tools_[k].plate_offset) continue;
+    const Eigen::Isometry3d& pred = priors[k]->tool_to_camera;
+    const Eigen::Vector3d n = pred.linear().col(2);
+    double reach = 0.0;
+    for (const auto& m : tools_[k].markers) reach = std::max(reach, m.norm());
+    const Matrix6d& pc = priors[k]->covariance;
+    const double plane_var = n.dot(pc.topLeftCorner<3, 3>() * n) +
+                             reach * reach * 0.5 * pc.bottomRightCorner<3, 3>().trace();
+    const double sigma_plane =
+        std::sqrt(plane_var + params_.placed_sigma_floor_mm * params_.placed_sigma_floor_mm);
+    bool usable = true;
+    for (const MeasuredMarker& c : centers) {
+      const Eigen::Vector3d d = c.position.normalized();
+      const double cos_n = n.dot(d);
+      if (std::abs(cos_n) < 0.2) {
+        usable = false;  // plate seen almost edge-on: the plane gives no depth
+        break;
+      }
+      MeasuredMarker m;
+      m.position = (n.dot(pred.translation()) / cos_n) * d;
+      const double lateral =
+          std::sqrt(std::max(0.0, 0.5 * (c.covariance.trace() - d.dot(c.covariance * d))));
+      const double along = sigma_plane / std::abs(cos_n);
+      const Eigen::Matrix3d dd = d * d.transpose();
+      m.covariance = lateral * lateral * (Eigen::Matrix3d::Identity() - dd) + along * along * dd;
+      placed[k].push_back(m);
+    }
+    if (!usable) placed[k].clear();
+  }
+  const MatchResult match = match_tools(tools_, centers, params_.match, priors, placed);
   for (int owner : match.owner) out.unexplained_centers += owner < 0;
 
   Matrix6d floor = Matrix6d::Zero();
@@ -159,10 +196,14 @@ DrfFrameResult DrfTracker::finish(const std::vector<MeasuredMarker>& centers, do
     r.name = tools_[k].name;
     r.reason = m.reason;
     PoseEstimate e;
-    if (m.found) {
-      MarkerPoseFit fit = cloud ? refine_on_plate(tools_[k], m, centers, *cloud, camera_,
-                                                  params_.plate, params_.match.model_sigma)
-                                : m.fit;
+    bool found = m.found;
+    if (found) {
+      bool plate_confirmed = false;
+      MarkerPoseFit fit = m.fit;
+      if (cloud) {
+        fit = refine_on_plate(tools_[k], m, centers, *cloud, camera_, params_.plate,
+                              params_.match.model_sigma, plate_confirmed);
+      }
       if (cloud && blob_px && amplitude && params_.model_fit.enabled && tools_[k].plate_offset) {
         const ModelFit mf =
             fit_tool_model(tools_[k], fit.tool_to_camera, m.measured_index, *blob_px, *cloud,
@@ -170,13 +211,23 @@ DrfFrameResult DrfTracker::finish(const std::vector<MeasuredMarker>& centers, do
         if (mf.ok) {
           fit = mf.fit;
           r.model_fitted = true;
+          plate_confirmed = true;
         }
       }
-      r.raw_to_camera = fit.tool_to_camera;
-      r.fre_mm = fit.fre;
-      r.markers_used = m.markers_used;
-      e = filters_[k].update(t_ms, fit.tool_to_camera, fit.covariance + floor);
-    } else {
+      // Three markers fix a pose only weakly (their own depths can be spoiled by whatever is
+      // beside the spheres); a tool with a plate must then have its plate where the pose says.
+      if (cloud && params_.plate.enabled && tools_[k].plate_offset && m.markers_used == 3 &&
+          !plate_confirmed) {
+        found = false;
+        r.reason = "three markers whose pose the plate does not confirm";
+      } else {
+        r.raw_to_camera = fit.tool_to_camera;
+        r.fre_mm = fit.fre;
+        r.markers_used = m.markers_used;
+        e = filters_[k].update(t_ms, fit.tool_to_camera, fit.covariance + floor);
+      }
+    }
+    if (!found) {
       e = filters_[k].predict(t_ms);
     }
     r.status = e.status;

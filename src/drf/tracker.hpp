@@ -39,6 +39,10 @@ struct TrackerParams {
   /// Then the whole rigid model fitted to the matched blobs' rays and the plate's pixels at
   /// once (model_fit.hpp), for tools with a plate; its covariance is what the filter gets.
   ModelFitParams model_fit;
+  /// Match a predicted tool with a plate against the centres placed on its predicted marker
+  /// plane (then against their own depths); the plane's depth sigma gets this floor (mm).
+  bool place_on_predicted_plane = true;
+  double placed_sigma_floor_mm = 1.0;
   /// Depth calibration: the sensor's systematic radial distance error e(d) (mm) at measured
   /// radial distance d (mm). When set, every cloud point is moved along its ray to d - e(d)
   /// before use. The calibration module provides it for a real sensor; the simulator's tests
