@@ -160,7 +160,9 @@ ModelFit fit_tool_model(const MarkerGeometry& tool, const Eigen::Isometry3d& sta
     }
     plate_count = 0;
     for (std::size_t k = 0; k < plate.size(); ++k) {
-      const double t = std::abs(z[k]) / sigma0;  // about the model plane, not the median
+      // Robust weights about the residuals' median: a start a few sigmas off the plate (a
+      // prediction carried through an occlusion) still finds its plate in the first step.
+      const double t = std::abs(z[k] - med) / sigma0;
       if (t > params.reject_sigmas) continue;
       const double huber = t <= params.huber_sigmas ? 1.0 : params.huber_sigmas / t;
       const double w = huber * plate[k].weight / (sigma0 * sigma0);

@@ -15,3 +15,10 @@ tofnav_add_test(thr_acceptance_tests
   SOURCES thr_acceptance_test.cpp
   DEPS tofnav::pipeline tofnav::sim
   LABELS acceptance TIMEOUT 3000)
+
+# `tofnav track`: reference DRF and impactor_to_reference in its JSON lines and report.
+tofnav_add_test(track_command_tests
+  SOURCES track_command_test.cpp
+  DEPS nlohmann_json::nlohmann_json Eigen3::Eigen)
+target_compile_definitions(track_command_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
+add_dependencies(track_command_tests tofnav)
