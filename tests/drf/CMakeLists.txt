@@ -12,3 +12,4 @@ if(TARGET tofnav_sim)
     DEPS tofnav::drf tofnav::sim
     LABELS acceptance)
 endif()
+tofnav_add_test(drf_scratch_eval SOURCES scratch_eval.cpp DEPS tofnav::drf tofnav::sim tofnav::sensor)

@@ -181,7 +181,9 @@ int frames(int n) {
 void expect_accuracy(const Figures& f, double rot_rms_deg, double trans_rms_mm,
                      bool pooled_identification = false) {
   EXPECT_EQ(f.wrong, 0);
-  if (!pooled_identification) EXPECT_GE(f.identified, 0.995 * f.frames_3plus);
+  if (!pooled_identification) {
+    EXPECT_GE(f.identified, 0.995 * f.frames_3plus);
+  }
   EXPECT_LE(summarize(f.rot).rms, rot_rms_deg);
   EXPECT_LE(summarize(f.trans).rms, trans_rms_mm);
 }
