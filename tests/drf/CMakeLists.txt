@@ -12,4 +12,3 @@ if(TARGET tofnav_sim)
     DEPS tofnav::drf tofnav::sim
     LABELS acceptance)
 endif()
-tofnav_add_test(drf_scratch_eval SOURCES scratch_eval.cpp DEPS tofnav::drf tofnav::sim tofnav::sensor)
