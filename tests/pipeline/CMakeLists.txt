@@ -19,6 +19,7 @@ tofnav_add_test(thr_acceptance_tests
 # `tofnav track`: reference DRF and impactor_to_reference in its JSON lines and report.
 tofnav_add_test(track_command_tests
   SOURCES track_command_test.cpp
-  DEPS nlohmann_json::nlohmann_json Eigen3::Eigen)
+  DEPS nlohmann_json::nlohmann_json Eigen3::Eigen
+  LABELS slow)
 target_compile_definitions(track_command_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
 add_dependencies(track_command_tests tofnav)
