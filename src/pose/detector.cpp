@@ -121,10 +121,12 @@ struct Candidate {
 };
 
 /// Rank of a refined candidate: Verification::rank scaled by the silhouette evidence and
-/// halved for support from one direction only (a pose lying in a plane).
-double rank_of(const Verification& v) {
+/// halved for support from one direction only (a pose lying in a plane), scaled by the
+/// agreement in the model's anchor region.
+double rank_of(const Model& model, const Verification& v) {
   const double contour = v.contour > 0 ? double(v.contour_supported) / v.contour : 0.0;
-  return v.rank() * (0.25 + contour) * (v.normal_spread >= 0.1 ? 1.0 : 0.5);
+  const double anchor = model.anchor_verify_points > 0 ? 0.25 + v.anchor_score : 1.0;
+  return v.rank() * (0.25 + contour) * (v.normal_spread >= 0.1 ? 1.0 : 0.5) * anchor;
 }
 
 /// Rank of an unrefined hypothesis: support, lightly penalised violations and occlusion
@@ -213,44 +215,52 @@ Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
   };
   // Refines candidates (ICP + full verification); the best one is the detection.
   double best_rank = -std::numeric_limits<double>::infinity();
+  // Refines a candidate; the detection is the best-ranked accepted one (or, while none is
+  // accepted, the best-ranked). Returns whether it was accepted.
+  bool best_accepted = false;
   auto refine = [&](Candidate& c) {
     c.refined = true;
     const IcpResult icp = refine_icp(model, c.pose, cloud, camera, icp_params);
-    if (icp.inliers < icp_params.min_inliers) return;
+    if (icp.inliers < icp_params.min_inliers) return false;
     const Verification v =
         verify_pose(model, model.verify_points, icp.model_to_camera, cloud, camera, verify_params);
-    const double rank = rank_of(v);
-    out.candidates.push_back({c.pose, icp.model_to_camera, c.rank, rank, v});
-    if (rank > best_rank) {
+    const double rank = rank_of(model, v);
+    out.candidates.push_back({c.pose, icp.model_to_camera, c.rank, rank, v, icp});
+    const bool accepted = params.accept ? params.accept(icp) : true;
+    if ((accepted && !best_accepted) || (accepted == best_accepted && rank > best_rank)) {
+      best_accepted = accepted;
       best_rank = rank;
       out.found = true;
       out.model_to_camera = icp.model_to_camera;
       out.verification = v;
       out.icp = icp;
     }
-  };
-  auto refine_all = [&](std::vector<Candidate>& list, Detection&) {
-    for (Candidate& c : list)
-      if (!c.refined) refine(c);
+    return accepted;
   };
   // Early exit (Papazov and Burschka stop once a hypothesis explains the scene well): at
-  // checkpoints the best unrefined candidate is refined; a clearly good one ends the search.
+  // checkpoints the best unrefined candidate is refined; once one passes the acceptance test
+  // (or, without one, is clearly good) a short confirmation run follows, then the search ends.
   auto clearly_good = [&](const Verification& v) {
     return v.score >= params.early_exit_score && v.contour_share >= 0.6 &&
            v.normal_spread >= 0.15 && v.support_share >= 0.4;
   };
+  auto refine_best_unrefined = [&]() {
+    auto best = std::max_element(
+        candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
+          return (a.refined ? -1e18 : a.rank) < (b.refined ? -1e18 : b.rank);
+        });
+    if (best == candidates.end() || best->refined) return false;
+    const std::size_t before = out.candidates.size();
+    const bool accepted = refine(*best);
+    if (out.candidates.size() == before) return false;
+    return params.accept ? accepted : clearly_good(out.candidates.back().verification);
+  };
   double best_quick = 0;
-  for (int it = 0; it < params.iterations; ++it) {
+  int stop_at = params.iterations;
+  for (int it = 0; it < stop_at; ++it) {
     if (params.early_exit_every > 0 && it > 0 && it % params.early_exit_every == 0 &&
-        !candidates.empty()) {
-      auto best = std::max_element(
-          candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-            return (a.refined ? -1e18 : a.rank) < (b.refined ? -1e18 : b.rank);
-          });
-      if (!best->refined) {
-        refine(*best);
-        if (out.found && clearly_good(out.verification)) break;
-      }
+        stop_at == params.iterations && refine_best_unrefined()) {
+      stop_at = std::min(params.iterations, it + params.confirm_iterations);
     }
     const bool from_edges = prefer_edges && uni(rng) < params.edge_preference;
     const std::uint32_t i1 = from_edges ? near_pixels[pick_near(rng)] : pixels[pick(rng)];
@@ -322,7 +332,13 @@ Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
       keep(candidates, model, {pose, coarse_rank(full)}, params);
     }
   }
-  refine_all(candidates, out);
+  if (stop_at < params.iterations) {
+    // Confirmation: the best few unrefined candidates of the extra run are refined too.
+    for (int k = 0; k < 3; ++k) refine_best_unrefined();
+  } else {
+    for (Candidate& c : candidates)
+      if (!c.refined) refine(c);
+  }
   return out;
 }
 

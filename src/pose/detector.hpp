@@ -6,6 +6,7 @@
 // fast through the camera, keep the best distinct candidates and refine them by ICP.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -27,7 +28,7 @@ struct DetectorParams {
   double distinct_mm = 15;   ///< candidates closer than this (centre) ...
   double distinct_deg = 10;  ///< ... and this (axis) are the same
   std::uint64_t seed = 7;
-  int early_exit_every = 400;  ///< iterations between early-exit checks (0 = never)
+  int early_exit_every = 100;  ///< iterations between early-exit checks (0 = never)
   double early_exit_score = 0.85;
   int second_point_tries = 8;     ///< attempts to find a usable second point per first point
   int max_pairs_per_bucket = 96;  ///< model pairs tried per scene pair (random subset)
@@ -40,6 +41,11 @@ struct DetectorParams {
   double edge_radius_frac = 0.04;
   double max_depth_mm = 1e9;       ///< scene points farther away are not sampled
   double flat_tolerance_mm = 2.0;  ///< + 0.003 x depth
+  /// When set, the final acceptance test of a refined pose (the tracker's verification):
+  /// at each early-exit check the best unrefined candidate is refined, and once one passes
+  /// the search runs `confirm_iterations` more for a better one, then stops.
+  std::function<bool(const IcpResult&)> accept;
+  int confirm_iterations = 150;
 };
 
 /// One refined candidate of a detection.
@@ -48,6 +54,7 @@ struct CandidatePose {
   Eigen::Isometry3d refined = Eigen::Isometry3d::Identity();  ///< after ICP
   double coarse_rank = 0, rank = 0;  ///< supported - 2 violated - missing / 2 (before, after)
   Verification verification;         ///< of the refined pose
+  IcpResult icp;                     ///< the refinement
 };
 
 struct Detection {

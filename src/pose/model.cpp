@@ -87,6 +87,28 @@ void insert_pair(Model& m, std::uint32_t i, std::uint32_t j) {
         }
 }
 
+/// Marks the points whose normal ray (from 1.5 steps out to the diameter) passes no model
+/// point closer than a step: the model does not hide what lies beside them.
+std::vector<std::uint8_t> outer_points(const Model& m) {
+  std::vector<std::uint8_t> outer(m.points.size(), 1);
+  const float step = float(m.sample_step_mm);
+  const float reach = float(m.diameter);
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    const Vector3f& p = m.points[i];
+    const Vector3f& n = m.normals[i];
+    for (std::size_t j = 0; j < m.points.size(); ++j) {
+      const Vector3f d = m.points[j] - p;
+      const float along = d.dot(n);
+      if (along < 1.5f * step || along > reach) continue;
+      if ((d - along * n).squaredNorm() < step * step) {
+        outer[i] = 0;
+        break;
+      }
+    }
+  }
+  return outer;
+}
+
 /// Share of (verification) points whose neighbours within the flat radius all lie within
 /// 1 mm of their tangent plane.
 double flat_share(const Model& m) {
@@ -158,12 +180,36 @@ Result<Model> build_model_from_points(const std::vector<Vector3f>& points,
   const double verify_step =
       params.verify_step_mm > 0 ? params.verify_step_mm : 2.0 * m.sample_step_mm;
   m.verify_points = voxel_thin(m.points, float(verify_step));
-  for (std::uint32_t i : m.verify_points)
+  // First points of the pairs: all verification points, or for a symmetric model those in
+  // one azimuth slice about +Z (half-width slice_steps / 2 verification steps at their
+  // radius).
+  std::vector<std::uint32_t> first;
+  for (std::uint32_t i : m.verify_points) {
+    const Vector3f& p = m.points[i];
+    const double rho = std::hypot(double(p.x()), double(p.y()));
+    if (m.symmetric && params.symmetric_slice_steps > 0 && rho > 0) {
+      const double half_width = 0.5 * params.symmetric_slice_steps * verify_step / rho;
+      if (half_width < std::numbers::pi &&
+          std::abs(std::atan2(double(p.y()), double(p.x()))) > half_width) {
+        continue;
+      }
+    }
+    first.push_back(i);
+  }
+  m.pair_first_points = first.size();
+  for (std::uint32_t i : first)
     for (std::uint32_t j : m.verify_points)
       if (i != j) insert_pair(m, i, j);
   if (m.pairs.empty()) return fail("pose model: no point pairs in the distance range");
   m.flat_radius_mm = params.flat_radius_frac * m.diameter;
   m.flat_share = flat_share(m);
+  m.outer = outer_points(m);
+  m.anchor_radius_mm = params.anchor_radius_frac * m.diameter;
+  m.anchor.resize(m.points.size());
+  for (std::size_t i = 0; i < m.points.size(); ++i) {
+    m.anchor[i] = m.points[i].norm() <= m.anchor_radius_mm ? 1 : 0;
+  }
+  for (std::uint32_t i : m.verify_points) m.anchor_verify_points += m.anchor[i];
   return m;
 }
 

@@ -24,6 +24,14 @@ struct ModelParams {
   double verify_step_mm = 0;       ///< thinning of the points used to verify; 0 = 2 x sample step
   bool symmetric_about_z = true;   ///< the spin about +Z is unobservable (the impactor)
   double flat_radius_frac = 0.04;  ///< scale of the flatness test, x diameter
+  /// With a symmetric model, pairs whose first point is a copy of another by a spin about
+  /// the axis give the same pose up to that (unobservable) spin: the table then holds only
+  /// pairs whose first point lies in one azimuth slice (about this many verification steps
+  /// wide), several times fewer hypotheses per scene pair for the same coverage.
+  double symmetric_slice_steps = 1.5;  ///< 0 = keep all first points
+  /// Model points within this x diameter of the model origin (the measured reference point:
+  /// the cup centre of the impactor) form the anchor region, verified on its own.
+  double anchor_radius_frac = 0.12;
 };
 
 /// A pair of model points (indices into Model::points).
@@ -35,6 +43,15 @@ struct Model {
   std::vector<Eigen::Vector3f> points;       ///< uniform surface samples, model frame, mm
   std::vector<Eigen::Vector3f> normals;      ///< unit, outward (the mesh's winding)
   std::vector<std::uint32_t> verify_points;  ///< indices of a thinner subset for verification
+  /// Per point: 1 when the model itself does not lie in front of it along its normal (the
+  /// ray from the point along the normal leaves the model). Only such points can be on the
+  /// occluding contour; a concave side (the inside of the cup) never has background
+  /// next to it.
+  std::vector<std::uint8_t> outer;
+  /// Per point: 1 within `anchor_radius_mm` of the origin (see ModelParams).
+  std::vector<std::uint8_t> anchor;
+  double anchor_radius_mm = 0;
+  int anchor_verify_points = 0;                      ///< verification points in the anchor region
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< centre of the bounding box
   double diameter = 0;                               ///< bounding-box diagonal, mm
   double sample_step_mm = 0;
@@ -45,6 +62,7 @@ struct Model {
   /// Quantised pair descriptor -> the model pairs with it.
   std::unordered_map<std::uint32_t, std::vector<ModelPair>> pairs;
   std::size_t pair_count = 0;
+  std::size_t pair_first_points = 0;  ///< distinct first points of the stored pairs
   /// Share of model points whose surface is flat within `flat_radius_mm` (all neighbours
   /// within 1 mm of the tangent plane): the detector skips flat scene points when it is low.
   double flat_radius_mm = 0;

@@ -66,7 +66,10 @@ bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) cons
          v.contour >= params_.min_contour_points * v.facing &&
          v.normal_spread >= params_.min_normal_spread &&
          (icp.model_to_camera * model_->centre).z() <= params_.max_depth_mm &&
-         icp.rms_mm <= params_.max_rms_mm;
+         icp.rms_mm <= params_.max_rms_mm && v.misaligned_share <= params_.max_misaligned_share &&
+         (model_->anchor_verify_points == 0 ||
+          (v.anchor_score >= params_.min_anchor_score &&
+           v.anchor_supported >= params_.min_anchor_support * model_->anchor_verify_points));
 }
 
 Verification InstrumentTracker::verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
@@ -144,6 +147,9 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& cloud,
       DetectorParams detector = params_.detector;
       detector.max_depth_mm = std::min(detector.max_depth_mm, params_.max_depth_mm);
       detector.seed += static_cast<std::uint64_t>(attempt) * 7919u + ++detections_;
+      detector.accept = [&](const IcpResult& icp) {
+        return accept(icp, verify(icp, cloud, depth_camera));
+      };
       const Detection d = detect(*model_, cloud, depth_camera, detector, params_.normals,
                                  params_.icp, params_.verify, mask);
       if (!d.found) continue;

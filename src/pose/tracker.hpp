@@ -57,6 +57,12 @@ struct TrackerParams {
   /// Camera-facing model points in the image, x verification points: a pose mostly outside
   /// the view is not verified.
   double min_facing_share = 0.2;
+  /// The anchor region of the model (its reference point, the cup) must be seen and agree:
+  /// score over it (see Verification::anchor_score) and supported anchor points, x the
+  /// model's anchor verification points. A stretch of shaft on some cylinder is not a pose.
+  double min_anchor_score = 0.75;
+  double min_anchor_support = 0.2;
+  double max_misaligned_share = 0.2;  ///< see Verification::misaligned_share
   /// The working volume: poses whose centre lies farther than this from the camera are not
   /// accepted (and detection samples no scene point beyond it). Surgical working distances
   /// are 0.3-1.2 m; walls and ceilings lie beyond.

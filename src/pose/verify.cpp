@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "pose/projector.hpp"
 
 namespace tofnav::pose {
@@ -39,6 +41,7 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
   const Eigen::Vector3f t = model_to_camera.translation().cast<float>();
   Verification v;
   Eigen::Vector3f normal_sum = Eigen::Vector3f::Zero();
+  Eigen::Matrix3f normal_moments = Eigen::Matrix3f::Zero();
   const std::size_t n = indices.empty() ? model.points.size() : indices.size();
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = indices.empty() ? static_cast<std::uint32_t>(k) : indices[k];
@@ -48,9 +51,12 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
     int x, y;
     if (!projector.pixel(p, x, y)) continue;
     ++v.facing;
+    const bool anchor = !model.anchor.empty() && model.anchor[i] != 0;
+    v.anchor_facing += anchor;
     const Eigen::Vector3f& m = cloud.at(x, y);
     if (!camera::OrganizedCloud::valid(m)) {
       ++v.missing;
+      v.anchor_missing += anchor;
       continue;
     }
     const float tol = float(tolerance_scale * (params.tolerance_mm + params.tolerance_rel * p.z()));
@@ -69,6 +75,7 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
         ++v.occluded;  // neutral
       } else {
         ++v.violated;
+        v.anchor_violated += anchor;
       }
     } else if (dz < -tol) {
       ++v.occluded;
@@ -81,11 +88,14 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
                           measured) &&
           std::abs(measured.dot(normal)) < params.min_normal_agreement) {
         ++v.misaligned;
+        v.anchor_misaligned += anchor;
       } else {
         ++v.supported;
+        v.anchor_supported += anchor;
         normal_sum += normal;
+        normal_moments.noalias() += normal * normal.transpose();
         const float grazing = std::abs(normal.dot(p)) / p.norm();
-        if (grazing < params.contour_cos) {
+        if (grazing < params.contour_cos && (model.outer.empty() || model.outer[i] != 0)) {
           // Step outwards along the normal by a few pixels' footprint.
           const Eigen::Vector3f out =
               p + normal * float(params.contour_offset_px * p.z() / camera.fx);
@@ -93,7 +103,7 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
           if (projector.pixel(out, qx, qy)) {
             ++v.contour;
             const Eigen::Vector3f& q = cloud.at(qx, qy);
-            if (!camera::OrganizedCloud::valid(q) || q.z() > p.z() + 3.0f * tol) {
+            if (!camera::OrganizedCloud::valid(q) || q.z() > p.z() + params.contour_margin * tol) {
               ++v.contour_supported;
             }
           }
@@ -103,10 +113,20 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
   }
   const double denominator = v.supported + v.violated + v.misaligned + 0.1 * v.missing;
   v.score = denominator > 0 ? v.supported / denominator : 0.0;
+  const double anchor_denominator =
+      v.anchor_supported + v.anchor_violated + v.anchor_misaligned + 0.1 * v.anchor_missing;
+  v.anchor_score = anchor_denominator > 0 ? v.anchor_supported / anchor_denominator : 0.0;
   v.violation_share = v.facing > 0 ? double(v.violated) / v.facing : 0.0;
   v.support_share = v.facing > 0 ? double(v.supported) / v.facing : 0.0;
   v.normal_spread = v.supported > 0 ? 1.0 - normal_sum.norm() / v.supported : 0.0;
   v.contour_share = v.contour > 0 ? double(v.contour_supported) / v.contour : 0.0;
+  if (v.supported > 0) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3f> eig(normal_moments,
+                                                             Eigen::EigenvaluesOnly);
+    v.constraint = std::max(0.0f, eig.eigenvalues()(0)) / v.supported;
+  }
+  v.misaligned_share =
+      v.supported + v.misaligned > 0 ? double(v.misaligned) / (v.supported + v.misaligned) : 0.0;
   return v;
 }
 

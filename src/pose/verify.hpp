@@ -30,6 +30,9 @@ struct VerifyParams {
   /// surface, which free-space violations alone cannot see.
   double contour_cos = 0.35;
   double contour_offset_px = 2.5;
+  /// ... by more than this x the tolerance (the model's own shaft seen against its cup's
+  /// inside has a few mm of depth behind it, not tens).
+  double contour_margin = 1.0;
 };
 
 struct Verification {
@@ -44,9 +47,19 @@ struct Verification {
   /// supported / (supported + violated + misaligned + missing / 10): occlusion-invariant, 0..1
   /// (missing depth weighs little: ToF drops near-range, saturated and dark pixels)
   double score = 0;
-  double violation_share = 0;  ///< violated / facing
-  double support_share = 0;    ///< supported / facing
-  double contour_share = 0;    ///< contour_supported / contour (0 when none)
+  double violation_share = 0;   ///< violated / facing
+  double support_share = 0;     ///< supported / facing
+  double contour_share = 0;     ///< contour_supported / contour (0 when none)
+  double misaligned_share = 0;  ///< misaligned / (supported + misaligned)
+  /// How well the supported points pin the translation down: the smallest eigenvalue of
+  /// sum n n^T over their normals, / supported (0..1/3). Near 0 when all support comes from
+  /// a cylinder (free to slide along it) or a plane: such a pose is not determined.
+  double constraint = 0;
+  /// The same counts over the anchor region of the model (Model::anchor): the reference
+  /// point must be seen, not only some stretch of shaft that any cylinder matches.
+  int anchor_facing = 0, anchor_supported = 0, anchor_violated = 0, anchor_misaligned = 0,
+      anchor_missing = 0;
+  double anchor_score = 0;  ///< as `score`, over the anchor region (0 when none facing)
   /// 1 - |mean of the supported points' normals|: near 0 when all support comes from one
   /// direction (a pose lying in or sunk into a plane), larger for a solid seen in relief.
   double normal_spread = 0;

@@ -106,7 +106,12 @@ TEST(PoseDetection, PairTableHoldsTheTrueModelPairs) {
     if (it == model->pairs.end()) continue;
     const Eigen::Vector3f qa = inv * f.cloud.points[a], qb = inv * f.cloud.points[b];
     for (const auto& mp : it->second) {
-      if ((model->points[mp.i] - qa).norm() < 10 && (model->points[mp.j] - qb).norm() < 10) {
+      // The table of a symmetric model holds one pair per spin class: compare after the
+      // spin about +Z that brings the model pair's first point to the scene's.
+      const Eigen::Vector3f& ma = model->points[mp.i];
+      const float spin = std::atan2(qa.y(), qa.x()) - std::atan2(ma.y(), ma.x());
+      const Eigen::Matrix3f rz = Eigen::AngleAxisf(spin, Eigen::Vector3f::UnitZ()).matrix();
+      if ((rz * ma - qa).norm() < 10 && (rz * model->points[mp.j] - qb).norm() < 10) {
         ++hit;
         break;
       }
