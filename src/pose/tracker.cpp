@@ -5,6 +5,8 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <cstdio>
+#include <cstdlib>
 
 namespace tofnav::pose {
 namespace {
@@ -27,20 +29,63 @@ Eigen::Isometry3d extrapolate(const Model& model, const Eigen::Isometry3d& previ
   return out;
 }
 
-/// Depth noise (mm, 1 sigma) of this frame: the median absolute second difference of depth
-/// along rows at spread-out pixels, robust to edges; sqrt(6) relates it to sigma.
-double estimate_noise_mm(const camera::OrganizedCloud& cloud) {
-  std::vector<double> d;
-  d.reserve(512);
-  const int step = std::max(1, static_cast<int>(cloud.points.size() / 600));
-  for (std::size_t i = 1; i + 1 < cloud.points.size(); i += static_cast<std::size_t>(step)) {
-    const float a = cloud.points[i - 1].z(), b = cloud.points[i].z(), c = cloud.points[i + 1].z();
-    if (a == a && b == b && c == c) d.push_back(std::abs(a - 2.0 * b + c));
+/// Depth noise (mm, 1 sigma) of this frame as a function of depth: the median absolute
+/// second difference of depth along rows at spread-out pixels, per 100 mm depth bin (robust
+/// to edges; sqrt(6) relates it to sigma). ToF noise grows with distance and falls with
+/// amplitude: a far, dark wall must not set the tolerance for an instrument at arm's length.
+class NoiseProfile {
+ public:
+  explicit NoiseProfile(const camera::OrganizedCloud& cloud) {
+    const int step = std::max(1, static_cast<int>(cloud.points.size() / 4000));
+    std::vector<std::vector<float>> bins(kBins);
+    for (std::size_t i = 1; i + 1 < cloud.points.size(); i += static_cast<std::size_t>(step)) {
+      const float a = cloud.points[i - 1].z(), b = cloud.points[i].z(), c = cloud.points[i + 1].z();
+      if (!(a == a && b == b && c == c)) continue;
+      const int bin = std::clamp(static_cast<int>(b / kBinMm), 0, kBins - 1);
+      bins[static_cast<std::size_t>(bin)].push_back(std::abs(a - 2.0f * b + c));
+    }
+    for (int k = 0; k < kBins; ++k) {
+      auto& d = bins[static_cast<std::size_t>(k)];
+      count_[k] = static_cast<int>(d.size());
+      if (d.size() < 8) continue;
+      std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
+      sigma_[k] = 1.4826 * d[d.size() / 2] / std::sqrt(6.0);
+    }
   }
-  if (d.size() < 20) return 0.0;
-  std::nth_element(d.begin(), d.begin() + d.size() / 2, d.end());
-  return 1.4826 * d[d.size() / 2] / std::sqrt(6.0);
-}
+  /// The noise at depth z: the nearest bins with enough samples (0 when none).
+  double at(double z_mm) const {
+    const int bin = std::clamp(static_cast<int>(z_mm / kBinMm), 0, kBins - 1);
+    for (int r = 0; r < kBins; ++r) {
+      double sum = 0;
+      int n = 0;
+      for (int k : {bin - r, bin + r}) {
+        if (k < 0 || k >= kBins || count_[k] < 8) continue;
+        sum += sigma_[k] * count_[k];
+        n += count_[k];
+        if (r == 0) break;
+      }
+      if (n >= 20) return sum / n;
+    }
+    return 0.0;
+  }
+  /// The noise over the working volume (depth <= max_mm), sample-weighted.
+  double within(double max_mm) const {
+    double sum = 0;
+    int n = 0;
+    for (int k = 0; k < kBins && k * kBinMm < max_mm; ++k) {
+      if (count_[k] < 8) continue;
+      sum += sigma_[k] * count_[k];
+      n += count_[k];
+    }
+    return n > 0 ? sum / n : 0.0;
+  }
+
+ private:
+  static constexpr int kBins = 40;
+  static constexpr float kBinMm = 100;
+  double sigma_[kBins] = {};
+  int count_[kBins] = {};
+};
 
 }  // namespace
 
@@ -58,6 +103,7 @@ void InstrumentTracker::reset() {
 }
 
 bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) const {
+  if (std::getenv("PD_ACCEPT")) std::fprintf(stderr, "accept? facing %d/%zu inl %d score %.2f sup %.2f viol %.2f cont %.2f cpts %d/%d spread %.2f z %.0f rms %.2f mis %.2f anchor %d (f %d s %d o %d v %d m %d sc %.2f)\n", v.facing, model_->verify_points.size(), icp.inliers, v.score, v.support_share, v.violation_share, v.contour_share, v.contour, v.facing, v.normal_spread, (icp.model_to_camera * model_->centre).z(), icp.rms_mm, v.misaligned_share, int(anchor_ok(v)), v.anchor_facing, v.anchor_supported, v.anchor_occluded, v.anchor_violated, v.anchor_misaligned, v.anchor_score);
   return v.facing >= params_.min_facing_share * static_cast<double>(model_->verify_points.size()) &&
          icp.inliers >= params_.icp.min_inliers && v.score >= params_.min_score &&
          v.support_share >= params_.min_support_share &&
@@ -67,19 +113,32 @@ bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) cons
          v.normal_spread >= params_.min_normal_spread &&
          (icp.model_to_camera * model_->centre).z() <= params_.max_depth_mm &&
          icp.rms_mm <= params_.max_rms_mm && v.misaligned_share <= params_.max_misaligned_share &&
-         (model_->anchor_verify_points == 0 ||
-          (v.anchor_score >= params_.min_anchor_score &&
-           v.anchor_supported >= params_.min_anchor_support * model_->anchor_verify_points));
+         anchor_ok(v);
+}
+
+bool InstrumentTracker::anchor_ok(const Verification& v) const {
+  const double n = model_->anchor_verify_points;
+  if (n == 0) return true;
+  if (v.anchor_facing < params_.min_anchor_facing * n) return false;  // out of view
+  if (v.anchor_score >= params_.min_anchor_score &&
+      v.anchor_supported >= params_.min_anchor_support * n) {
+    return true;
+  }
+  // Hidden behind an occluder: most of it occluded, (almost) nothing seen through it.
+  return v.anchor_occluded >= params_.min_anchor_occluded * v.anchor_facing &&
+         v.anchor_violated + v.anchor_misaligned <= 0.05 * v.anchor_facing;
 }
 
 Verification InstrumentTracker::verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
                                        const camera::PinholeCamera& camera) const {
   // The tolerance follows the measured noise (ICP residual) where it is larger.
   const double z = std::max(1.0, (icp.model_to_camera * model_->centre).z());
-  const double base = params_.verify.tolerance_mm + params_.verify.tolerance_rel * z;
+  VerifyParams vp = params_.verify;
+  if (noise_) vp.tolerance_mm = std::max(saved_tolerance_mm_, 3.0 * noise_(z));
+  const double base = vp.tolerance_mm + vp.tolerance_rel * z;
   const double scale = std::max(1.0, params_.noise_tolerance_factor * icp.rms_mm / base);
-  return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera,
-                     params_.verify, scale);
+  return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp,
+                     scale);
 }
 
 PoseResult InstrumentTracker::process(const camera::OrganizedCloud& cloud,
@@ -93,13 +152,17 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& cloud,
   if (hints.foreground != nullptr && hints.foreground->size() != cloud.points.size()) {
     throw std::invalid_argument("InstrumentTracker: foreground mask size differs from the cloud");
   }
-  // Tolerances follow the measured noise of this frame (ToF sensors differ by 10x).
-  const double noise = estimate_noise_mm(cloud);
+  // Tolerances follow the measured noise of this frame (ToF sensors differ by 10x), in
+  // the working volume; each pose is verified with the noise at its own depth.
+  const NoiseProfile profile(cloud);
+  noise_ = [&profile](double z) { return profile.at(z); };
+  const double noise = profile.within(params_.max_depth_mm);
   TrackerParams tuned = params_;
   tuned.verify.tolerance_mm = std::max(params_.verify.tolerance_mm, 3.0 * noise);
   tuned.icp.min_gate_mm = std::max(params_.icp.min_gate_mm, 3.0 * noise);
   tuned.icp.initial_gate_mm = std::max(params_.icp.initial_gate_mm, 6.0 * noise);
   const TrackerParams saved = params_;
+  saved_tolerance_mm_ = params_.verify.tolerance_mm;
   params_ = tuned;
   auto finish = [&](const IcpResult& icp, const Verification& v, TrackStatus status) {
     out.status = status;
@@ -177,6 +240,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& cloud,
     previous_.reset();  // no velocity across a gap; the last pose stays a prediction
   }
   params_ = saved;
+  noise_ = nullptr;
   out.ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -6,6 +6,7 @@
 // verification) or `lost` on every frame.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -60,8 +61,13 @@ struct TrackerParams {
   /// The anchor region of the model (its reference point, the cup) must be seen and agree:
   /// score over it (see Verification::anchor_score) and supported anchor points, x the
   /// model's anchor verification points. A stretch of shaft on some cylinder is not a pose.
+  /// The anchor must be in view (facing anchor points, x the model's anchor verification
+  /// points) and either agree or be hidden behind an occluder (a hand over the cup): at
+  /// least `min_anchor_occluded` of its facing points occluded, hardly any violated.
   double min_anchor_score = 0.75;
-  double min_anchor_support = 0.2;
+  double min_anchor_support = 0.1;
+  double min_anchor_facing = 0.2;
+  double min_anchor_occluded = 0.6;
   double max_misaligned_share = 0.2;  ///< see Verification::misaligned_share
   /// The working volume: poses whose centre lies farther than this from the camera are not
   /// accepted (and detection samples no scene point beyond it). Surgical working distances
@@ -86,6 +92,7 @@ class InstrumentTracker {
 
  private:
   bool accept(const IcpResult& icp, const Verification& v) const;
+  bool anchor_ok(const Verification& v) const;
   Verification verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
                       const camera::PinholeCamera& camera) const;
 
@@ -95,6 +102,8 @@ class InstrumentTracker {
   std::optional<Eigen::Isometry3d> previous_;  ///< the verified pose before it
   double last_t_ms_ = 0, previous_t_ms_ = 0;
   std::uint64_t detections_ = 0;
+  std::function<double(double)> noise_;  ///< depth noise at a depth, during process()
+  double saved_tolerance_mm_ = 0;
 };
 
 }  // namespace tofnav::pose

@@ -73,12 +73,14 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
         }
       if (near_surface) {
         ++v.occluded;  // neutral
+        v.anchor_occluded += anchor;
       } else {
         ++v.violated;
         v.anchor_violated += anchor;
       }
     } else if (dz < -tol) {
       ++v.occluded;
+      v.anchor_occluded += anchor;
     } else {
       Eigen::Vector3f measured;
       const int step_px = std::max(

@@ -58,7 +58,7 @@ struct Verification {
   /// The same counts over the anchor region of the model (Model::anchor): the reference
   /// point must be seen, not only some stretch of shaft that any cylinder matches.
   int anchor_facing = 0, anchor_supported = 0, anchor_violated = 0, anchor_misaligned = 0,
-      anchor_missing = 0;
+      anchor_missing = 0, anchor_occluded = 0;
   double anchor_score = 0;  ///< as `score`, over the anchor region (0 when none facing)
   /// 1 - |mean of the supported points' normals|: near 0 when all support comes from one
   /// direction (a pose lying in or sunk into a plane), larger for a solid seen in relief.
