@@ -28,7 +28,7 @@ struct ModelParams {
   /// the axis give the same pose up to that (unobservable) spin: the table then holds only
   /// pairs whose first point lies in one azimuth slice (about this many verification steps
   /// wide), several times fewer hypotheses per scene pair for the same coverage.
-  double symmetric_slice_steps = 1.5;  ///< 0 = keep all first points
+  double symmetric_slice_steps = 3.0;  ///< 0 = keep all first points
   /// Model points within this x diameter of the model origin (the measured reference point:
   /// the cup centre of the impactor) form the anchor region, verified on its own.
   double anchor_radius_frac = 0.12;

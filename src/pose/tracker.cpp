@@ -125,8 +125,12 @@ bool InstrumentTracker::anchor_ok(const Verification& v) const {
     return true;
   }
   // Hidden behind an occluder: most of it occluded, (almost) nothing seen through it.
+  // The rest of the model must then agree all the better (a pose pushed behind the scene
+  // hides its anchor too, but sees through elsewhere).
   return v.anchor_occluded >= params_.min_anchor_occluded * v.anchor_facing &&
-         v.anchor_violated + v.anchor_misaligned <= 0.05 * v.anchor_facing;
+         v.anchor_violated + v.anchor_misaligned <= 0.05 * v.anchor_facing &&
+         v.violation_share <= params_.hidden_anchor_max_violation &&
+         v.score >= params_.hidden_anchor_min_score;
 }
 
 Verification InstrumentTracker::verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
