@@ -51,9 +51,9 @@ struct TrackerParams {
   /// free-space violations stay below `max_violation_share`.
   double min_score = 0.65;
   double min_support_share = 0.25;  ///< supported / camera-facing model points
-  double max_violation_share = 0.15;
+  double max_violation_share = 0.06;
   double min_contour_share = 0.5;    ///< silhouette points with background behind them
-  double min_contour_points = 0.06;  ///< silhouette points tested, x camera-facing points
+  double min_contour_points = 0.02;  ///< silhouette points tested, x camera-facing points
   double min_normal_spread = 0.12;   ///< see Verification::normal_spread
   /// Camera-facing model points in the image, x verification points: a pose mostly outside
   /// the view is not verified.
