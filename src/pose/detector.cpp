@@ -220,7 +220,14 @@ Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
   bool best_accepted = false;
   auto refine = [&](Candidate& c) {
     c.refined = true;
-    const IcpResult icp = refine_icp(model, c.pose, cloud, camera, icp_params);
+    // Coarse ICP on the verification points, then a short polish on all points.
+    IcpResult icp = refine_icp(model, c.pose, cloud, camera, icp_params, nullptr,
+                               &model.verify_points);
+    if (icp.inliers < icp_params.min_inliers) return false;
+    IcpParams polish = icp_params;
+    polish.max_iterations = std::min(icp_params.max_iterations, 6);
+    polish.initial_gate_mm = std::max(icp_params.min_gate_mm, 3.0 * icp.rms_mm);
+    icp = refine_icp(model, icp.model_to_camera, cloud, camera, polish);
     if (icp.inliers < icp_params.min_inliers) return false;
     const Verification v =
         verify_pose(model, model.verify_points, icp.model_to_camera, cloud, camera, verify_params);
@@ -324,7 +331,7 @@ Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
       const int measured = v.facing - v.missing;
       if (measured <= 0 || v.supported < 0.35 * measured || v.violated > 0.4 * measured) continue;
       const double quick_rank = coarse_rank(v);
-      if (quick_rank < 0.2 * best_quick) continue;
+      if (quick_rank < params.quick_keep_share * best_quick) continue;
       best_quick = std::max(best_quick, quick_rank);
       const Verification full = verify_pose(model, model.verify_points, pose, cloud, camera,
                                             verify_params, params.quick_tolerance_scale);

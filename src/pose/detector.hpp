@@ -24,6 +24,8 @@ struct DetectorParams {
   int iterations = 3000;  ///< scene pairs sampled
   int quick_points = 40;  ///< model points of the first, cheap check of a hypothesis
   double quick_tolerance_scale = 2.0;
+  /// Hypotheses whose quick rank is below this x the best so far get no full check.
+  double quick_keep_share = 0.4;
   int candidates = 16;       ///< distinct hypotheses refined by ICP
   double distinct_mm = 15;   ///< candidates closer than this (centre) ...
   double distinct_deg = 10;  ///< ... and this (axis) are the same

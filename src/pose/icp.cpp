@@ -18,7 +18,8 @@ using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
                      const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
-                     const IcpParams& params, const std::vector<std::uint8_t>* foreground) {
+                     const IcpParams& params, const std::vector<std::uint8_t>* foreground,
+                     const std::vector<std::uint32_t>* subset) {
   const detail::Projector projector(camera);
   IcpResult result;
   result.model_to_camera = initial;
@@ -34,7 +35,9 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
     double sq = 0;
     int inliers = 0;
     const float gate_sq = float(gate * gate);
-    for (std::size_t i = 0; i < model.points.size(); ++i) {
+    const std::size_t count = subset != nullptr ? subset->size() : model.points.size();
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t i = subset != nullptr ? (*subset)[k] : k;
       const Eigen::Vector3f p = r * model.points[i] + t;
       const Eigen::Vector3f n = r * model.normals[i];
       if (n.dot(p) >= 0) continue;  // faces away from the camera

@@ -34,10 +34,12 @@ struct IcpResult {
 };
 
 /// Refines `initial` (model -> camera). `foreground`, when given, limits association to
-/// pixels flagged 1.
+/// pixels flagged 1; `subset`, when given, uses only those model points (e.g. the thinner
+/// verification points: a coarse, 4x cheaper refinement of detection candidates).
 IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
                      const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
                      const IcpParams& params = {},
-                     const std::vector<std::uint8_t>* foreground = nullptr);
+                     const std::vector<std::uint8_t>* foreground = nullptr,
+                     const std::vector<std::uint32_t>* subset = nullptr);
 
 }  // namespace tofnav::pose

@@ -25,9 +25,13 @@ class Projector {
       const Eigen::Vector2d q = camera_.project(p.cast<double>());
       u = q.x(), v = q.y();
     }
-    x = static_cast<int>(std::lround(u));
-    y = static_cast<int>(std::lround(v));
-    return x >= 0 && y >= 0 && x < camera_.width && y < camera_.height;
+    // Rounding by floor(u + 0.5) (llround is a library call; this is the hot loop).
+    if (!(u > -0.5 && v > -0.5 && u < camera_.width - 0.5 && v < camera_.height - 0.5)) {
+      return false;
+    }
+    x = static_cast<int>(u + 0.5);
+    y = static_cast<int>(v + 0.5);
+    return x < camera_.width && y < camera_.height;
   }
 
  private:
