@@ -221,8 +221,8 @@ Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
   auto refine = [&](Candidate& c) {
     c.refined = true;
     // Coarse ICP on the verification points, then a short polish on all points.
-    IcpResult icp = refine_icp(model, c.pose, cloud, camera, icp_params, nullptr,
-                               &model.verify_points);
+    IcpResult icp =
+        refine_icp(model, c.pose, cloud, camera, icp_params, nullptr, &model.verify_points);
     if (icp.inliers < icp_params.min_inliers) return false;
     IcpParams polish = icp_params;
     polish.max_iterations = std::min(icp_params.max_iterations, 6);

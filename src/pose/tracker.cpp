@@ -5,8 +5,6 @@
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
-#include <cstdio>
-#include <cstdlib>
 
 namespace tofnav::pose {
 namespace {
@@ -103,7 +101,6 @@ void InstrumentTracker::reset() {
 }
 
 bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) const {
-  if (std::getenv("PD_ACCEPT")) std::fprintf(stderr, "accept? facing %d/%zu inl %d score %.2f sup %.2f viol %.2f cont %.2f cpts %d/%d spread %.2f z %.0f rms %.2f mis %.2f anchor %d (f %d s %d o %d v %d m %d sc %.2f)\n", v.facing, model_->verify_points.size(), icp.inliers, v.score, v.support_share, v.violation_share, v.contour_share, v.contour, v.facing, v.normal_spread, (icp.model_to_camera * model_->centre).z(), icp.rms_mm, v.misaligned_share, int(anchor_ok(v)), v.anchor_facing, v.anchor_supported, v.anchor_occluded, v.anchor_violated, v.anchor_misaligned, v.anchor_score);
   return v.facing >= params_.min_facing_share * static_cast<double>(model_->verify_points.size()) &&
          icp.inliers >= params_.icp.min_inliers && v.score >= params_.min_score &&
          v.support_share >= params_.min_support_share &&
@@ -141,8 +138,7 @@ Verification InstrumentTracker::verify(const IcpResult& icp, const camera::Organ
   if (noise_) vp.tolerance_mm = std::max(saved_tolerance_mm_, 3.0 * noise_(z));
   const double base = vp.tolerance_mm + vp.tolerance_rel * z;
   const double scale = std::max(1.0, params_.noise_tolerance_factor * icp.rms_mm / base);
-  return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp,
-                     scale);
+  return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp, scale);
 }
 
 PoseResult InstrumentTracker::process(const camera::OrganizedCloud& cloud,

@@ -1,0 +1,3 @@
+if(TARGET tofnav_sim)
+  tofnav_add_bench(bench_pose SOURCES pose_bench.cpp DEPS tofnav::pose tofnav::sim)
+endif()

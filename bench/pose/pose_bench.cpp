@@ -1,0 +1,128 @@
+// Instrument pose stages on simulated lab frames (azure-nfov, 640 x 576, 700 mm, noise on):
+// normals over the whole cloud, model building, ICP from a perturbed truth, detection from
+// scratch (the tracker reset before every frame) and a whole tracked frame.
+
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include <benchmark/benchmark.h>
+
+#include "camera/cloud.hpp"
+#include "pose/tracker.hpp"
+#include "sim/impactor.hpp"
+#include "sim/simulator.hpp"
+
+namespace {
+
+using namespace tofnav;
+
+struct BenchFrame {
+  camera::OrganizedCloud cloud;
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  double t_ms = 0;
+};
+
+struct Data {
+  camera::PinholeCamera camera;
+  std::vector<BenchFrame> frames;  ///< frames 0, 1 of each 10-frame orientation block
+  std::shared_ptr<const pose::Model> model;
+};
+
+const Data& data() {
+  static const Data d = [] {
+    Data out;
+    sim::SceneRequest request;  // lab, azure-nfov, 700 mm
+    request.frames = 42;
+    request.color = false;
+    auto source = sim::make_simulated_source(request);
+    if (!source.ok()) throw std::runtime_error(source.error());
+    const sensor::SourceInfo& info = (*source)->info();
+    out.camera = info.rig.depth;
+    const camera::RayTable rays(info.rig.depth);
+    for (int index : {0, 1, 10, 11, 20, 21, 30, 31, 40, 41}) {
+      const sim::RenderedFrame r = (*source)->render(index);
+      BenchFrame f;
+      f.cloud = camera::backproject(r.tof.depth_mm, rays);
+      f.truth = r.truth.objects.at("impactor").to_camera;
+      f.t_ms = (*source)->scene().t_ms(index);
+      out.frames.push_back(std::move(f));
+    }
+    auto model = pose::build_model(sim::impactor_mesh());
+    if (!model.ok()) throw std::runtime_error(model.error());
+    out.model = std::make_shared<const pose::Model>(std::move(model.value()));
+    return out;
+  }();
+  return d;
+}
+
+void BM_Normals(benchmark::State& state) {
+  const Data& d = data();
+  for (auto _ : state) {
+    auto n = pose::estimate_normals(d.frames[0].cloud, d.camera.fx);
+    benchmark::DoNotOptimize(n.data());
+  }
+}
+BENCHMARK(BM_Normals)->Unit(benchmark::kMillisecond);
+
+void BM_BuildModel(benchmark::State& state) {
+  const geometry::Mesh mesh = sim::impactor_mesh();
+  for (auto _ : state) {
+    auto m = pose::build_model(mesh);
+    benchmark::DoNotOptimize(&m);
+  }
+}
+BENCHMARK(BM_BuildModel)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+void BM_Icp(benchmark::State& state) {
+  const Data& d = data();
+  const BenchFrame& f = d.frames[0];
+  Eigen::Isometry3d start = f.truth;
+  start.pretranslate(Eigen::Vector3d(3, -2, 4));
+  start.rotate(Eigen::AngleAxisd(0.04, Eigen::Vector3d::UnitX()));
+  for (auto _ : state) {
+    auto r = pose::refine_icp(*d.model, start, f.cloud, d.camera);
+    benchmark::DoNotOptimize(&r);
+  }
+}
+BENCHMARK(BM_Icp)->Unit(benchmark::kMillisecond);
+
+/// Detection from scratch: the tracker is reset before each frame (5 orientations in turn).
+void BM_DetectFromScratch(benchmark::State& state) {
+  const Data& d = data();
+  pose::InstrumentTracker tracker(d.model);
+  std::size_t k = 0, found = 0, runs = 0;
+  for (auto _ : state) {
+    tracker.reset();
+    const BenchFrame& f = d.frames[2 * (k++ % 5)];
+    const pose::PoseResult r = tracker.process(f.cloud, d.camera, f.t_ms);
+    found += r.status == TrackStatus::tracking;
+    ++runs;
+  }
+  state.counters["found_share"] = runs > 0 ? double(found) / double(runs) : 0.0;
+}
+BENCHMARK(BM_DetectFromScratch)->Unit(benchmark::kMillisecond);
+
+/// A tracked frame: the tracker holds the pose of frame 2k and processes frame 2k + 1.
+void BM_TrackedFrame(benchmark::State& state) {
+  const Data& d = data();
+  pose::InstrumentTracker tracker(d.model);
+  const BenchFrame& a = d.frames[0];
+  const BenchFrame& b = d.frames[1];
+  std::size_t tracked = 0, runs = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    tracker.reset();
+    tracker.process(a.cloud, d.camera, a.t_ms);
+    state.ResumeTiming();
+    const pose::PoseResult r = tracker.process(b.cloud, d.camera, b.t_ms);
+    tracked += r.status == TrackStatus::tracking && !r.redetected;
+    ++runs;
+  }
+  state.counters["tracked_share"] = runs > 0 ? double(tracked) / double(runs) : 0.0;
+}
+BENCHMARK(BM_TrackedFrame)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
