@@ -25,8 +25,8 @@ struct DetectorParams {
   int quick_points = 40;  ///< model points of the first, cheap check of a hypothesis
   double quick_tolerance_scale = 2.0;
   /// Hypotheses whose quick rank is below this x the best so far get no full check.
-  double quick_keep_share = 0.2;
-  int candidates = 48;       ///< distinct hypotheses refined by ICP
+  double quick_keep_share = 0.1;
+  int candidates = 96;       ///< distinct hypotheses refined by ICP
   double distinct_mm = 15;   ///< candidates closer than this (centre) ...
   double distinct_deg = 10;  ///< ... and this (axis) are the same
   std::uint64_t seed = 7;

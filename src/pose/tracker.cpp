@@ -127,7 +127,8 @@ bool InstrumentTracker::anchor_ok(const Verification& v) const {
   return v.anchor_occluded >= params_.min_anchor_occluded * v.anchor_facing &&
          v.anchor_violated + v.anchor_misaligned <= 0.05 * v.anchor_facing &&
          v.violation_share <= params_.hidden_anchor_max_violation &&
-         v.score >= params_.hidden_anchor_min_score;
+         v.score >= params_.hidden_anchor_min_score &&
+         v.contour_share >= params_.hidden_anchor_min_contour;
 }
 
 Verification InstrumentTracker::verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
