@@ -117,14 +117,15 @@ bool InstrumentTracker::anchor_ok(const Verification& v) const {
   const double n = model_->anchor_verify_points;
   if (n == 0) return true;
   if (v.anchor_facing < params_.min_anchor_facing * n) return false;  // out of view
-  if (v.anchor_score >= params_.min_anchor_score &&
-      v.anchor_supported >= params_.min_anchor_support * n) {
-    return true;
+  const bool hidden = v.anchor_occluded >= params_.min_anchor_occluded * v.anchor_facing;
+  if (!hidden) {
+    return v.anchor_score >= params_.min_anchor_score &&
+           v.anchor_supported >= params_.min_anchor_support * n;
   }
   // Hidden behind an occluder: most of it occluded, (almost) nothing seen through it.
   // The rest of the model must then agree all the better (a pose pushed behind the scene
   // hides its anchor too, but sees through elsewhere).
-  return v.anchor_occluded >= params_.min_anchor_occluded * v.anchor_facing &&
+  return v.anchor_occluded_near <= params_.hidden_anchor_max_near * v.anchor_occluded &&
          v.anchor_violated + v.anchor_misaligned <= 0.05 * v.anchor_facing &&
          v.violation_share <= params_.hidden_anchor_max_violation &&
          v.score >= params_.hidden_anchor_min_score &&

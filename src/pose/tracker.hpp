@@ -70,7 +70,8 @@ struct TrackerParams {
   double min_anchor_occluded = 0.6;
   double hidden_anchor_max_violation = 0.03;  ///< with a hidden anchor: violation share ...
   double hidden_anchor_min_score = 0.9;       ///< ... score ...
-  double hidden_anchor_min_contour = 0.8;     ///< ... and silhouette agreement
+  double hidden_anchor_min_contour = 0.8;     ///< ... and silhouette agreement; ...
+  double hidden_anchor_max_near = 0.3;        ///< ... share of it hidden by a surface just in front
   double max_misaligned_share = 0.2;          ///< see Verification::misaligned_share
   /// The working volume: poses whose centre lies farther than this from the camera are not
   /// accepted (and detection samples no scene point beyond it). Surgical working distances

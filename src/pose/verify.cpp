@@ -40,6 +40,7 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
   const Eigen::Matrix3f r = model_to_camera.linear().cast<float>();
   const Eigen::Vector3f t = model_to_camera.translation().cast<float>();
   Verification v;
+  const float near_gap = float(0.1 * model.diameter);
   Eigen::Vector3f normal_sum = Eigen::Vector3f::Zero();
   Eigen::Matrix3f normal_moments = Eigen::Matrix3f::Zero();
   const std::size_t n = indices.empty() ? model.points.size() : indices.size();
@@ -81,6 +82,7 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
     } else if (dz < -tol) {
       ++v.occluded;
       v.anchor_occluded += anchor;
+      v.anchor_occluded_near += anchor && dz > -near_gap;
     } else {
       Eigen::Vector3f measured;
       const int step_px = std::max(

@@ -59,6 +59,10 @@ struct Verification {
   /// point must be seen, not only some stretch of shaft that any cylinder matches.
   int anchor_facing = 0, anchor_supported = 0, anchor_violated = 0, anchor_misaligned = 0,
       anchor_missing = 0, anchor_occluded = 0;
+  /// Anchor points occluded by a surface less than a tenth of the model's diameter in front:
+  /// the signature of a pose pushed behind the object it should lie on (a hand over the cup
+  /// hides it from further in front).
+  int anchor_occluded_near = 0;
   double anchor_score = 0;  ///< as `score`, over the anchor region (0 when none facing)
   /// 1 - |mean of the supported points' normals|: near 0 when all support comes from one
   /// direction (a pose lying in or sunk into a plane), larger for a solid seen in relief.
