@@ -55,6 +55,44 @@ TEST(PoseDetection, TruePoseVerifiesAndIcpStays) {
   EXPECT_LT(e.centre_mm, 0.5);
 }
 
+TEST(PoseDetection, AnchorRegionSeesTheCupNotAShiftedPose) {
+  // The anchor (the cup around the model origin) agrees at the true pose; the same pose
+  // slid 40 mm along the axis (the shaft still on the shaft) or lying outside the view has
+  // its anchor wrong or unseen.
+  const TestFrame f = render("azure-nfov", 700, false, 0);
+  const auto model = test::impactor_model();
+  ASSERT_GT(model->anchor_verify_points, 20);
+  const Verification truth =
+      verify_pose(*model, model->verify_points, f.truth, f.cloud, f.camera, VerifyParams{});
+  EXPECT_GT(truth.anchor_score, 0.9);
+  EXPECT_GT(truth.anchor_supported, 0.1 * model->anchor_verify_points);
+  for (double shift : {-40.0, 40.0}) {
+    Eigen::Isometry3d slid = f.truth;
+    slid.translate(Eigen::Vector3d(0, 0, shift));  // along the model's own axis
+    const Verification v =
+        verify_pose(*model, model->verify_points, slid, f.cloud, f.camera, VerifyParams{});
+    std::printf("slid %.0f mm: anchor facing %d supported %d occluded %d (near %d) score %.2f\n",
+                shift, v.anchor_facing, v.anchor_supported, v.anchor_occluded,
+                v.anchor_occluded_near, v.anchor_score);
+    const bool anchor_agrees =
+        v.anchor_score >= 0.75 && v.anchor_supported >= truth.anchor_supported / 2;
+    const bool pushed_behind = v.anchor_occluded_near > 0.3 * v.anchor_occluded;
+    EXPECT_TRUE(!anchor_agrees || pushed_behind) << shift;
+  }
+  Eigen::Isometry3d away = f.truth;
+  away.pretranslate(Eigen::Vector3d(2000, 0, 0));  // far outside the view
+  const Verification out =
+      verify_pose(*model, model->verify_points, away, f.cloud, f.camera, VerifyParams{});
+  EXPECT_EQ(out.anchor_facing, 0);
+}
+
+TEST(PoseDetection, SymmetricPairTableKeepsOneSpinSlice) {
+  // For the symmetric impactor only first points in one azimuth slice are stored.
+  const auto model = test::impactor_model();
+  EXPECT_GT(model->pair_first_points, 10u);
+  EXPECT_LT(model->pair_first_points, model->verify_points.size() / 2);
+}
+
 TEST(PoseDetection, FindsImpactorInNoiseFreeFrame) {
   const TestFrame f = render("azure-nfov", 700, false, 0);
   const auto model = test::impactor_model();
