@@ -128,6 +128,14 @@ struct AcquisitionConfig {
   /// reversed-axis poses of a half-hidden impactor). 0 = no gate.
   double max_turn_rate_deg_s = 90;
   double gate_margin_deg = 20;
+  /// Confirmation: a pose counts as `tracking` only when the previous frame (at most
+  /// `confirm_max_gap_ms` before) had a pose whose axis lies within `confirm_step_deg` +
+  /// `confirm_rate_deg_s` x the time between them; otherwise it is `unverified` for this frame
+  /// (one frame of latency after an acquisition; an ICP still converging on a moving cup is
+  /// not shown). 0 = no confirmation.
+  double confirm_step_deg = 1.0;
+  double confirm_rate_deg_s = 60;
+  double confirm_max_gap_ms = 100;
 };
 
 struct PipelineConfig {
@@ -163,6 +171,9 @@ class Pipeline {
   /// The last accepted instrument axis in the reference frame, and its time.
   std::optional<Eigen::Vector3d> accepted_axis_reference_;
   double accepted_t_ms_ = 0;
+  /// The previous frame's pose axis (reference frame, else camera) for the confirmation.
+  std::optional<Eigen::Vector3d> previous_axis_;
+  double previous_t_ms_ = 0;
 };
 
 /// Row-major 16 numbers of a pose (the JSON convention of the recording format).

@@ -215,9 +215,16 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& cloud,
       detector.accept = [&](const IcpResult& icp) {
         return accept(icp, verify(icp, cloud, depth_camera));
       };
-      const Detection d = detect(*model_, cloud, depth_camera, detector, params_.normals,
-                                 params_.icp, params_.verify, mask);
+      Detection d = detect(*model_, cloud, depth_camera, detector, params_.normals, params_.icp,
+                           params_.verify, mask);
       if (!d.found) continue;
+      // The detector polishes its candidates briefly; the pose it keeps gets a full ICP (a
+      // first acquisition of a moving cup was 10+ deg off after the short polish).
+      if (const IcpResult full =
+              refine_icp(*model_, d.icp.model_to_camera, cloud, depth_camera, params_.icp);
+          full.inliers >= params_.icp.min_inliers) {
+        d.icp = full;
+      }
       const Verification v = verify(d.icp, cloud, depth_camera);
       if (accept(d.icp, v)) {
         finish(d.icp, v, TrackStatus::tracking);
