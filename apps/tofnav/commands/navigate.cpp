@@ -19,30 +19,17 @@
 #include "calib/calibrated_source.hpp"
 #include "calib/rig_calibration.hpp"
 #include "command.hpp"
-#include "drf/marker_geometry_io.hpp"
-#include "io/mesh_io.hpp"
+#include "commands/tool_setup.hpp"
 #include "pipeline/frame_loop.hpp"
 #include "pipeline/navigation_run.hpp"
 #include "pipeline/pipeline.hpp"
-#include "pose/model.hpp"
 #include "sensor/recording.hpp"
-#include "sim/embedded_data.hpp"
-#include "sim/impactor.hpp"
 
 namespace tofnav::app {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-drf::MarkerGeometry built_in_tool(const std::string& name) {
-  const std::string file = "markers/" + name + ".json";
-  const auto text = sim::embedded_data(file);
-  if (!text) throw CommandError{"no built-in marker geometry '" + name + "' (data/" + file + ")"};
-  auto g = drf::parse_marker_geometry_json(*text, "built-in data/" + file);
-  if (!g) throw CommandError{g.error()};
-  return *g;
-}
 
 /// simulation.json beside a simulated recording: side and target of the scene.
 json simulation_metadata(const fs::path& dir) {
@@ -202,28 +189,9 @@ int run_navigate(const NavigateOptions& o) {
   }
 
   pipeline::PipelineConfig config;
-  if (o.tools.empty()) {
-    config.tools = {built_in_tool(o.reference), built_in_tool(o.pointer)};
-  } else {
-    for (const std::string& file : o.tools) {
-      auto g = drf::read_marker_geometry(file);
-      if (!g) throw CommandError{g.error()};
-      config.tools.push_back(*g);
-    }
-  }
+  config.tools = load_tools(o.tools, {o.reference, o.pointer});
   config.reference = o.reference;
-  geometry::Mesh mesh;
-  if (!o.model.empty() || info.models.count("impactor")) {
-    const fs::path path = !o.model.empty() ? fs::path(o.model) : info.models.at("impactor");
-    auto m = io::read_mesh(path);
-    if (!m) throw CommandError{m.error()};
-    mesh = std::move(*m);
-  } else {
-    mesh = sim::impactor_mesh();
-  }
-  auto model = pose::build_model(mesh);
-  if (!model) throw CommandError{"impactor model: " + model.error()};
-  config.instrument = std::make_shared<const pose::Model>(std::move(*model));
+  config.instrument = load_impactor_model(o.model, info);
 
   auto pipe = pipeline::Pipeline::create(info, std::move(config));
   if (!pipe) throw CommandError{pipe.error()};

@@ -16,15 +16,12 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "drf/marker_geometry_io.hpp"
+#include "commands/tool_setup.hpp"
 #include "drf/pose_error.hpp"
-#include "io/mesh_io.hpp"
 #include "pipeline/pipeline.hpp"
 #include "pose/evaluation.hpp"
 #include "pose/tracker.hpp"
 #include "sensor/recording.hpp"
-#include "sim/embedded_data.hpp"
-#include "sim/impactor.hpp"
 
 namespace tofnav::app {
 namespace {
@@ -41,15 +38,6 @@ nlohmann::ordered_json stats_json(const ErrorStats& s) {
 
 nlohmann::ordered_json pose_json(const Eigen::Isometry3d& pose) {
   return pipeline::row_major(pose);
-}
-
-drf::MarkerGeometry built_in_tool(const std::string& name) {
-  const std::string file = "markers/" + name + ".json";
-  const auto text = sim::embedded_data(file);
-  if (!text) throw CommandError{"no built-in marker geometry '" + name + "' (data/" + file + ")"};
-  auto g = drf::parse_marker_geometry_json(*text, "built-in data/" + file);
-  if (!g) throw CommandError{g.error()};
-  return *g;
 }
 
 /// The ground-truth object of a marker tool: its own name, else the simulator's ("drf" for the
@@ -77,41 +65,15 @@ int run(const Options& o) {
   auto source = sensor::open_source(o.dir);
   if (!source) throw CommandError{source.error()};
   const sensor::SourceInfo& info = (*source)->info();
-  geometry::Mesh mesh;
-  std::string model_name = "built-in impactor";
-  std::filesystem::path model_path = o.model;
-  if (model_path.empty()) {
-    if (auto it = info.models.find("impactor"); it != info.models.end()) model_path = it->second;
-  }
-  if (!model_path.empty()) {
-    auto m = io::read_mesh(model_path);
-    if (!m) throw CommandError{m.error()};
-    mesh = std::move(*m);
-    model_name = model_path.string();
-  } else {
-    mesh = sim::impactor_mesh();
-  }
-  auto model = pose::build_model(mesh);
-  if (!model) throw CommandError{model_name + ": " + model.error()};
-
   pipeline::PipelineConfig config;
-  if (o.tools.empty()) {
-    config.tools = {built_in_tool("pelvic-drf"), built_in_tool("femoral-drf"),
-                    built_in_tool("pointer")};
-  } else {
-    for (const std::string& file : o.tools) {
-      auto g = drf::read_marker_geometry(file);
-      if (!g) throw CommandError{g.error()};
-      config.tools.push_back(*g);
-    }
-  }
+  config.tools = load_tools(o.tools, {"pelvic-drf", "femoral-drf", "pointer"});
   config.reference = o.reference;
   for (const drf::MarkerGeometry& g : config.tools) {
     // Without rim depth a centre lies its plate offset in front of the ring around its blob.
     if (g.name == o.reference && g.plate_offset)
       config.drf.centers.fallback_offset = *g.plate_offset;
   }
-  config.instrument = std::make_shared<const pose::Model>(std::move(*model));
+  config.instrument = load_impactor_model(o.model, info);
   auto pipe = pipeline::Pipeline::create(info, std::move(config));
   if (!pipe) throw CommandError{pipe.error()};
   const std::vector<drf::MarkerGeometry>& tools = pipe->config().tools;

@@ -1,0 +1,58 @@
+#include "commands/tool_setup.hpp"
+
+#include <filesystem>
+
+#include "command.hpp"
+#include "drf/marker_geometry_io.hpp"
+#include "io/mesh_io.hpp"
+#include "sim/embedded_data.hpp"
+#include "sim/impactor.hpp"
+
+namespace tofnav::app {
+
+drf::MarkerGeometry built_in_tool(const std::string& name) {
+  const std::string file = "markers/" + name + ".json";
+  const auto text = sim::embedded_data(file);
+  if (!text) throw CommandError{"no built-in marker geometry '" + name + "' (data/" + file + ")"};
+  auto g = drf::parse_marker_geometry_json(*text, "built-in data/" + file);
+  if (!g) throw CommandError{g.error()};
+  return *g;
+}
+
+std::vector<drf::MarkerGeometry> load_tools(const std::vector<std::string>& files,
+                                            const std::vector<std::string>& defaults) {
+  std::vector<drf::MarkerGeometry> tools;
+  if (files.empty()) {
+    for (const std::string& name : defaults) tools.push_back(built_in_tool(name));
+    return tools;
+  }
+  for (const std::string& file : files) {
+    auto g = drf::read_marker_geometry(file);
+    if (!g) throw CommandError{g.error()};
+    tools.push_back(*g);
+  }
+  return tools;
+}
+
+std::shared_ptr<const pose::Model> load_impactor_model(const std::string& mesh_file,
+                                                       const sensor::SourceInfo& info) {
+  std::filesystem::path path = mesh_file;
+  if (path.empty()) {
+    if (auto it = info.models.find("impactor"); it != info.models.end()) path = it->second;
+  }
+  geometry::Mesh mesh;
+  std::string name = "built-in impactor";
+  if (!path.empty()) {
+    auto m = io::read_mesh(path);
+    if (!m) throw CommandError{m.error()};
+    mesh = std::move(*m);
+    name = path.string();
+  } else {
+    mesh = sim::impactor_mesh();
+  }
+  auto model = pose::build_model(mesh);
+  if (!model) throw CommandError{"impactor model " + name + ": " + model.error()};
+  return std::make_shared<const pose::Model>(std::move(*model));
+}
+
+}  // namespace tofnav::app

@@ -1,0 +1,29 @@
+#pragma once
+// What `tofnav navigate` and `tofnav track` both need before their Pipeline: the marker tools
+// (built-in geometries or files) and the markerless impactor model. Failures throw
+// CommandError naming the file and the problem.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "drf/marker_geometry.hpp"
+#include "pose/model.hpp"
+#include "sensor/frame_source.hpp"
+
+namespace tofnav::app {
+
+/// The built-in marker geometry `name` (data/markers/<name>.json).
+drf::MarkerGeometry built_in_tool(const std::string& name);
+
+/// The geometries in `files` (marker JSON or Atracsys .ini), or the built-ins `defaults` when
+/// there are no files.
+std::vector<drf::MarkerGeometry> load_tools(const std::vector<std::string>& files,
+                                            const std::vector<std::string>& defaults);
+
+/// The impactor model from `mesh_file`, else the source's `impactor` model, else the
+/// built-in impactor mesh.
+std::shared_ptr<const pose::Model> load_impactor_model(const std::string& mesh_file,
+                                                       const sensor::SourceInfo& info);
+
+}  // namespace tofnav::app
