@@ -17,8 +17,8 @@ struct NavigateOptions {
   std::vector<std::string> tools;  ///< marker geometry files; default the built-ins
   std::string reference = "pelvic-drf";
   std::string pointer = "pointer";
-  std::string plan;   ///< landmarks from a plan JSON instead of the pointer
-  std::string model;  ///< impactor mesh; default the recording's / built-in
+  std::string plan;         ///< landmarks from a plan JSON instead of the pointer
+  std::string model;        ///< impactor mesh; default the recording's / built-in
   std::string calibration;  ///< rig calibration JSON (`tofnav calibrate`): rig + depth correction
   bool json = false;
   bool resume = false;
