@@ -69,25 +69,14 @@ Eigen::Vector3d Board::corner(int id) const {
 }
 
 Result<Board> parse_board(std::string_view json_text, const std::string& origin) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    return fail(origin + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
-  try {
-    return parse(j);
-  } catch (const detail::FieldError& e) {
-    return fail(origin + ": " + e.message);
-  }
+  return detail::parse_json_text<Board>(json_text, origin,
+                                        [](const nlohmann::json& j) { return parse(j); });
 }
 
 Result<Board> load_board(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(path.string() + ": cannot open the board file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_board(text.str(), path.string());
+  return detail::load_json_file<Board>(
+      path, "board file",
+      [](std::string_view text, const std::string& origin) { return parse_board(text, origin); });
 }
 
 std::string board_to_json(const Board& b) {

@@ -3,9 +3,15 @@
 // throws FieldError inside a .cpp and turns it into an Error (prefixed with the file) at the API.
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
+
+#include "core/result.hpp"
 
 namespace tofnav::calib::detail {
 
@@ -57,6 +63,35 @@ inline int get_int(const nlohmann::json& v, const std::string& where, int min, i
 inline std::string get_string(const nlohmann::json& v, const std::string& where) {
   if (!v.is_string()) field_error(where, std::string("expected a string, got ") + v.type_name());
   return v.get<std::string>();
+}
+
+/// Parses `text` as JSON and hands it to `parse` (which throws FieldError); errors are prefixed
+/// with `origin` (the file).
+template <class T, class Parse>
+Result<T> parse_json_text(std::string_view text, const std::string& origin, Parse&& parse) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    return fail(origin + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+  }
+  try {
+    return parse(j);
+  } catch (const FieldError& e) {
+    return fail(origin + ": " + e.message);
+  }
+}
+
+/// Reads the whole file (`what` names it in the error when it cannot be opened) and hands
+/// the text to `parse_text(text, origin)`.
+template <class T, class ParseText>
+Result<T> load_json_file(const std::filesystem::path& path, const std::string& what,
+                         ParseText&& parse_text) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(path.string() + ": cannot open the " + what);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_text(text.str(), path.string());
 }
 
 }  // namespace tofnav::calib::detail

@@ -125,25 +125,15 @@ RigCalibration parse(const nlohmann::json& j) {
 }  // namespace
 
 Result<RigCalibration> parse_rig_calibration(std::string_view text, const std::string& origin) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    return fail(origin + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
-  }
-  try {
-    return parse(j);
-  } catch (const detail::FieldError& e) {
-    return fail(origin + ": " + e.message);
-  }
+  return detail::parse_json_text<RigCalibration>(text, origin,
+                                                 [](const nlohmann::json& j) { return parse(j); });
 }
 
 Result<RigCalibration> load_rig_calibration(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return fail(path.string() + ": cannot open the rig calibration");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_rig_calibration(text.str(), path.string());
+  return detail::load_json_file<RigCalibration>(
+      path, "rig calibration", [](std::string_view text, const std::string& origin) {
+        return parse_rig_calibration(text, origin);
+      });
 }
 
 std::string rig_calibration_json(const RigCalibration& c, const std::string& report_json) {
