@@ -212,7 +212,7 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
 
     if (drf_ && r.instrument.status == TrackStatus::tracking &&
         r.reference_status == TrackStatus::tracking) {
-      r.impactor_to_reference = r.reference_to_camera.inverse() * r.instrument.model_to_camera;
+      r.impactor_to_reference = camera_to_reference * r.instrument.model_to_camera;
     }
   }
   r.times.total_ms = ms_since(start);

@@ -1,6 +1,4 @@
 // `tofnav inspect` end to end: runs the binary and checks its output and exit code.
-#include <sys/wait.h>
-#include <cstdio>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -8,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "header_counts.hpp"
+#include "support/command.hpp"
 #include "support/data.hpp"
 
 namespace tofnav {
@@ -15,22 +14,10 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;  // stdout and stderr
-};
+using test::CommandRun;
 
 CommandRun run_inspect(const std::string& args) {
-  const std::string cmd = std::string(TOFNAV_EXE) + " inspect " + args + " 2>&1";
-  CommandRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::run_command(std::string(TOFNAV_EXE) + " inspect " + args + " 2>&1");
 }
 
 TEST(Inspect, JsonCountsMatchTheHeaders) {

@@ -1,32 +1,20 @@
 // `tofnav match` end to end: runs the binary, checks the JSON, the truth errors and failures.
-#include <sys/wait.h>
-#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "support/command.hpp"
 #include "support/data.hpp"
 
 namespace tofnav {
 namespace {
 
-struct CommandRun {
-  int exit_code = -1;
-  std::string out;
-};
+using test::CommandRun;
 
 CommandRun run_match(const std::string& args, bool with_stderr = true) {
-  const std::string cmd = std::string(TOFNAV_EXE) + " match " + args + (with_stderr ? " 2>&1" : "");
-  CommandRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return test::run_command(std::string(TOFNAV_EXE) + " match " + args +
+                           (with_stderr ? " 2>&1" : ""));
 }
 
 TEST(MatchCommand, MilkJsonWithTruth) {
