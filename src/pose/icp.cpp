@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 
 #include "pose/projector.hpp"
+#include "pose/self_occlusion.hpp"
 
 namespace tofnav::pose {
 
@@ -26,7 +27,22 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
   double gate = params.initial_gate_mm;
   const int radius = params.search_radius_px;
   const double lever = std::max(1.0, 0.5 * model.diameter);
+  // Self-occlusion, recomputed when the pose has moved by more than a sampling step.
+  SelfOcclusion occlusion;
+  std::vector<std::uint8_t> visible;
+  Eigen::Isometry3d visibility_pose = initial;
+  bool have_visibility = false;
   for (int iteration = 0; iteration < params.max_iterations; ++iteration) {
+    if (params.self_occlusion) {
+      const Eigen::Isometry3d delta = visibility_pose.inverse() * result.model_to_camera;
+      const double moved = (delta * model.centre - model.centre).norm() +
+                           Eigen::AngleAxisd(delta.linear()).angle() * lever;
+      if (!have_visibility || moved > model.sample_step_mm) {
+        occlusion.compute(model, result.model_to_camera, camera, subset, visible);
+        visibility_pose = result.model_to_camera;
+        have_visibility = true;
+      }
+    }
     const Eigen::Matrix3f r = result.model_to_camera.linear().cast<float>();
     const Eigen::Vector3f t = result.model_to_camera.translation().cast<float>();
     const Eigen::Vector3d c = result.model_to_camera * model.centre;
@@ -40,14 +56,25 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
       const std::size_t i = subset != nullptr ? (*subset)[k] : k;
       const Eigen::Vector3f p = r * model.points[i] + t;
       const Eigen::Vector3f n = r * model.normals[i];
-      if (n.dot(p) >= 0) continue;  // faces away from the camera
+      if (n.dot(p) >= 0) continue;                       // faces away from the camera
+      if (have_visibility && visible[k] == 0) continue;  // hidden by the model itself
       int x, y;
       if (!projector.pixel(p, x, y)) continue;
-      // Projective association: the nearest measured point in a small window.
+      // Projective association: the measured point at the projection when it is within the
+      // gate, else the nearest in a small window (silhouettes, holes). Always taking the
+      // nearest of the window would pick, of 9 noisy depths, the one closest to the model:
+      // on a noisy sensor the fit then follows the model wherever it is.
       float best = gate_sq;
       const Eigen::Vector3f* partner = nullptr;
-      for (int v = std::max(0, y - radius); v <= std::min(cloud.height - 1, y + radius); ++v) {
-        for (int u = std::max(0, x - radius); u <= std::min(cloud.width - 1, x + radius); ++u) {
+      if (const std::size_t centre = static_cast<std::size_t>(y) * cloud.width + x;
+          (foreground == nullptr || (*foreground)[centre] != 0) &&
+          camera::OrganizedCloud::valid(cloud.points[centre]) &&
+          (cloud.points[centre] - p).squaredNorm() < gate_sq) {
+        partner = &cloud.points[centre];
+      }
+      const int window = partner == nullptr ? radius : -1;  // -1: no window search
+      for (int v = std::max(0, y - window); v <= std::min(cloud.height - 1, y + window); ++v) {
+        for (int u = std::max(0, x - window); u <= std::min(cloud.width - 1, x + window); ++u) {
           const std::size_t idx = static_cast<std::size_t>(v) * cloud.width + u;
           if (foreground != nullptr && (*foreground)[idx] == 0) continue;
           const Eigen::Vector3f& s = cloud.points[idx];
@@ -76,8 +103,15 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
       result.converged = false;
       return result;
     }
-    // Levenberg damping keeps the unobservable directions (spin of a symmetric model) still.
-    h.diagonal().array() += params.damping * h.trace() + 1e-9;
+    // Levenberg damping keeps the weakly observed directions still; the spin of a symmetric
+    // model about its axis is not observed at all: it is pinned (noise would turn it freely
+    // and keep the iteration from converging).
+    const double trace = h.trace();
+    h.diagonal().array() += params.damping * trace + 1e-9;
+    if (model.symmetric) {
+      const Eigen::Vector3d axis = result.model_to_camera.linear() * model.symmetry_axis;
+      h.topLeftCorner<3, 3>().noalias() += trace * axis * axis.transpose();
+    }
     const Vector6d xi = h.ldlt().solve(g);
     if (!xi.allFinite()) {
       result.converged = false;

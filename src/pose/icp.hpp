@@ -23,6 +23,9 @@ struct IcpParams {
   double converged_mm = 0.005;  ///< step below it (translation and rotation x diameter) stops
   double damping = 1e-6;        ///< Levenberg damping relative to the Hessian's trace
   int min_inliers = 12;
+  /// Model points hidden behind the model's own surface (the inside of the cup behind its
+  /// rim) take no part (see SelfOcclusion).
+  bool self_occlusion = true;
 };
 
 struct IcpResult {

@@ -101,7 +101,7 @@ void InstrumentTracker::reset() {
 }
 
 bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) const {
-  return v.facing >= params_.min_facing_share * static_cast<double>(model_->verify_points.size()) &&
+  return v.in_view >= params_.min_facing_share * static_cast<double>(model_->verify_points.size()) &&
          icp.inliers >= params_.icp.min_inliers && v.score >= params_.min_score &&
          v.support_share >= params_.min_support_share &&
          v.violation_share <= params_.max_violation_share &&
@@ -116,7 +116,7 @@ bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) cons
 bool InstrumentTracker::anchor_ok(const Verification& v) const {
   const double n = model_->anchor_verify_points;
   if (n == 0) return true;
-  if (v.anchor_facing < params_.min_anchor_facing * n) return false;  // out of view
+  if (v.anchor_in_view < params_.min_anchor_facing * n) return false;  // out of view
   const bool hidden = v.anchor_occluded >= params_.min_anchor_occluded * v.anchor_facing;
   if (!hidden) {
     return v.anchor_score >= params_.min_anchor_score &&
@@ -137,28 +137,45 @@ Verification InstrumentTracker::verify(const IcpResult& icp, const camera::Organ
   // The tolerance follows the measured noise (ICP residual) where it is larger.
   const double z = std::max(1.0, (icp.model_to_camera * model_->centre).z());
   VerifyParams vp = params_.verify;
-  if (noise_) vp.tolerance_mm = std::max(saved_tolerance_mm_, 3.0 * noise_(z));
+  vp.self_occlusion = true;
+  if (noise_) {
+    const double noise = noise_(z);
+    vp.tolerance_mm = std::max(saved_tolerance_mm_, 3.0 * noise);
+    // Measured normals over a baseline that the noise does not swamp.
+    vp.normal_baseline_mm = std::max(vp.normal_baseline_mm, params_.normal_baseline_noise * noise);
+  }
   const double base = vp.tolerance_mm + vp.tolerance_rel * z;
   const double scale = std::max(1.0, params_.noise_tolerance_factor * icp.rms_mm / base);
   return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp, scale);
 }
 
-PoseResult InstrumentTracker::process(const camera::OrganizedCloud& cloud,
+PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
                                       const camera::PinholeCamera& depth_camera, double t_ms,
                                       const FrameHints& hints) {
   const auto start = std::chrono::steady_clock::now();
   PoseResult out;
-  if (cloud.width != depth_camera.width || cloud.height != depth_camera.height) {
+  if (raw_cloud.width != depth_camera.width || raw_cloud.height != depth_camera.height) {
     throw std::invalid_argument("InstrumentTracker: cloud and camera sizes differ");
   }
-  if (hints.foreground != nullptr && hints.foreground->size() != cloud.points.size()) {
+  if (hints.foreground != nullptr && hints.foreground->size() != raw_cloud.points.size()) {
     throw std::invalid_argument("InstrumentTracker: foreground mask size differs from the cloud");
   }
   // Tolerances follow the measured noise of this frame (ToF sensors differ by 10x), in
-  // the working volume; each pose is verified with the noise at its own depth.
-  const NoiseProfile profile(cloud);
-  noise_ = [&profile](double z) { return profile.at(z); };
-  const double noise = profile.within(params_.max_depth_mm);
+  // the working volume; each pose is verified with the noise at its own depth. A noisy
+  // frame is smoothed first (edge-preserving), and the tolerances follow the noise left.
+  const NoiseProfile profile(raw_cloud);
+  double noise = profile.within(params_.max_depth_mm);
+  camera::OrganizedCloud smoothed;
+  double noise_scale = 1.0;
+  if (params_.denoise_above_mm > 0 && noise > params_.denoise_above_mm) {
+    smoothed = denoise_depth(raw_cloud, [&profile](double z) { return profile.at(z); },
+                             params_.denoise);
+    noise_scale = denoised_noise_factor(params_.denoise);
+    noise *= noise_scale;
+  }
+  const camera::OrganizedCloud& cloud = smoothed.points.empty() ? raw_cloud : smoothed;
+  noise_ = [&profile, noise_scale](double z) { return noise_scale * profile.at(z); };
+  out.denoised = !smoothed.points.empty();
   TrackerParams tuned = params_;
   tuned.verify.tolerance_mm = std::max(params_.verify.tolerance_mm, 3.0 * noise);
   tuned.icp.min_gate_mm = std::max(params_.icp.min_gate_mm, 3.0 * noise);

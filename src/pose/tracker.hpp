@@ -16,6 +16,7 @@
 #include "camera/cloud.hpp"
 #include "camera/pinhole.hpp"
 #include "core/track_status.hpp"
+#include "pose/denoise.hpp"
 #include "pose/detector.hpp"
 #include "pose/icp.hpp"
 #include "pose/model.hpp"
@@ -45,6 +46,7 @@ struct PoseResult {
   double inlier_rms_mm = 0;                                ///< ICP residual RMS over its inliers
   int inliers = 0;
   bool redetected = false;  ///< detection ran in this frame
+  bool denoised = false;    ///< the frame was smoothed first (TrackerParams::denoise_above_mm)
   double ms = 0;            ///< time spent in process()
 };
 
@@ -91,13 +93,21 @@ struct TrackerParams {
   double max_track_step_mm = 60, max_track_step_deg = 25;
   /// Detection rounds (new random seed each) before a frame is given up.
   int detection_rounds = 2;
+  /// Frames whose depth noise in the working volume exceeds this (mm, 1 sigma, measured on
+  /// the frame) are smoothed edge-preservingly before detection, tracking and verification
+  /// (0 = never). Azure-class sensors measure about 2 mm, pmd-class 10-20 mm.
+  double denoise_above_mm = 4.0;
+  /// The verification's measured-normal baseline grows to this x the depth noise.
+  double normal_baseline_noise = 6.0;
+  DenoiseParams denoise;
 };
 
 class InstrumentTracker {
  public:
   InstrumentTracker(std::shared_ptr<const Model> model, const TrackerParams& params = {});
-  PoseResult process(const camera::OrganizedCloud& cloud, const camera::PinholeCamera& depth_camera,
-                     double t_ms, const FrameHints& hints = {});
+  PoseResult process(const camera::OrganizedCloud& raw_cloud,
+                     const camera::PinholeCamera& depth_camera, double t_ms,
+                     const FrameHints& hints = {});
   void reset();
 
  private:

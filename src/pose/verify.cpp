@@ -6,6 +6,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "pose/projector.hpp"
+#include "pose/self_occlusion.hpp"
 
 namespace tofnav::pose {
 namespace {
@@ -44,6 +45,12 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
   Eigen::Vector3f normal_sum = Eigen::Vector3f::Zero();
   Eigen::Matrix3f normal_moments = Eigen::Matrix3f::Zero();
   const std::size_t n = indices.empty() ? model.points.size() : indices.size();
+  std::vector<std::uint8_t> visible;
+  if (params.self_occlusion) {
+    SelfOcclusion occlusion;
+    occlusion.compute(model, model_to_camera, camera, indices.empty() ? nullptr : &indices,
+                      visible);
+  }
   for (std::size_t k = 0; k < n; ++k) {
     const std::uint32_t i = indices.empty() ? static_cast<std::uint32_t>(k) : indices[k];
     const Eigen::Vector3f p = r * model.points[i] + t;
@@ -51,8 +58,11 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
     if (normal.dot(p) > params.max_normal_cos * p.norm()) continue;  // faces away
     int x, y;
     if (!projector.pixel(p, x, y)) continue;
-    ++v.facing;
     const bool anchor = !model.anchor.empty() && model.anchor[i] != 0;
+    ++v.in_view;
+    v.anchor_in_view += anchor;
+    if (!visible.empty() && visible[k] == 0) continue;  // hidden by the model itself
+    ++v.facing;
     v.anchor_facing += anchor;
     const Eigen::Vector3f& m = cloud.at(x, y);
     if (!camera::OrganizedCloud::valid(m)) {
@@ -63,12 +73,14 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
     const float tol = float(tolerance_scale * (params.tolerance_mm + params.tolerance_rel * p.z()));
     const float dz = m.z() - p.z();
     if (dz > tol) {
-      // Free space only when no measurement within one pixel reaches the model point: a
-      // point rounded across a silhouette is not a violation.
+      // Free space only when no measurement within one pixel (or, on a noisy sensor, within
+      // half the tolerance sideways) reaches the model point: a point rounded across a
+      // silhouette is not a violation.
+      const int reach = std::max(1, static_cast<int>(std::lround(0.5 * tol * camera.fx / p.z())));
       bool near_surface = false;
-      for (int yy = std::max(0, y - 1); yy <= std::min(cloud.height - 1, y + 1) && !near_surface;
-           ++yy)
-        for (int xx = std::max(0, x - 1); xx <= std::min(cloud.width - 1, x + 1); ++xx) {
+      for (int yy = std::max(0, y - reach);
+           yy <= std::min(cloud.height - 1, y + reach) && !near_surface; ++yy)
+        for (int xx = std::max(0, x - reach); xx <= std::min(cloud.width - 1, x + reach); ++xx) {
           const Eigen::Vector3f& q = cloud.at(xx, yy);
           if (camera::OrganizedCloud::valid(q) && q.z() - p.z() <= tol) near_surface = true;
         }

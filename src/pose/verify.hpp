@@ -33,10 +33,16 @@ struct VerifyParams {
   /// ... by more than this x the tolerance (the model's own shaft seen against its cup's
   /// inside has a few mm of depth behind it, not tens).
   double contour_margin = 1.0;
+  /// Leave out the model points the model itself hides (see SelfOcclusion): they are neither
+  /// facing, supported nor occluded. Costs a z-buffer per call: for final checks, not for
+  /// the detector's thousands of hypotheses.
+  bool self_occlusion = false;
 };
 
 struct Verification {
-  int facing = 0;             ///< model points facing the camera inside the image
+  int facing = 0;             ///< model points facing the camera inside the image (and, with
+                              ///< VerifyParams::self_occlusion, not hidden by the model)
+  int in_view = 0;            ///< model points facing the camera inside the image
   int supported = 0;          ///< measured surface within tolerance
   int violated = 0;           ///< measured surface behind the model (free space)
   int missing = 0;            ///< no measurement at the pixel
@@ -57,6 +63,7 @@ struct Verification {
   double constraint = 0;
   /// The same counts over the anchor region of the model (Model::anchor): the reference
   /// point must be seen, not only some stretch of shaft that any cylinder matches.
+  int anchor_in_view = 0;  ///< anchor points facing the camera in the image, hidden or not
   int anchor_facing = 0, anchor_supported = 0, anchor_violated = 0, anchor_misaligned = 0,
       anchor_missing = 0, anchor_occluded = 0;
   /// Anchor points occluded by a surface less than a tenth of the model's diameter in front:

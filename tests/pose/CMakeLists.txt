@@ -7,7 +7,7 @@ tofnav_add_test(pose_cloud_tests
   DEPS tofnav::pose tofnav::io)
 if(TARGET tofnav_sim)
   tofnav_add_test(pose_sim_tests
-    SOURCES detection_test.cpp
+    SOURCES detection_test.cpp noisy_depth_test.cpp
     DEPS tofnav::pose tofnav::sim)
   tofnav_add_test(pose_acceptance_tests
     SOURCES acceptance_test.cpp

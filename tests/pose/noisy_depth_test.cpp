@@ -1,0 +1,187 @@
+// Pose estimation on a noisy, low-resolution ToF frame (the pmd-224 class: 5-10 mm of depth
+// noise on 2-5 mm pixels), and the pieces it needs: the model's self-occlusion against an
+// exact ray cast of the impactor mesh, edge-preserving smoothing on an analytic step, and the
+// tracker held at the true pose of simulated frames with the simulator's random noise (its
+// systematic distance error is the distance calibration's job, issue 7).
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "core/stats.hpp"
+#include "pose/denoise.hpp"
+#include "pose/self_occlusion.hpp"
+#include "pose/tracker.hpp"
+#include "run_scene.hpp"
+#include "sim/scene.hpp"
+#include "synthetic.hpp"
+
+namespace tofnav::pose {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// Distance along the ray from the origin through `dir` to the first triangle of `mesh`
+/// (posed by `pose`), Moller-Trumbore; infinity when none.
+double first_hit(const geometry::Mesh& mesh, const Eigen::Isometry3d& pose,
+                 const Eigen::Vector3d& dir) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto& f : mesh.faces) {
+    const Eigen::Vector3d a = pose * mesh.vertices[f[0]].cast<double>();
+    const Eigen::Vector3d b = pose * mesh.vertices[f[1]].cast<double>();
+    const Eigen::Vector3d c = pose * mesh.vertices[f[2]].cast<double>();
+    const Eigen::Vector3d e1 = b - a, e2 = c - a;
+    const Eigen::Vector3d p = dir.cross(e2);
+    const double det = e1.dot(p);
+    if (std::abs(det) < 1e-12) continue;
+    const Eigen::Vector3d s = -a;
+    const double u = s.dot(p) / det;
+    if (u < 0 || u > 1) continue;
+    const Eigen::Vector3d q = s.cross(e1);
+    const double v = dir.dot(q) / det;
+    if (v < 0 || u + v > 1) continue;
+    const double t = e2.dot(q) / det;
+    if (t > 0 && t < best) best = t;
+  }
+  return best;
+}
+
+TEST(SelfOcclusion, AgreesWithAnExactRayCastOfTheImpactor) {
+  const auto model = test::impactor_model();
+  const geometry::Mesh mesh = sim::impactor_mesh();
+  const camera::PinholeCamera cam = camera::PinholeCamera::from_fov(224, 172, 62.0, 45.0);
+  // Cup opening towards the camera (its inside in view) and away from it (inside hidden).
+  for (const double tilt : {-50.0, 130.0}) {
+    for (const double distance : {500.0, 1000.0}) {
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.linear() = Eigen::AngleAxisd(tilt * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      pose.translation() = Eigen::Vector3d(0, 0, distance);
+      SelfOcclusion occlusion;
+      std::vector<std::uint8_t> visible;
+      occlusion.compute(*model, pose, cam, &model->verify_points, visible);
+      int seen = 0, seen_kept = 0, deep = 0, deep_hidden = 0;
+      for (std::size_t k = 0; k < model->verify_points.size(); ++k) {
+        const std::uint32_t i = model->verify_points[k];
+        const Eigen::Vector3d p = pose * model->points[i].cast<double>();
+        const Eigen::Vector3d n = pose.linear() * model->normals[i].cast<double>();
+        if (n.dot(p) >= 0) continue;
+        const Eigen::Vector2d px = cam.project(p);
+        if (!(px.x() > 0.5 && px.y() > 0.5 && px.x() < cam.width - 1.5 &&
+              px.y() < cam.height - 1.5))
+          continue;  // outside the image (or on its border row)
+        const double hidden_by = p.norm() - first_hit(mesh, pose, p.normalized());
+        // Seen clearly: not at grazing incidence, where a point z-buffer cannot be exact.
+        if (hidden_by < 1.0 && -n.dot(p) / p.norm() > 0.3) {
+          ++seen;
+          seen_kept += visible[k];
+        } else if (hidden_by > 15.0) {
+          ++deep;
+          deep_hidden += 1 - visible[k];
+        }
+      }
+      std::printf(
+          "tilt %.0f distance %.0f: clearly visible %d kept %d, hidden > 15 mm %d found %d\n", tilt,
+          distance, seen, seen_kept, deep, deep_hidden);
+      // A point z-buffer is approximate: most of what is clearly seen is kept, most of what
+      // lies deep behind the model's own surface (the inside of the cup) is found.
+      ASSERT_GT(seen, 50);
+      EXPECT_GE(seen_kept, 0.9 * seen) << tilt << " " << distance;
+      if (deep > 0) {
+        EXPECT_GE(deep_hidden, 0.6 * deep) << tilt << " " << distance;
+      }
+    }
+  }
+}
+
+TEST(Denoise, ReducesNoiseAsPredictedAndKeepsADepthStepSharp) {
+  const camera::PinholeCamera cam = test::test_camera();
+  // A plane at 600 mm, its right half a 100 mm step nearer.
+  camera::OrganizedCloud cloud = test::cast(cam, [&](const Eigen::Vector3d& ray) {
+    return std::optional<double>(ray.x() > 0 ? 500.0 : 600.0);
+  });
+  const double sigma = 8.0;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> noise(0.0, sigma);
+  camera::OrganizedCloud noisy = cloud;
+  for (auto& p : noisy.points) p *= float((p.z() + noise(rng)) / p.z());
+  const DenoiseParams params;
+  const camera::OrganizedCloud smoothed = denoise_depth(
+      noisy, [&](double) { return sigma; }, params);
+  std::vector<double> inner, edge;
+  const int r = params.radius_px;
+  for (int y = r; y < cam.height - r; ++y)
+    for (int x = r; x < cam.width - r; ++x) {
+      const double truth = cloud.at(x, y).z();
+      const double e = smoothed.at(x, y).z() - truth;
+      const bool near_step = std::abs(x - cam.cx) <= r + 1;
+      if (near_step) {
+        edge.push_back(std::abs(e));
+      } else {
+        inner.push_back(e);
+      }
+    }
+  const double expected = sigma * denoised_noise_factor(params);
+  const double inner_sd = summarize(inner).rms;
+  std::printf("noise %.1f mm -> %.2f mm (predicted %.2f); at the step: rms %.2f max %.2f mm\n",
+              sigma, inner_sd, expected, summarize(edge).rms, summarize(edge).max);
+  EXPECT_NEAR(inner_sd, expected, 0.15 * expected);
+  // Pixels next to the step keep their side's depth: the 100 mm step is not smeared.
+  EXPECT_LT(summarize(edge).max, 4.0 * sigma);
+  EXPECT_LT(summarize(edge).rms, 1.5 * sigma);
+}
+
+TEST(NoisyDepth, TrackerHoldsTheTruePoseOnPmd224Frames) {
+  // Every frame tracked from the true pose as prediction (no detection): the pose stays on
+  // the cup. Before the self-occlusion and centre-pixel association, ICP slid 10-12 mm
+  // towards the camera on these frames.
+  for (const double distance : {400.0, 1000.0}) {
+    sim::SceneRequest request;
+    request.preset = "pmd-224";
+    request.distance_mm = distance;
+    request.frames = 6;
+    request.color = false;
+    sim::RenderOptions options = sim::render_options(request);
+    options.systematic_error = false;
+    auto scene = sim::build_scene(request);
+    ASSERT_TRUE(scene.ok()) << scene.error();
+    auto source = sim::make_simulated_source(std::move(scene.value()), request.preset, options);
+    ASSERT_TRUE(source.ok()) << source.error();
+    const sensor::SourceInfo info = (*source)->info();
+    const camera::RayTable rays(info.rig.depth);
+    std::vector<double> centre, axis;
+    int tracked = 0;
+    while (auto next = (*source)->next()) {
+      ASSERT_TRUE(next->ok()) << next->error();
+      const sensor::Frame& frame = next->value();
+      const Eigen::Isometry3d truth = frame.truth->objects.at("impactor").to_camera;
+      InstrumentTracker tracker(test::impactor_model());
+      FrameHints hints;
+      hints.predicted_model_to_camera = truth;
+      hints.allow_detection = false;
+      const PoseResult r =
+          tracker.process(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm),
+                          info.rig.depth, frame.t_ms, hints);
+      EXPECT_TRUE(r.denoised);
+      if (r.status != TrackStatus::tracking) continue;
+      ++tracked;
+      const PoseError e = pose_error(r.model_to_camera, truth);
+      centre.push_back(e.centre_mm);
+      axis.push_back(e.axis_deg);
+    }
+    const ErrorStats c = summarize(centre), a = summarize(axis);
+    std::printf(
+        "pmd-224 %.0f mm: tracked %d/6, centre rms %.2f max %.2f mm, axis rms %.2f max %.2f deg\n",
+        distance, tracked, c.rms, c.max, a.rms, a.max);
+    // At 1000 mm (5.4 mm pixels, the cup 10 pixels wide) the cup's own check fails on some
+    // frames (its free-space violations at the rim): most frames must hold.
+    EXPECT_GE(tracked, distance < 700 ? 6 : 4) << distance;
+    EXPECT_LT(c.rms, distance < 700 ? 4.0 : 8.0) << distance;
+    EXPECT_LT(c.max, 10.0) << distance;
+    EXPECT_LT(a.rms, 1.5) << distance;
+  }
+}
+
+}  // namespace
+}  // namespace tofnav::pose
