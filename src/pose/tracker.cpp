@@ -101,7 +101,8 @@ void InstrumentTracker::reset() {
 }
 
 bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) const {
-  return v.in_view >= params_.min_facing_share * static_cast<double>(model_->verify_points.size()) &&
+  return v.in_view >=
+             params_.min_facing_share * static_cast<double>(model_->verify_points.size()) &&
          icp.inliers >= params_.icp.min_inliers && v.score >= params_.min_score &&
          v.support_share >= params_.min_support_share &&
          v.violation_share <= params_.max_violation_share &&
@@ -138,6 +139,7 @@ Verification InstrumentTracker::verify(const IcpResult& icp, const camera::Organ
   const double z = std::max(1.0, (icp.model_to_camera * model_->centre).z());
   VerifyParams vp = params_.verify;
   vp.self_occlusion = true;
+  vp.discontinuity_neutral = denoised_;
   if (noise_) {
     const double noise = noise_(z);
     vp.tolerance_mm = std::max(saved_tolerance_mm_, 3.0 * noise);
@@ -168,14 +170,14 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   camera::OrganizedCloud smoothed;
   double noise_scale = 1.0;
   if (params_.denoise_above_mm > 0 && noise > params_.denoise_above_mm) {
-    smoothed = denoise_depth(raw_cloud, [&profile](double z) { return profile.at(z); },
-                             params_.denoise);
+    smoothed = denoise_depth(
+        raw_cloud, [&profile](double z) { return profile.at(z); }, params_.denoise);
     noise_scale = denoised_noise_factor(params_.denoise);
     noise *= noise_scale;
   }
   const camera::OrganizedCloud& cloud = smoothed.points.empty() ? raw_cloud : smoothed;
   noise_ = [&profile, noise_scale](double z) { return noise_scale * profile.at(z); };
-  out.denoised = !smoothed.points.empty();
+  out.denoised = denoised_ = !smoothed.points.empty();
   TrackerParams tuned = params_;
   tuned.verify.tolerance_mm = std::max(params_.verify.tolerance_mm, 3.0 * noise);
   tuned.icp.min_gate_mm = std::max(params_.icp.min_gate_mm, 3.0 * noise);

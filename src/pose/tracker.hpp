@@ -124,6 +124,7 @@ class InstrumentTracker {
   std::uint64_t detections_ = 0;
   std::function<double(double)> noise_;  ///< depth noise at a depth, during process()
   double saved_tolerance_mm_ = 0;
+  bool denoised_ = false;  ///< this frame was smoothed (a noisy, low-resolution sensor)
 };
 
 }  // namespace tofnav::pose

@@ -37,6 +37,10 @@ struct VerifyParams {
   /// facing, supported nor occluded. Costs a z-buffer per call: for final checks, not for
   /// the detector's thousands of hypotheses.
   bool self_occlusion = false;
+  /// A measurement behind the model on a depth discontinuity (a 4-neighbour more than twice
+  /// the tolerance away, or invalid) is neutral, not free space: at low resolution the
+  /// silhouette's mixed pixels are a large share of a small object.
+  bool discontinuity_neutral = false;
 };
 
 struct Verification {

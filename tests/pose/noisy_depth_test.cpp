@@ -174,9 +174,9 @@ TEST(NoisyDepth, TrackerHoldsTheTruePoseOnPmd224Frames) {
     std::printf(
         "pmd-224 %.0f mm: tracked %d/6, centre rms %.2f max %.2f mm, axis rms %.2f max %.2f deg\n",
         distance, tracked, c.rms, c.max, a.rms, a.max);
-    // At 1000 mm (5.4 mm pixels, the cup 10 pixels wide) the cup's own check fails on some
-    // frames (its free-space violations at the rim): most frames must hold.
-    EXPECT_GE(tracked, distance < 700 ? 6 : 4) << distance;
+    // At 1000 mm the pixels are 5.4 mm, the cup 10 pixels wide: its rim pixels are mixed
+    // (VerifyParams::discontinuity_neutral).
+    EXPECT_EQ(tracked, 6) << distance;
     EXPECT_LT(c.rms, distance < 700 ? 4.0 : 8.0) << distance;
     EXPECT_LT(c.max, 10.0) << distance;
     EXPECT_LT(a.rms, 1.5) << distance;
