@@ -103,7 +103,8 @@ void InstrumentTracker::reset() {
 bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) const {
   return v.in_view >=
              params_.min_facing_share * static_cast<double>(model_->verify_points.size()) &&
-         icp.inliers >= params_.icp.min_inliers && v.score >= params_.min_score &&
+         icp.inliers >= params_.icp.min_inliers &&
+         v.score >= (denoised_ ? params_.min_score_smoothed : params_.min_score) &&
          v.support_share >= params_.min_support_share &&
          v.violation_share <= params_.max_violation_share &&
          v.contour_share >= params_.min_contour_share &&

@@ -58,6 +58,10 @@ struct TrackerParams {
   /// A pose is verified when its score (visible-surface share) reaches this and the
   /// free-space violations stay below `max_violation_share`.
   double min_score = 0.65;
+  /// The same on a smoothed frame (see denoise_above_mm): the noise left is small against
+  /// the tolerance, a true pose scores 0.92-0.99 on pmd-224 frames; an end-on view's wrong
+  /// pose (the handle's disc explained by another cylinder) scored 0.80.
+  double min_score_smoothed = 0.88;
   double min_support_share = 0.25;  ///< supported / camera-facing model points
   double max_violation_share = 0.06;
   double min_contour_share = 0.5;    ///< silhouette points with background behind them
