@@ -11,24 +11,34 @@
 namespace tofnav::pose {
 namespace {
 
-/// The measured normal at (x, y) by central differences `r` pixels apart (NaN if a
-/// neighbour is missing or across a depth gap).
-bool measured_normal(const camera::OrganizedCloud& cloud, int x, int y, int r, float gap,
-                     Eigen::Vector3f& n) {
-  if (x - r < 0 || y - r < 0 || x + r >= cloud.width || y + r >= cloud.height) return false;
+/// The measured normal at (x, y) by central differences `r` pixels apart.
+enum class MeasuredNormal { ok, none, step };
+MeasuredNormal measured_normal(const camera::OrganizedCloud& cloud, int x, int y, int r, float gap,
+                               float bend, Eigen::Vector3f& n) {
+  if (x - r < 0 || y - r < 0 || x + r >= cloud.width || y + r >= cloud.height) {
+    return MeasuredNormal::none;
+  }
   const Eigen::Vector3f& c = cloud.at(x, y);
   const Eigen::Vector3f& a = cloud.at(x + r, y);
   const Eigen::Vector3f& b = cloud.at(x - r, y);
   const Eigen::Vector3f& e = cloud.at(x, y + r);
   const Eigen::Vector3f& f = cloud.at(x, y - r);
   for (const Eigen::Vector3f* p : {&a, &b, &e, &f}) {
-    if (!camera::OrganizedCloud::valid(*p) || std::abs(p->z() - c.z()) > gap) return false;
+    if (!camera::OrganizedCloud::valid(*p) || std::abs(p->z() - c.z()) > gap) {
+      return MeasuredNormal::none;
+    }
+  }
+  // A smooth surface passes through the midpoints; across a step (a thin part in front of
+  // another surface) the centre lies on one side (bend > 0 to test it).
+  if (bend > 0 && (std::abs(c.z() - 0.5f * (a.z() + b.z())) > bend ||
+                   std::abs(c.z() - 0.5f * (e.z() + f.z())) > bend)) {
+    return MeasuredNormal::step;
   }
   n = (a - b).cross(e - f);
   const float len = n.norm();
-  if (!(len > 0)) return false;
+  if (!(len > 0)) return MeasuredNormal::none;
   n /= len;
-  return true;
+  return MeasuredNormal::ok;
 }
 
 }  // namespace
@@ -112,9 +122,14 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
       Eigen::Vector3f measured;
       const int step_px = std::max(
           1, static_cast<int>(std::lround(0.5 * params.normal_baseline_mm * camera.fx / p.z())));
-      if (params.min_normal_agreement > -1 &&
-          measured_normal(cloud, x, y, step_px, 4.0f * tol + float(2 * step_px * p.z() / camera.fx),
-                          measured) &&
+      const MeasuredNormal state =
+          params.min_normal_agreement > -1
+              ? measured_normal(cloud, x, y, step_px,
+                                4.0f * tol + float(2 * step_px * p.z() / camera.fx),
+                                params.discontinuity_neutral ? tol : 0.0f, measured)
+              : MeasuredNormal::none;
+      // Without a measurable normal (none, or straddling a step) the depth agreement decides.
+      if (state == MeasuredNormal::ok &&
           std::abs(measured.dot(normal)) < params.min_normal_agreement) {
         ++v.misaligned;
         v.anchor_misaligned += anchor;

@@ -39,7 +39,9 @@ struct VerifyParams {
   bool self_occlusion = false;
   /// A measurement behind the model on a depth discontinuity (a 4-neighbour more than twice
   /// the tolerance away, or invalid) is neutral, not free space: at low resolution the
-  /// silhouette's mixed pixels are a large share of a small object.
+  /// silhouette's mixed pixels are a large share of a small object. And no normal is measured
+  /// across a step (the centre off the neighbours' midpoints by more than the tolerance: a
+  /// 3-pixel shaft in front of the cup); the depth agreement alone decides there.
   bool discontinuity_neutral = false;
 };
 
