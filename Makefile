@@ -1,4 +1,5 @@
-# The front door. `make test` builds and runs every test; `make demo` runs the main job.
+# The front door. `make test` builds and runs every test; `make demo` builds the app alone and
+# runs the main job.
 # Both install what they need first (scripts/bootstrap is a fast no-op when all is present).
 BUILD ?= build
 JOBS ?= $(shell nproc)
@@ -28,7 +29,10 @@ test: build
 acceptance: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 3000 -L acceptance
 
-demo: build
+# The demo needs the `tofnav` app only (not the tests and benchmarks `build` makes): on a fresh
+# clone that is about a third of the compile time.
+demo: configure
+	cmake --build $(BUILD) -j $(JOBS) --target tofnav
 	$(BUILD)/apps/tofnav demo --out out/demo
 
 bench: build
