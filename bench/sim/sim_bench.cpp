@@ -1,6 +1,9 @@
 // Simulator throughput: one frame of the lab scene per preset (ToF with 3x3 supersampling
-// plus the colour frame, with ground truth), on 1 and 2 threads.
+// plus the colour frame, with ground truth), on 1 and 2 threads; and the demo's `thr` scene
+// (azure-nfov, 3x3, no colour) with adaptive and with full supersampling, frames spread over
+// the whole workflow (run both in one invocation to compare them):
 //   bench_sim --benchmark_filter=azure
+//   bench_sim --benchmark_filter=Thr
 #include <benchmark/benchmark.h>
 
 #include <tbb/global_control.h>
@@ -52,6 +55,50 @@ void BM_Pmd224_ToF3x3(benchmark::State& s) {
 void BM_KinectV2_ToF3x3_Color1920_Truth(benchmark::State& s) {
   render(s, "kinect-v2", true, true);
 }
+
+// The demo's frames: thr on azure-nfov, 3x3, no colour; frames 0, 37, 74, ... (mod 560).
+void thr(benchmark::State& state, bool adaptive, bool truth) {
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+  sim::SceneRequest req;
+  req.scene = "thr";
+  req.frames = 560;
+  req.color = false;
+  auto scene = sim::build_scene(req);
+  if (!scene) {
+    state.SkipWithError(scene.error().c_str());
+    return;
+  }
+  sim::RenderOptions options = sim::render_options(req);
+  options.truth = truth;
+  options.adaptive_supersampling = adaptive;
+  sim::Renderer renderer(*scene, *sim::preset(req.preset), options);
+  int k = 0;
+  double centre_only = 0, pixels = 0;
+  for (auto _ : state) {
+    sim::RenderedFrame f = renderer.render((37 * k++) % req.frames);
+    for (const std::uint8_t s : f.tof.samples.pixels) centre_only += s == 1;
+    pixels += static_cast<double>(f.tof.samples.pixels.size());
+    benchmark::DoNotOptimize(&f);
+  }
+  state.counters["centre_only"] = pixels > 0 ? centre_only / pixels : 0;
+}
+void BM_Thr_ToF3x3_Adaptive(benchmark::State& s) {
+  thr(s, true, false);
+}
+void BM_Thr_ToF3x3_Full(benchmark::State& s) {
+  thr(s, false, false);
+}
+void BM_Thr_ToF3x3_Truth_Adaptive(benchmark::State& s) {
+  thr(s, true, true);
+}
+void BM_Thr_ToF3x3_Truth_Full(benchmark::State& s) {
+  thr(s, false, true);
+}
+
+BENCHMARK(BM_Thr_ToF3x3_Adaptive)->Unit(benchmark::kMillisecond)->MinTime(10.0);
+BENCHMARK(BM_Thr_ToF3x3_Full)->Unit(benchmark::kMillisecond)->MinTime(10.0);
+BENCHMARK(BM_Thr_ToF3x3_Truth_Adaptive)->Unit(benchmark::kMillisecond)->MinTime(10.0);
+BENCHMARK(BM_Thr_ToF3x3_Truth_Full)->Unit(benchmark::kMillisecond)->MinTime(10.0);
 
 BENCHMARK(BM_AzureNfov_ToF3x3_Color1280_Truth)
     ->Arg(1)

@@ -1,5 +1,6 @@
 #include "sim/renderer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -44,6 +45,7 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
   out.amplitude = ImageF(w, h, 0.f);
   out.light = ImageF(w, h, 0.f);
   out.mask = Image8(w, h, 0);
+  out.samples = Image8(w, h, 0);
   const Eigen::Matrix3f r = state.camera_to_world.linear().cast<float>();
   const Eigen::Vector3f origin = state.camera_to_world.translation().cast<float>();
   const std::uint64_t seed = options_.seed;
@@ -52,72 +54,185 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
   if (roi.isEmpty()) return;
   const int x0 = roi.min().x(), cols = roi.max().x() - x0 + 1;
   const std::vector<Eigen::Isometry3d> world_to_object = world_to_objects(state);
-  const double sub_pixel_angle = 1.0 / (std::max(cam.fx, cam.fy) * n);  // rad, for prints
+  const double pixel_angle = 1.0 / std::max(cam.fx, cam.fy);  // rad
+  const double sub_pixel_angle = pixel_angle / n;             // for prints
+  const bool adaptive = options_.adaptive_supersampling && n >= 3 && n % 2 == 1;
+
+  auto ray = [&](double u, double v) -> Eigen::Vector3f {
+    return r * pixel_ray(cam, u, v).normalized().cast<float>();
+  };
+  // Amplitude of one return (material, incidence, distance, print).
+  auto shade = [&](const Hit& hit, const Eigen::Vector3f& dir) {
+    const Material& m = raycaster_->material(hit);
+    const double cos_inc = raycaster_->normal(hit).dot(dir);
+    double albedo = m.tof_albedo;
+    if (m.checker.active()) {
+      const double dark =
+          print_dark_fraction(m.checker, world_to_object[static_cast<std::size_t>(hit.object)],
+                              origin, dir, hit.t, cos_inc, sub_pixel_angle);
+      albedo += dark * (m.checker.dark_tof_albedo - albedo);
+    }
+    return model_.return_amplitude(albedo, cos_inc, hit.t, m.retro_reflective);
+  };
+  // The measurement of pixel (x, y) from its returns and the number of samples they stand for.
+  auto emit = [&](int x, int y, const PixelReturns& acc, int samples) {
+    const Eigen::Vector3d centre_ray = pixel_ray(cam, x, y);
+    const double ray_length = centre_ray.norm();
+    const MixedPixel px = model_.combine(acc, samples, model_.vignetting(1.0 / ray_length));
+    if (!px.hit) return;
+    const auto pixel = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(w) + x;
+    const auto f = static_cast<std::uint64_t>(frame);
+    double radial = px.radial_mm;
+    if (options_.systematic_error) radial += model_.systematic_error_mm(radial);
+    double amplitude = px.amplitude;
+    if (options_.random_noise) {
+      radial += model_.noise_sd_mm(px.amplitude) *
+                gaussian(seed, f, pixel, static_cast<std::uint64_t>(Stream::depth_noise));
+      // Amplitude noise: assumed 1 % plus one count (shot and read noise).
+      amplitude += (0.01 * amplitude + 1.0) *
+                   gaussian_fast(counter_hash(seed, f, pixel,
+                                              static_cast<std::uint64_t>(Stream::amplitude_noise)));
+    }
+    const double z = radial / ray_length;
+    out.amplitude(x, y) = static_cast<float>(std::max(amplitude, 0.0));
+    out.light(x, y) = static_cast<float>(px.light);
+    if (model_.valid(px, z)) out.depth_mm(x, y) = static_cast<float>(z);
+  };
+
+  // Adaptive pass 1: the centre ray of every pixel of the ROI grown by one pixel (the
+  // neighbours), its hit and its return's amplitude.
+  const int gx0 = std::max(roi.min().x() - 1, 0), gy0 = std::max(roi.min().y() - 1, 0);
+  const int gx1 = std::min(roi.max().x() + 1, w - 1), gy1 = std::min(roi.max().y() + 1, h - 1);
+  const int gw = gx1 - gx0 + 1;
+  std::vector<Hit> centre_hit;
+  std::vector<float> centre_amp;
+  if (adaptive) {
+    const auto cells = static_cast<std::size_t>(gw) * static_cast<std::size_t>(gy1 - gy0 + 1);
+    centre_hit.resize(cells);
+    centre_amp.assign(cells, 0.f);
+    tbb::parallel_for(tbb::blocked_range<int>(gy0, gy1 + 1, 4),
+                      [&](const tbb::blocked_range<int>& rows) {
+                        std::vector<Eigen::Vector3f> dirs(static_cast<std::size_t>(gw));
+                        for (int y = rows.begin(); y < rows.end(); ++y) {
+                          for (int i = 0; i < gw; ++i)
+                            dirs[static_cast<std::size_t>(i)] = ray(gx0 + i, y);
+                          const std::size_t row = static_cast<std::size_t>(y - gy0) * gw;
+                          raycaster_->intersect(origin, dirs.data(), gw, &centre_hit[row]);
+                          for (int i = 0; i < gw; ++i) {
+                            const Hit& hit = centre_hit[row + static_cast<std::size_t>(i)];
+                            if (hit.hit()) {
+                              centre_amp[row + static_cast<std::size_t>(i)] =
+                                  static_cast<float>(shade(hit, dirs[static_cast<std::size_t>(i)]));
+                            }
+                          }
+                        }
+                      });
+  }
+  auto cell = [&](int x, int y) {
+    return static_cast<std::size_t>(y - gy0) * static_cast<std::size_t>(gw) +
+           static_cast<std::size_t>(x - gx0);
+  };
+  // Tent weight of a neighbour's centre: the mean over the sub-sample offsets o > 0 of o (the
+  // linear interpolation weight of the neighbour at the sub-samples, 1/9 for n = 3).
+  double side_weight = 0;
+  for (int s = 0; s < n; ++s) side_weight += std::max((s + 0.5) / n - 0.5, 0.0) / n;
+  const double tent[3] = {side_weight, 1.0 - 2.0 * side_weight, side_weight};
+  // Whether pixel (x, y) can do without its sub-samples: its 3 x 3 centre rays all miss, or
+  // all hit one part of one object (not retro-reflective, no print edge near), on a surface
+  // that is smooth at the scale of the sub-samples.
+  auto centre_only = [&](int x, int y) {
+    if (x == 0 || y == 0 || x == w - 1 || y == h - 1) return false;
+    const Hit& c = centre_hit[cell(x, y)];
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const Hit& o = centre_hit[cell(x + dx, y + dy)];
+        if (o.hit() != c.hit()) return false;
+        if (c.hit() && (o.object != c.object || o.part != c.part)) return false;
+      }
+    }
+    if (!c.hit()) return true;
+    const Material& m = raycaster_->material(c);
+    if (m.retro_reflective) return false;
+    const double footprint = c.t * pixel_angle;  // mm across one pixel at the centre's hit
+    const double curvature = options_.adaptive_curvature * footprint;
+    const double step = 4.0 * footprint;  // a larger change to a neighbour: a fold, an edge
+    const int axes[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+    for (const auto& a : axes) {
+      const double tp = centre_hit[cell(x + a[0], y + a[1])].t;
+      const double tm = centre_hit[cell(x - a[0], y - a[1])].t;
+      if (std::abs(tp - c.t) > step || std::abs(tm - c.t) > step) return false;
+      if (std::abs(tp + tm - 2.0 * c.t) > curvature) return false;
+    }
+    if (m.checker.active()) {
+      // Uniform print over 3 pixels around the centre (all the 3 x 3 centres' footprints).
+      const Eigen::Vector3f dir = ray(x, y);
+      const double cos_inc = raycaster_->normal(c).dot(dir);
+      const double dark =
+          print_dark_fraction(m.checker, world_to_object[static_cast<std::size_t>(c.object)],
+                              origin, dir, c.t, cos_inc, 3.0 * pixel_angle);
+      if (dark != 0.0 && dark != 1.0) return false;
+    }
+    return true;
+  };
 
   tbb::parallel_for(
       tbb::blocked_range<int>(roi.min().y(), roi.max().y() + 1, 2),
       [&](const tbb::blocked_range<int>& rows) {
-        std::vector<PixelReturns> acc(static_cast<std::size_t>(cols));
-        std::vector<Eigen::Vector3f> dirs(static_cast<std::size_t>(cols * n));
-        std::vector<Hit> hits(dirs.size());
+        std::vector<int> full;  // columns (ROI-relative) that get all n x n sub-samples
+        full.reserve(static_cast<std::size_t>(cols));
+        std::vector<Eigen::Vector3f> dirs;
+        std::vector<Hit> hits;
         for (int y = rows.begin(); y < rows.end(); ++y) {
-          std::fill(acc.begin(), acc.end(), PixelReturns{});
-          for (int sy = 0; sy < n; ++sy) {
-            const double v = y + (sy + 0.5) / n - 0.5;
-            for (int c = 0; c < cols; ++c) {
-              for (int sx = 0; sx < n; ++sx) {
-                const double u = x0 + c + (sx + 0.5) / n - 0.5;
-                const Eigen::Vector3f d = pixel_ray(cam, u, v).normalized().cast<float>();
-                const std::size_t i = static_cast<std::size_t>(c * n + sx);
-                dirs[i] = r * d;
-              }
-            }
-            raycaster_->intersect(origin, dirs.data(), cols * n, hits.data());
-            for (int i = 0; i < cols * n; ++i) {
-              const Hit& hit = hits[static_cast<std::size_t>(i)];
-              const int c = i / n;
-              if (!hit.hit()) continue;
-              if (sy == centre && i % n == centre) {
-                out.mask(x0 + c, y) = static_cast<std::uint8_t>(hit.object + 1);
-              }
-              const Material& m = raycaster_->material(hit);
-              const double cos_inc = raycaster_->normal(hit).dot(dirs[static_cast<std::size_t>(i)]);
-              double albedo = m.tof_albedo;
-              if (m.checker.active()) {
-                const double dark = print_dark_fraction(
-                    m.checker, world_to_object[static_cast<std::size_t>(hit.object)], origin,
-                    dirs[static_cast<std::size_t>(i)], hit.t, cos_inc, sub_pixel_angle);
-                albedo += dark * (m.checker.dark_tof_albedo - albedo);
-              }
-              const double a = model_.return_amplitude(albedo, cos_inc, hit.t, m.retro_reflective);
-              model_.add(acc[static_cast<std::size_t>(c)], hit.t, a);
-            }
-          }
+          full.clear();
           for (int c = 0; c < cols; ++c) {
             const int x = x0 + c;
-            const Eigen::Vector3d centre_ray = pixel_ray(cam, x, y);
-            const double ray_length = centre_ray.norm();
-            const MixedPixel px = model_.combine(acc[static_cast<std::size_t>(c)], n * n,
-                                                 model_.vignetting(1.0 / ray_length));
-            if (!px.hit) continue;
-            const auto pixel = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(w) + x;
-            const auto f = static_cast<std::uint64_t>(frame);
-            double radial = px.radial_mm;
-            if (options_.systematic_error) radial += model_.systematic_error_mm(radial);
-            double amplitude = px.amplitude;
-            if (options_.random_noise) {
-              radial += model_.noise_sd_mm(px.amplitude) *
-                        gaussian(seed, f, pixel, static_cast<std::uint64_t>(Stream::depth_noise));
-              // Amplitude noise: assumed 1 % plus one count (shot and read noise).
-              amplitude +=
-                  (0.01 * amplitude + 1.0) *
-                  gaussian_fast(counter_hash(seed, f, pixel,
-                                             static_cast<std::uint64_t>(Stream::amplitude_noise)));
+            if (!adaptive || !centre_only(x, y)) {
+              full.push_back(c);
+              continue;
             }
-            const double z = radial / ray_length;
-            out.amplitude(x, y) = static_cast<float>(std::max(amplitude, 0.0));
-            out.light(x, y) = static_cast<float>(px.light);
-            if (model_.valid(px, z)) out.depth_mm(x, y) = static_cast<float>(z);
+            out.samples(x, y) = 1;
+            const Hit& hit = centre_hit[cell(x, y)];
+            if (!hit.hit()) continue;
+            out.mask(x, y) = static_cast<std::uint8_t>(hit.object + 1);
+            double amplitude = 0;
+            for (int dy = -1; dy <= 1; ++dy) {
+              for (int dx = -1; dx <= 1; ++dx) {
+                amplitude += tent[dx + 1] * tent[dy + 1] * centre_amp[cell(x + dx, y + dy)];
+              }
+            }
+            PixelReturns acc;
+            model_.add(acc, hit.t, amplitude);
+            emit(x, y, acc, 1);
+          }
+          // The n x n sub-samples of the other pixels, pixel by pixel (coherent packets);
+          // each pixel's returns are summed in the same order (rows of sub-samples).
+          const std::size_t per_pixel = static_cast<std::size_t>(n * n);
+          dirs.resize(full.size() * per_pixel);
+          hits.resize(dirs.size());
+          for (std::size_t k = 0; k < full.size(); ++k) {
+            const int x = x0 + full[k];
+            for (int sy = 0; sy < n; ++sy) {
+              const double v = y + (sy + 0.5) / n - 0.5;
+              for (int sx = 0; sx < n; ++sx) {
+                const double u = x + (sx + 0.5) / n - 0.5;
+                dirs[k * per_pixel + static_cast<std::size_t>(sy * n + sx)] = ray(u, v);
+              }
+            }
+          }
+          raycaster_->intersect(origin, dirs.data(), static_cast<int>(dirs.size()), hits.data());
+          for (std::size_t k = 0; k < full.size(); ++k) {
+            const int x = x0 + full[k];
+            out.samples(x, y) = static_cast<std::uint8_t>(per_pixel);
+            PixelReturns acc;
+            for (std::size_t i = k * per_pixel; i < (k + 1) * per_pixel; ++i) {
+              const Hit& hit = hits[i];
+              if (!hit.hit()) continue;
+              if (i - k * per_pixel == static_cast<std::size_t>(centre * n + centre)) {
+                out.mask(x, y) = static_cast<std::uint8_t>(hit.object + 1);
+              }
+              model_.add(acc, hit.t, shade(hit, dirs[i]));
+            }
+            emit(x, y, acc, n * n);
           }
         }
       });

@@ -17,7 +17,16 @@
 namespace tofnav::sim {
 
 struct RenderOptions {
-  int supersampling = 3;         ///< n x n sub-samples per ToF pixel (1..8)
+  int supersampling = 3;  ///< n x n sub-samples per ToF pixel (1..8)
+  /// Adaptive supersampling (odd n >= 3): the centre ray of every pixel is cast first, and the
+  /// n x n sub-samples only where the 3 x 3 centre rays around a pixel see a depth edge, an
+  /// object or part boundary, a hit/miss boundary, a curved or grazing surface (second
+  /// difference of the distances > adaptive_curvature x the pixel footprint), a checker
+  /// print's edge or a retro-reflector (its amplitude blooms into mixed pixels). Elsewhere the
+  /// pixel takes the centre's distance and the tent-filtered amplitude of the 3 x 3 centres.
+  /// Off (or even n): every pixel gets all n x n sub-samples.
+  bool adaptive_supersampling = true;
+  double adaptive_curvature = 0.125;
   bool random_noise = true;      ///< amplitude-dependent depth noise, amplitude and colour noise
   bool systematic_error = true;  ///< wiggling + trend
   bool color = true;             ///< render the colour image
@@ -34,6 +43,9 @@ struct ToFImage {
   ImageF amplitude;  ///< measured amplitude (|phasor sum| / samples), not clipped
   ImageF light;      ///< received light (sum of amplitudes / samples), for saturation
   Image8 mask;       ///< object index + 1 of the first surface on the centre sub-sample ray
+  /// Rays cast for the pixel's measurement: n x n (supersampled), 1 (adaptive: centre ray
+  /// only), 0 (outside the ROI).
+  Image8 samples;
 };
 
 struct RenderedFrame {
