@@ -74,11 +74,8 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
     }
     return model_.return_amplitude(albedo, cos_inc, hit.t, m.retro_reflective);
   };
-  // The measurement of pixel (x, y) from its returns and the number of samples they stand for.
-  auto emit = [&](int x, int y, const PixelReturns& acc, int samples) {
-    const Eigen::Vector3d centre_ray = pixel_ray(cam, x, y);
-    const double ray_length = centre_ray.norm();
-    const MixedPixel px = model_.combine(acc, samples, model_.vignetting(1.0 / ray_length));
+  // The measurement of pixel (x, y) from its mixed returns (noise, systematic error, validity).
+  auto emit = [&](int x, int y, const MixedPixel& px, double ray_length) {
     if (!px.hit) return;
     const auto pixel = static_cast<std::uint64_t>(y) * static_cast<std::uint64_t>(w) + x;
     const auto f = static_cast<std::uint64_t>(frame);
@@ -200,9 +197,13 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
                 amplitude += tent[dx + 1] * tent[dy + 1] * centre_amp[cell(x + dx, y + dy)];
               }
             }
-            PixelReturns acc;
-            model_.add(acc, hit.t, amplitude);
-            emit(x, y, acc, 1);
+            // One return: its distance is the phase's, its amplitude the modulus.
+            const double ray_length = pixel_ray(cam, x, y).norm();
+            MixedPixel px;
+            px.hit = amplitude > 0;
+            px.radial_mm = hit.t;
+            px.amplitude = px.light = model_.vignetting(1.0 / ray_length) * amplitude;
+            emit(x, y, px, ray_length);
           }
           // The n x n sub-samples of the other pixels, pixel by pixel (coherent packets);
           // each pixel's returns are summed in the same order (rows of sub-samples).
@@ -232,7 +233,8 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
               }
               model_.add(acc, hit.t, shade(hit, dirs[i]));
             }
-            emit(x, y, acc, n * n);
+            const double ray_length = pixel_ray(cam, x, y).norm();
+            emit(x, y, model_.combine(acc, n * n, model_.vignetting(1.0 / ray_length)), ray_length);
           }
         }
       });

@@ -50,6 +50,12 @@ Visibility measure_visibility(const Raycaster& raycaster, const camera::PinholeC
       dirs.clear();
       xs.clear();
       for (int x = box.x0; x <= box.x1; x += step) {
+        // The object is the first surface on the mask's ray: it covers the pixel, seen.
+        if (mask && (*mask)(x, y) == object + 1) {
+          ++acc.covered;
+          ++acc.visible;
+          continue;
+        }
         dirs.push_back(r * pixel_ray(camera, x + sub_px, y + sub_px).normalized().cast<float>());
         xs.push_back(x);
       }

@@ -27,8 +27,9 @@ struct Visibility {
 };
 
 /// Centre ray of every `step`-th pixel (offset `sub_px` from the pixel centre, the mask's
-/// sub-sample); `visible` counts mask == object + 1 when a mask is given, else casts the
-/// full scene. The depth camera is undistorted (as every preset's).
+/// sub-sample); `visible` counts mask == object + 1 when a mask is given (such pixels are
+/// covered without casting the object alone), else casts the full scene. The depth camera is
+/// undistorted (as every preset's).
 Visibility measure_visibility(const Raycaster& raycaster, const camera::PinholeCamera& camera,
                               const Eigen::Isometry3d& camera_to_world, int object,
                               double sub_px = 0.0, int step = 1, const Image8* mask = nullptr);

@@ -11,6 +11,7 @@
 
 #include "analytic.hpp"
 #include "sim/simulator.hpp"
+#include "sim/visibility.hpp"
 
 namespace tofnav::sim::test {
 namespace {
@@ -141,6 +142,41 @@ TEST(AdaptiveSupersampling, ThrSceneMatchesFullRender) {
   print("thr azure-nfov 3x3", c);
   expect_equivalent(c);
   EXPECT_GT(c.centre_only, 0.5 * (c.centre_only + c.supersampled));
+}
+
+TEST(AdaptiveSupersampling, ThrTruthAsCastByBruteForce) {
+  // The visible fractions (from the mask, the object alone cast only where the mask is another
+  // object) equal casting both the object alone and the whole scene on every pixel.
+  SceneRequest req;
+  req.scene = "thr";
+  req.frames = 560;
+  req.color = false;
+  auto scene = build_scene(req);
+  ASSERT_TRUE(scene) << scene.error();
+  const ToFPreset p = *preset(req.preset);
+  Renderer renderer(*scene, p, render_options(req));
+  Raycaster raycaster(*scene);
+#ifdef TOFNAV_SANITIZED
+  const std::vector<int> frames = {480};
+#else
+  const std::vector<int> frames = {60, 250, 480};
+#endif
+  int compared = 0;
+  for (const int f : frames) {
+    const RenderedFrame rendered = renderer.render(f);
+    const SceneState state = scene_state(*scene, scene->t_ms(f), req.seed);
+    raycaster.set_state(state);
+    for (std::size_t i = 0; i < scene->objects.size(); ++i) {
+      const SceneObject& o = scene->objects[i];
+      if (!o.in_truth) continue;
+      const Visibility brute = measure_visibility(raycaster, p.depth, state.camera_to_world,
+                                                  static_cast<int>(i), 0.0, 1, nullptr);
+      EXPECT_EQ(rendered.truth.objects.at(o.name).visible_fraction, brute.fraction())
+          << o.name << " frame " << f;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 10);
 }
 
 TEST(AdaptiveSupersampling, OffOrEvenSubSamplingCastsAll) {

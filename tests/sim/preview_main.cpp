@@ -1,5 +1,6 @@
 // sim_preview SCENE [FRAME...] [--preset P] [--out DIR]: writes 8-bit previews (depth in
-// false colour, amplitude, colour, mask) of simulated frames for a person to look at.
+// false colour, amplitude, colour, mask, and in white the pixels that adaptive supersampling
+// sampled n x n) of simulated frames for a person to look at.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
     const sim::RenderedFrame rf = r.render(f);
     const auto& d = rf.tof.depth_mm;
     cv::Mat depth(d.height, d.width, CV_8UC1), amp(d.height, d.width, CV_8UC1),
-        mask(d.height, d.width, CV_8UC3);
+        mask(d.height, d.width, CV_8UC3), samples(d.height, d.width, CV_8UC1);
     float lo = 1e9, hi = 0;
     for (float z : d.pixels) {
       if (std::isfinite(z)) lo = std::min(lo, z), hi = std::max(hi, z);
@@ -58,6 +59,7 @@ int main(int argc, char** argv) {
                 : 0;
         amp.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(
             std::min(255.0, 255.0 * std::log1p(rf.tof.amplitude(x, y)) / std::log1p(65535.0)));
+        samples.at<std::uint8_t>(y, x) = rf.tof.samples(x, y) > 1 ? 255 : 0;
         const int m = rf.tof.mask(x, y);
         mask.at<cv::Vec3b>(y, x) =
             m ? cv::Vec3b((m * 67) % 256, (m * 151) % 256, (m * 29 + 90) % 256)
@@ -71,6 +73,7 @@ int main(int argc, char** argv) {
     cv::imwrite(base + "_depth.png", colored);
     cv::imwrite(base + "_amplitude.png", amp);
     cv::imwrite(base + "_mask.png", mask);
+    cv::imwrite(base + "_supersampled.png", samples);
     if (!rf.color.empty()) {
       cv::Mat c(rf.color.height, rf.color.width, CV_8UC3);
       for (int y = 0; y < c.rows; ++y) {
