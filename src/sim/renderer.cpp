@@ -134,6 +134,10 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
   double side_weight = 0;
   for (int s = 0; s < n; ++s) side_weight += std::max((s + 0.5) / n - 0.5, 0.0) / n;
   const double tent[3] = {side_weight, 1.0 - 2.0 * side_weight, side_weight};
+  // Mean over the sub-sample offsets o of o^2 / 2: a quadratic's mean is its centre value plus
+  // this times its second difference.
+  double quadratic = 0;
+  for (int s = 0; s < n; ++s) quadratic += 0.5 * std::pow((s + 0.5) / n - 0.5, 2) / n;
   // Whether pixel (x, y) can do without its sub-samples: its 3 x 3 centre rays all miss, or
   // all hit one part of one object (not retro-reflective, no print edge near), on a surface
   // that is smooth at the scale of the sub-samples.
@@ -177,8 +181,8 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
       [&](const tbb::blocked_range<int>& rows) {
         std::vector<int> full;  // columns (ROI-relative) that get all n x n sub-samples
         full.reserve(static_cast<std::size_t>(cols));
-        std::vector<Eigen::Vector3f> dirs;
-        std::vector<Hit> hits;
+        std::vector<Eigen::Vector3f> dirs, cast;
+        std::vector<Hit> hits, cast_hits;
         for (int y = rows.begin(); y < rows.end(); ++y) {
           full.clear();
           for (int c = 0; c < cols; ++c) {
@@ -197,30 +201,49 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
                 amplitude += tent[dx + 1] * tent[dy + 1] * centre_amp[cell(x + dx, y + dy)];
               }
             }
+            // The sub-samples' mean distance on the quadratic through the centre distances
+            // (the curvature of a smooth surface; 1/27 of the second differences for n = 3).
+            const double d2 = centre_hit[cell(x + 1, y)].t + centre_hit[cell(x - 1, y)].t +
+                              centre_hit[cell(x, y + 1)].t + centre_hit[cell(x, y - 1)].t -
+                              4.0 * hit.t;
             // One return: its distance is the phase's, its amplitude the modulus.
             const double ray_length = pixel_ray(cam, x, y).norm();
             MixedPixel px;
             px.hit = amplitude > 0;
-            px.radial_mm = hit.t;
+            px.radial_mm = hit.t + quadratic * d2;
             px.amplitude = px.light = model_.vignetting(1.0 / ray_length) * amplitude;
             emit(x, y, px, ray_length);
           }
           // The n x n sub-samples of the other pixels, pixel by pixel (coherent packets);
-          // each pixel's returns are summed in the same order (rows of sub-samples).
+          // each pixel's returns are summed in the same order (rows of sub-samples). With
+          // adaptive sampling the centre sub-sample is pass 1's centre ray (the same ray).
           const std::size_t per_pixel = static_cast<std::size_t>(n * n);
+          const std::size_t centre_index = static_cast<std::size_t>(centre * n + centre);
           dirs.resize(full.size() * per_pixel);
           hits.resize(dirs.size());
+          cast.clear();
           for (std::size_t k = 0; k < full.size(); ++k) {
             const int x = x0 + full[k];
             for (int sy = 0; sy < n; ++sy) {
               const double v = y + (sy + 0.5) / n - 0.5;
               for (int sx = 0; sx < n; ++sx) {
                 const double u = x + (sx + 0.5) / n - 0.5;
-                dirs[k * per_pixel + static_cast<std::size_t>(sy * n + sx)] = ray(u, v);
+                const std::size_t i = static_cast<std::size_t>(sy * n + sx);
+                dirs[k * per_pixel + i] = ray(u, v);
+                if (!adaptive || i != centre_index) cast.push_back(dirs[k * per_pixel + i]);
               }
             }
           }
-          raycaster_->intersect(origin, dirs.data(), static_cast<int>(dirs.size()), hits.data());
+          cast_hits.resize(cast.size());
+          raycaster_->intersect(origin, cast.data(), static_cast<int>(cast.size()),
+                                cast_hits.data());
+          for (std::size_t k = 0, j = 0; k < full.size(); ++k) {
+            for (std::size_t i = 0; i < per_pixel; ++i) {
+              hits[k * per_pixel + i] = adaptive && i == centre_index
+                                            ? centre_hit[cell(x0 + full[k], y)]
+                                            : cast_hits[j++];
+            }
+          }
           for (std::size_t k = 0; k < full.size(); ++k) {
             const int x = x0 + full[k];
             out.samples(x, y) = static_cast<std::uint8_t>(per_pixel);
@@ -228,7 +251,7 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
             for (std::size_t i = k * per_pixel; i < (k + 1) * per_pixel; ++i) {
               const Hit& hit = hits[i];
               if (!hit.hit()) continue;
-              if (i - k * per_pixel == static_cast<std::size_t>(centre * n + centre)) {
+              if (i - k * per_pixel == centre_index) {
                 out.mask(x, y) = static_cast<std::uint8_t>(hit.object + 1);
               }
               model_.add(acc, hit.t, shade(hit, dirs[i]));

@@ -78,7 +78,9 @@ TEST(PlaneDepth, SupersampledPixelsAreThePhasorSumOfTheirSubSamples) {
     const ToFModel model(p);
     const double d = 600, tilt = 40 * kDeg;
     const int n = 3;
-    Renderer r(plane_scene(d, tilt), p, ideal(n));
+    RenderOptions o = ideal(n);
+    o.adaptive_supersampling = false;  // every pixel's sub-samples (adaptive: adaptive_test)
+    Renderer r(plane_scene(d, tilt), p, o);
     const RenderedFrame f = r.render(0);
     const auto& cam = p.depth;
     const Eigen::Vector3d normal = plane_pose(d, tilt).linear().col(2);
