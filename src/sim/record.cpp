@@ -63,6 +63,7 @@ Status record_simulation(SimulatedSource& source, const std::filesystem::path& d
   sim["random_noise"] = source.options().random_noise;
   sim["systematic_error"] = source.options().systematic_error;
   sim["supersampling"] = source.options().supersampling;
+  sim["adaptive_supersampling"] = source.options().adaptive_supersampling;
   sim["fps"] = scene.fps;
   sim["frames"] = total;
   sim["objects"] = objects;
