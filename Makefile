@@ -30,7 +30,7 @@ acceptance: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) --timeout 3000 -L acceptance
 
 # The demo needs the `tofnav` app only (not the tests and benchmarks `build` makes): on a fresh
-# clone that is about a third of the compile time.
+# clone about 120 of the 207 objects.
 demo: configure
 	cmake --build $(BUILD) -j $(JOBS) --target tofnav
 	$(BUILD)/apps/tofnav demo --out out/demo
