@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -29,15 +30,27 @@ inline std::string fmt3(const Eigen::Vector3d& v) {
   return b;
 }
 
-inline EvaluationReport run_scene(const sim::SceneRequest& request,
-                                  const TrackerParams& params = {}) {
-  auto source = sim::make_scene_source(request);
+/// The scene's frame source; TOFNAV_POSE_SYSTEMATIC=0 renders it without the ToF systematic
+/// distance error (wiggling, offset, trend), the random noise kept: a diagnostic switch.
+inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest& request) {
+  auto scene = sim::build_scene(request);
+  if (!scene.ok()) throw std::runtime_error(scene.error());
+  sim::RenderOptions options = sim::render_options(request);
+  if (const char* env = std::getenv("TOFNAV_POSE_SYSTEMATIC"); env && std::string(env) == "0")
+    options.systematic_error = false;
+  auto source = sim::make_source(std::move(*scene), request.preset, options);
   if (!source.ok()) throw std::runtime_error(source.error());
-  const sensor::SourceInfo& info = (*source)->info();
+  return std::move(*source);
+}
+
+/// Runs the tracker over every frame of `source` and scores it against the frames' truth.
+inline EvaluationReport run_source(sensor::FrameSource& source,
+                                   const TrackerParams& params = {}) {
+  const sensor::SourceInfo& info = source.info();
   const camera::RayTable rays(info.rig.depth);
   InstrumentTracker tracker(impactor_model(), params);
   PoseEvaluation evaluation;
-  while (auto next = (*source)->next()) {
+  while (auto next = source.next()) {
     if (!next->ok()) throw std::runtime_error(next->error());
     const sensor::Frame& frame = next->value();
     const camera::OrganizedCloud cloud =
@@ -72,6 +85,12 @@ inline EvaluationReport run_scene(const sim::SceneRequest& request,
     }
   }
   return evaluation.report();
+}
+
+inline EvaluationReport run_scene(const sim::SceneRequest& request,
+                                  const TrackerParams& params = {}) {
+  const std::unique_ptr<sensor::FrameSource> source = scene_source(request);
+  return run_source(*source, params);
 }
 
 inline void print_report(const std::string& name, const EvaluationReport& r) {
