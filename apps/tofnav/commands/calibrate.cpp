@@ -20,6 +20,7 @@
 
 #include "calib/board.hpp"
 #include "calib/detect.hpp"
+#include "calib/distance_calibration.hpp"
 #include "calib/distance_correction.hpp"
 #include "calib/intrinsics.hpp"
 #include "calib/rig_calibration.hpp"
@@ -316,86 +317,32 @@ void plot_curve(const calib::DistanceCorrection& c, const std::string& png) {
   std::fprintf(stderr, "calibrate: wrote the error curve plot %s\n", png.c_str());
 }
 
-struct DistanceFit {
-  calib::DistanceCorrection correction;
-  ordered_json report;
-};
-
-// Plane samples of every frame with a board pose; the fit; residuals before / after (per-frame
-// mean over the board, and per pixel), in-sample.
-DistanceFit fit_distance(const RecordingViews& rec, const calib::Board* board,
-                         const std::string& truth_object, const camera::PinholeCamera& depth,
-                         double unit_mm, double knot_spacing_mm) {
-  std::vector<std::vector<calib::DistanceSample>> per_frame;
-  for (std::size_t i = 0; i < rec.frames.size(); ++i) {
-    const sensor::Frame& f = rec.frames[i];
-    Eigen::Isometry3d pose;
-    Eigen::AlignedBox2d extent;
-    if (board) {
-      const auto& det = rec.tof[i].detection;
-      if (det.ids.size() < 8) continue;
-      auto p = calib::board_pose(det, *board, depth);
-      if (!p) continue;
-      pose = *p;
-      // The printed squares around the inner corners, less half a square of margin.
-      const double s = board->square_mm;
-      extent = Eigen::AlignedBox2d(
-          Eigen::Vector2d(-0.5 * s, -0.5 * s),
-          Eigen::Vector2d((board->corners_x() - 0.5) * s, (board->corners_y() - 0.5) * s));
-    } else {
-      if (!f.truth) throw CommandError{"frame " + std::to_string(f.index) + " has no ground truth"};
-      const auto it = f.truth->objects.find(truth_object);
-      if (it == f.truth->objects.end()) continue;
-      pose = it->second.to_camera;
-    }
-    per_frame.push_back(calib::plane_samples(f.depth, depth, unit_mm, pose, 1, extent));
-  }
-  std::vector<calib::DistanceSample> all;
-  for (const auto& v : per_frame) all.insert(all.end(), v.begin(), v.end());
-  calib::DistanceFitOptions fo;
-  fo.knot_spacing_mm = knot_spacing_mm;
-  DistanceFit out;
-  out.correction = take(calib::fit_distance_correction(all, fo));
-  std::vector<double> mean_before, mean_after, px_before, px_after;
-  for (const auto& v : per_frame) {
-    if (v.empty()) continue;
-    double sb = 0, sa = 0;
-    for (const auto& s : v) {
-      const double b = s.measured_mm - s.true_mm;
-      const double a = out.correction.corrected_mm(s.measured_mm) - s.true_mm;
-      sb += b, sa += a;
-      px_before.push_back(b);
-      px_after.push_back(a);
-    }
-    mean_before.push_back(sb / static_cast<double>(v.size()));
-    mean_after.push_back(sa / static_cast<double>(v.size()));
-  }
-  const auto mb = summarize(mean_before), ma = summarize(mean_after);
-  const auto pb = summarize(px_before), pa = summarize(px_after);
-  std::printf("distance correction: %zu samples from %zu planes, %.0f..%.0f mm, %zu coefficients\n",
-              all.size(), mean_before.size(), out.correction.min_mm(), out.correction.max_mm(),
-              out.correction.coefficients().size());
-  std::printf("  per-plane mean error: before RMS %.3f mm, after %.3f mm (in-sample)\n", mb.rms,
-              ma.rms);
-  std::printf("  per-pixel error:      before RMS %.3f mm, after %.3f mm\n", pb.rms, pa.rms);
+// Prints the fit's residuals and error curve; its report JSON for the calibration file.
+ordered_json distance_report(const calib::DistanceFit& fit) {
+  const calib::DistanceCorrection& c = fit.correction;
+  std::printf("distance correction: %zu samples from %d planes, %.0f..%.0f mm, %zu coefficients\n",
+              fit.samples, fit.planes, c.min_mm(), c.max_mm(), c.coefficients().size());
+  std::printf("  per-plane mean error: before RMS %.3f mm, after %.3f mm (in-sample)\n",
+              fit.plane_mean_rms_before_mm, fit.plane_mean_rms_after_mm);
+  std::printf("  per-pixel error:      before RMS %.3f mm, after %.3f mm\n",
+              fit.pixel_rms_before_mm, fit.pixel_rms_after_mm);
   std::printf("  error curve e(d):\n");
   ordered_json curve = ordered_json::array();
-  const double step = std::max(10.0, (out.correction.max_mm() - out.correction.min_mm()) / 40);
-  for (double d = out.correction.min_mm(); d <= out.correction.max_mm() + 1e-9; d += step) {
-    const double e = out.correction.error_mm(d);
+  const double step = std::max(10.0, (c.max_mm() - c.min_mm()) / 40);
+  for (double d = c.min_mm(); d <= c.max_mm() + 1e-9; d += step) {
+    const double e = c.error_mm(d);
     curve.push_back({d, e});
     const int bar = static_cast<int>(std::lround(std::clamp(e, -20.0, 20.0)));
     std::printf("  %7.0f mm %+7.2f mm |%*s%s\n", d, e, 20 + std::min(bar, 0), "",
                 std::string(static_cast<std::size_t>(std::abs(bar)), '*').c_str());
   }
-  out.report = {{"planes", mean_before.size()},
-                {"samples", all.size()},
-                {"plane_mean_rms_before_mm", mb.rms},
-                {"plane_mean_rms_after_mm", ma.rms},
-                {"pixel_rms_before_mm", pb.rms},
-                {"pixel_rms_after_mm", pa.rms},
-                {"curve_mm", curve}};
-  return out;
+  return {{"planes", fit.planes},
+          {"samples", fit.samples},
+          {"plane_mean_rms_before_mm", fit.plane_mean_rms_before_mm},
+          {"plane_mean_rms_after_mm", fit.plane_mean_rms_after_mm},
+          {"pixel_rms_before_mm", fit.pixel_rms_before_mm},
+          {"pixel_rms_after_mm", fit.pixel_rms_after_mm},
+          {"curve_mm", curve}};
 }
 
 struct DistanceCmd {
@@ -412,19 +359,29 @@ int run_distance(const DistanceCmd& o) {
   }
   std::optional<calib::Board> board;
   if (!o.board.empty()) board = take(calib::load_board(o.board));
-  const RecordingViews rec =
-      read_recording(o.recording, board ? &*board : nullptr, false, o.detect.options());
+  auto source = take(sensor::open_source(o.recording));
   calib::RigCalibration c;
   if (!o.rig.empty()) {
     c = take(calib::load_rig_calibration(o.rig));
   } else {
-    c.rig = rec.info.rig;
+    c.rig = source->info().rig;
   }
-  const DistanceFit fit = fit_distance(rec, board ? &*board : nullptr, o.truth, c.rig.depth,
-                                       c.rig.depth_unit_mm, o.knot_spacing);
+  calib::DistanceTarget target;
+  target.board = board ? &*board : nullptr;
+  target.detect = o.detect.options();
+  target.truth_object = o.truth;
+  calib::DistanceFitOptions fo;
+  fo.knot_spacing_mm = o.knot_spacing;
+  const auto start = std::chrono::steady_clock::now();
+  auto fitted = calib::calibrate_distance(
+      *source, target, c.rig.depth, c.rig.depth_unit_mm, fo,
+      [&](int done, int total) { progress("read + fit", done, total, start); },
+      [](const std::string& m) { std::fprintf(stderr, "\ncalibrate: skipping %s\n", m.c_str()); });
+  if (!fitted) throw CommandError{o.recording + ": " + fitted.error()};
+  const calib::DistanceFit& fit = *fitted;
   c.distance = fit.correction;
   if (!o.plot.empty()) plot_curve(c.distance, o.plot);
-  ordered_json report = {{"distance", fit.report}};
+  ordered_json report = {{"distance", distance_report(fit)}};
   if (auto s = calib::save_rig_calibration(o.out, c, report.dump()); !s)
     throw CommandError{s.error()};
   std::fprintf(stderr, "calibrate distance: wrote %s\n", o.out.c_str());
@@ -468,10 +425,16 @@ int run_rig(const RigCmd& o) {
                          {"color", intrinsics_json(color, board)},
                          {"stereo", {{"rms_px", stereo.rms_px}, {"pairs", stereo.used}}}};
   if (o.distance) {
-    const DistanceFit fit =
-        fit_distance(rec, &board, "", c.rig.depth, c.rig.depth_unit_mm, o.knot_spacing);
+    std::vector<std::vector<calib::DistanceSample>> planes;
+    for (std::size_t i = 0; i < rec.frames.size(); ++i) {
+      planes.push_back(calib::board_plane_samples(rec.frames[i].depth, rec.tof[i].detection,
+                                                  board, c.rig.depth, c.rig.depth_unit_mm));
+    }
+    calib::DistanceFitOptions fo;
+    fo.knot_spacing_mm = o.knot_spacing;
+    const calib::DistanceFit fit = take(calib::fit_distance_planes(planes, fo));
     c.distance = fit.correction;
-    report["distance"] = fit.report;
+    report["distance"] = distance_report(fit);
     if (!o.plot.empty()) plot_curve(c.distance, o.plot);
   }
   if (auto s = calib::save_rig_calibration(o.out, c, report.dump()); !s)

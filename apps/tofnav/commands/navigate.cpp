@@ -16,14 +16,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "calib/calibrated_source.hpp"
-#include "calib/rig_calibration.hpp"
 #include "command.hpp"
 #include "commands/tool_setup.hpp"
 #include "pipeline/frame_loop.hpp"
 #include "pipeline/navigation_run.hpp"
 #include "pipeline/pipeline.hpp"
-#include "sensor/recording.hpp"
 
 namespace tofnav::app {
 namespace {
@@ -143,18 +140,7 @@ void print_frame_text(const pipeline::NavigationFrameReport& f) {
 
 int run_navigate(const NavigateOptions& o) {
   const fs::path dir = o.dir;
-  auto recording = sensor::open_source(dir);
-  if (!recording) throw CommandError{recording.error()};
-  std::unique_ptr<sensor::FrameSource> source = std::move(*recording);
-  if (!o.calibration.empty()) {
-    // The calibrated rig replaces the recording's, and every depth frame is corrected.
-    auto calibration = calib::load_rig_calibration(o.calibration);
-    if (!calibration) throw CommandError{"--calibration: " + calibration.error()};
-    auto calibrated = calib::with_calibration(std::move(source), std::move(*calibration));
-    if (!calibrated)
-      throw CommandError{"--calibration " + o.calibration + ": " + calibrated.error()};
-    source = std::move(*calibrated);
-  }
+  const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration);
   const sensor::SourceInfo& info = source->info();
   const json meta = simulation_metadata(dir);
 

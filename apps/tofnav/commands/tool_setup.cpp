@@ -2,13 +2,29 @@
 
 #include <filesystem>
 
+#include "calib/calibrated_source.hpp"
+#include "calib/rig_calibration.hpp"
 #include "command.hpp"
 #include "drf/marker_geometry_io.hpp"
 #include "io/mesh_io.hpp"
+#include "sensor/recording.hpp"
 #include "sim/embedded_data.hpp"
 #include "sim/impactor.hpp"
 
 namespace tofnav::app {
+
+std::unique_ptr<sensor::FrameSource> open_recording(const std::string& dir,
+                                                    const std::string& calibration_file) {
+  auto recording = sensor::open_source(dir);
+  if (!recording) throw CommandError{recording.error()};
+  std::unique_ptr<sensor::FrameSource> source = std::move(*recording);
+  if (calibration_file.empty()) return source;
+  auto calibration = calib::load_rig_calibration(calibration_file);
+  if (!calibration) throw CommandError{"--calibration: " + calibration.error()};
+  auto calibrated = calib::with_calibration(std::move(source), std::move(*calibration));
+  if (!calibrated) throw CommandError{"--calibration " + calibration_file + ": " + calibrated.error()};
+  return std::move(*calibrated);
+}
 
 drf::MarkerGeometry built_in_tool(const std::string& name) {
   const std::string file = "markers/" + name + ".json";

@@ -1,6 +1,7 @@
 #pragma once
-// What `tofnav navigate` and `tofnav track` both need before their Pipeline: the marker tools
-// (built-in geometries or files) and the markerless impactor model. Failures throw
+// What `tofnav navigate` and `tofnav track` both need before their Pipeline: the recording
+// (optionally through a rig calibration), the marker tools (built-in geometries or files) and
+// the markerless impactor model. Failures throw
 // CommandError naming the file and the problem.
 
 #include <memory>
@@ -12,6 +13,11 @@
 #include "sensor/frame_source.hpp"
 
 namespace tofnav::app {
+
+/// The recording `dir`; with a rig calibration file (`tofnav calibrate rig | distance`), its
+/// rig replaces the recording's and every depth frame is corrected for the ToF distance error.
+std::unique_ptr<sensor::FrameSource> open_recording(const std::string& dir,
+                                                    const std::string& calibration_file);
 
 /// The built-in marker geometry `name` (data/markers/<name>.json).
 drf::MarkerGeometry built_in_tool(const std::string& name);

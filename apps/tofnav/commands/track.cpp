@@ -1,5 +1,5 @@
-// tofnav track DIR [--model MESH] [--tools FILE...] [--reference NAME] [--json OUT.jsonl]
-// [--report OUT.json]: tracks the cup impactor (issue 4) and the marker tools, the pelvic DRF
+// tofnav track DIR [--model MESH] [--tools FILE...] [--reference NAME] [--calibration RIG.json]
+// [--json OUT.jsonl] [--report OUT.json]: tracks the cup impactor (issue 4) and the marker tools, the pelvic DRF
 // among them (issue 5), in every frame of a recording, through the same pipeline::Pipeline as
 // `tofnav navigate`. One JSON line per frame, with `reference_to_camera` (the DRF, filtered)
 // and `impactor_to_reference` when both are tracked in that frame; with ground truth in DIR, a
@@ -21,13 +21,12 @@
 #include "pipeline/pipeline.hpp"
 #include "pose/evaluation.hpp"
 #include "pose/tracker.hpp"
-#include "sensor/recording.hpp"
 
 namespace tofnav::app {
 namespace {
 
 struct Options {
-  std::string dir, model, json, report;
+  std::string dir, model, json, report, calibration;
   std::vector<std::string> tools;
   std::string reference = "pelvic-drf";
 };
@@ -62,9 +61,8 @@ struct ToolErrors {
 };
 
 int run(const Options& o) {
-  auto source = sensor::open_source(o.dir);
-  if (!source) throw CommandError{source.error()};
-  const sensor::SourceInfo& info = (*source)->info();
+  const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration);
+  const sensor::SourceInfo& info = source->info();
   pipeline::PipelineConfig config;
   config.tools = load_tools(o.tools, {"pelvic-drf", "femoral-drf", "pointer"});
   config.reference = o.reference;
@@ -87,7 +85,7 @@ int run(const Options& o) {
   std::map<std::string, ToolErrors> tool_errors;
   bool any_truth = false;
   int frames = 0, damaged = 0;
-  while (auto next = (*source)->next()) {
+  while (auto next = source->next()) {
     if (!next->ok()) {
       std::fprintf(stderr, "track: skipped a frame: %s\n", next->error().c_str());
       ++damaged;
@@ -217,6 +215,9 @@ const bool registered = register_command(
                       "pelvic-drf, femoral-drf and pointer");
        cmd.add_option("--reference", o->reference, "Name of the reference DRF among the tools")
            ->capture_default_str();
+       cmd.add_option("--calibration", o->calibration,
+                      "Rig calibration JSON (tofnav calibrate rig/distance): replaces the "
+                      "recording's rig and corrects every depth frame");
        return [o] { return run(*o); };
      }});
 
