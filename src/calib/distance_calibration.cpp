@@ -1,5 +1,6 @@
 #include "calib/distance_calibration.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "calib/intrinsics.hpp"
@@ -59,9 +60,9 @@ Result<DistanceFit> fit_distance_planes(const std::vector<std::vector<DistanceSa
   return out;
 }
 
-Result<DistanceFit> calibrate_distance(
+Result<std::vector<std::vector<DistanceSample>>> distance_planes(
     sensor::FrameSource& source, const DistanceTarget& target,
-    const camera::PinholeCamera& camera, double unit_mm, const DistanceFitOptions& options,
+    const camera::PinholeCamera& camera, double unit_mm,
     const std::function<void(int done, int total)>& progress,
     const std::function<void(const std::string& message)>& skipped) {
   if ((target.board == nullptr) == target.truth_object.empty()) {
@@ -77,6 +78,11 @@ Result<DistanceFit> calibrate_distance(
     } else {
       const sensor::Frame& f = next->value();
       const std::string name = "frame " + std::to_string(f.index);
+      if (f.depth.width != camera.width || f.depth.height != camera.height) {
+        return fail(name + ": depth image " + std::to_string(f.depth.width) + "x" +
+                    std::to_string(f.depth.height) + ", the depth camera is " +
+                    std::to_string(camera.width) + "x" + std::to_string(camera.height));
+      }
       std::vector<DistanceSample> samples;
       if (target.board) {
         if (f.amplitude.empty()) return fail(name + " has no amplitude image");
@@ -96,6 +102,20 @@ Result<DistanceFit> calibrate_distance(
       if (!samples.empty()) planes.push_back(std::move(samples));
     }
     if (progress) progress(done, std::max(total, done));
+  }
+  return planes;
+}
+
+Result<DistanceFit> calibrate_distance(const std::vector<sensor::FrameSource*>& sources,
+                                       const DistanceTarget& target,
+                                       const camera::PinholeCamera& camera, double unit_mm,
+                                       const DistanceFitOptions& options) {
+  std::vector<std::vector<DistanceSample>> planes;
+  for (sensor::FrameSource* source : sources) {
+    if (source == nullptr) return fail("calibrate distance: no source");
+    auto p = distance_planes(*source, target, camera, unit_mm);
+    if (!p) return fail(source->info().description + ": " + p.error());
+    for (auto& v : *p) planes.push_back(std::move(v));
   }
   if (planes.empty()) return fail("calibrate distance: no frame with a plane of known pose");
   return fit_distance_planes(planes, options);

@@ -47,14 +47,22 @@ struct DistanceTarget {
   std::string truth_object;
 };
 
-/// The whole procedure over every frame of `source`: damaged frames and frames without the
-/// target are skipped (reported through `skipped`, if given); `progress(done, total)` after
-/// every frame (total = 0 when unknown). An error when a frame lacks what the target needs
-/// (an amplitude image, ground truth) or the fit fails.
-Result<DistanceFit> calibrate_distance(
+/// The samples of every frame of `source` with the target in view (one vector per plane):
+/// damaged frames and frames without the target are skipped (reported through `skipped`, if
+/// given); `progress(done, total)` after every frame (total = 0 when unknown). An error when a
+/// frame lacks what the target needs (an amplitude image, ground truth) or its depth image
+/// is not of `camera`'s size.
+Result<std::vector<std::vector<DistanceSample>>> distance_planes(
     sensor::FrameSource& source, const DistanceTarget& target,
-    const camera::PinholeCamera& camera, double unit_mm, const DistanceFitOptions& options = {},
+    const camera::PinholeCamera& camera, double unit_mm,
     const std::function<void(int done, int total)>& progress = {},
     const std::function<void(const std::string& message)>& skipped = {});
+
+/// The whole procedure: the planes of every source (e.g. sweeps at several distances, so that
+/// the fitted range covers the working range), then the fit.
+Result<DistanceFit> calibrate_distance(const std::vector<sensor::FrameSource*>& sources,
+                                       const DistanceTarget& target,
+                                       const camera::PinholeCamera& camera, double unit_mm,
+                                       const DistanceFitOptions& options = {});
 
 }  // namespace tofnav::calib

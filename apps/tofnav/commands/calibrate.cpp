@@ -1,6 +1,6 @@
 // tofnav calibrate intrinsics --board BOARD.json IMAGE... -o OUT.json
 // tofnav calibrate stereo --board BOARD.json --a IMAGE... --b IMAGE... -o OUT.json
-// tofnav calibrate distance RECORDING (--board BOARD.json | --truth OBJECT) [--rig RIG.json]
+// tofnav calibrate distance RECORDING... (--board BOARD.json | --truth OBJECT) [--rig RIG.json]
 //                           -o RIG.json
 // tofnav calibrate rig RECORDING --board BOARD.json [--distance-correction] -o RIG.json
 // Calibration of the ToF + colour rig (docs/calibration.md): boards are detected in colour
@@ -346,7 +346,8 @@ ordered_json distance_report(const calib::DistanceFit& fit) {
 }
 
 struct DistanceCmd {
-  std::string recording, board, truth, rig, out, plot;
+  std::vector<std::string> recordings;
+  std::string board, truth, rig, out, plot;
   double knot_spacing = 40;
   DetectFlags detect;
 };
@@ -359,26 +360,29 @@ int run_distance(const DistanceCmd& o) {
   }
   std::optional<calib::Board> board;
   if (!o.board.empty()) board = take(calib::load_board(o.board));
-  auto source = take(sensor::open_source(o.recording));
   calib::RigCalibration c;
-  if (!o.rig.empty()) {
-    c = take(calib::load_rig_calibration(o.rig));
-  } else {
-    c.rig = source->info().rig;
-  }
   calib::DistanceTarget target;
   target.board = board ? &*board : nullptr;
   target.detect = o.detect.options();
   target.truth_object = o.truth;
+  if (!o.rig.empty()) c = take(calib::load_rig_calibration(o.rig));
+  std::vector<std::vector<calib::DistanceSample>> planes;
+  for (std::size_t i = 0; i < o.recordings.size(); ++i) {
+    const std::string& dir = o.recordings[i];
+    auto source = take(sensor::open_source(dir));
+    if (i == 0 && o.rig.empty()) c.rig = source->info().rig;  // else the rig file's
+    const auto start = std::chrono::steady_clock::now();
+    auto p = calib::distance_planes(
+        *source, target, c.rig.depth, c.rig.depth_unit_mm,
+        [&](int done, int total) { progress(dir.c_str(), done, total, start); },
+        [](const std::string& m) { std::fprintf(stderr, "\ncalibrate: skipping %s\n", m.c_str()); });
+    if (!p) throw CommandError{dir + ": " + p.error()};
+    for (auto& v : *p) planes.push_back(std::move(v));
+  }
+  if (planes.empty()) throw CommandError{"no frame with a plane of known pose"};
   calib::DistanceFitOptions fo;
   fo.knot_spacing_mm = o.knot_spacing;
-  const auto start = std::chrono::steady_clock::now();
-  auto fitted = calib::calibrate_distance(
-      *source, target, c.rig.depth, c.rig.depth_unit_mm, fo,
-      [&](int done, int total) { progress("read + fit", done, total, start); },
-      [](const std::string& m) { std::fprintf(stderr, "\ncalibrate: skipping %s\n", m.c_str()); });
-  if (!fitted) throw CommandError{o.recording + ": " + fitted.error()};
-  const calib::DistanceFit& fit = *fitted;
+  const calib::DistanceFit fit = take(calib::fit_distance_planes(planes, fo));
   c.distance = fit.correction;
   if (!o.plot.empty()) plot_curve(c.distance, o.plot);
   ordered_json report = {{"distance", distance_report(fit)}};
@@ -473,8 +477,9 @@ const bool registered = register_command(
        auto di = std::make_shared<DistanceCmd>();
        CLI::App* d = cmd.add_subcommand(
            "distance", "ToF distance correction from a recording of a plane at many distances");
-       d->add_option("RECORDING", di->recording,
-                     "Recording folder (tofnav recording or PNG folder)")
+       d->add_option("RECORDING", di->recordings,
+                     "Recording folders (tofnav recording or PNG folder): e.g. sweeps at "
+                     "several distances, to cover the working range")
            ->required();
        d->add_option("--board", di->board, "Board on the plane: pose from the amplitude image");
        d->add_option("--truth", di->truth, "Or: the plane object's ground-truth pose");
