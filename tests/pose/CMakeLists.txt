@@ -11,7 +11,7 @@ if(TARGET tofnav_sim)
     DEPS tofnav::pose tofnav::sim)
   tofnav_add_test(pose_acceptance_tests
     SOURCES acceptance_test.cpp
-    DEPS tofnav::pose tofnav::sim
+    DEPS tofnav::pose tofnav::sim tofnav::calib nlohmann_json::nlohmann_json
     LABELS acceptance)
 endif()
 

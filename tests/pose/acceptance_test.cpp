@@ -5,13 +5,26 @@
 //     recognition >= 97 %;
 //   occlusion 30 %: recognition >= 98 %, false poses <= 0.5 %;
 //   handheld: recognition >= 97 %.
+// The same lab scenes through the ToF distance correction (issue 7): the preset calibrated as
+// a user would (docs/calibration.md) -- the simulator's `calibration` scene in a near and a
+// far sweep, the board found in the amplitude image, calib::calibrate_distance -- and the lab
+// scene's source wrapped in calib::with_calibration. LabAzureCorrected has LabAzure's figures;
+// LabPmd224Corrected prints pmd-224 at 1000 mm with and without the correction and requires
+// the correction to lower the axis error (issue 7's last item) and issue 4's pmd-224 figures.
 // Under the sanitizers a tenth of the frames. TOFNAV_POSE_FRAMES overrides the frame count,
-// TOFNAV_POSE_DISTANCE picks one distance, TOFNAV_POSE_VERBOSE prints every frame.
+// TOFNAV_POSE_DISTANCE picks one distance, TOFNAV_POSE_VERBOSE prints every frame,
+// TOFNAV_POSE_SYSTEMATIC=0 renders without the ToF systematic distance error (diagnostic).
 #include <cstdlib>
+#include <map>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "calib/calibrated_source.hpp"
+#include "calib/distance_calibration.hpp"
 #include "run_scene.hpp"
 
 namespace tofnav::pose {
@@ -57,6 +70,97 @@ TEST(PoseAcceptance, LabPmd224) {
     EXPECT_GE(r.recognition_rate, 0.97) << distance;
     EXPECT_LE(r.axis_error_deg.rms, distance > 850 ? 2.5 : 1.5) << distance;
   }
+}
+
+// The distance calibration of `preset`, once per process: two sweeps of the `calibration`
+// scene (board at 0.6-1.5 x 420 mm and x 800 mm: radial 270..1260 mm, the lab scenes' range),
+// the board pose from the amplitude image (the preset's intrinsics), the fit.
+const calib::DistanceFit& distance_calibration(const std::string& preset) {
+  static std::map<std::string, calib::DistanceFit> cache;
+  if (auto it = cache.find(preset); it != cache.end()) return it->second;
+  std::vector<std::unique_ptr<sensor::FrameSource>> sweeps;
+  std::optional<calib::Board> board;
+  for (const auto& [distance, seed] : {std::pair{420.0, 11}, std::pair{800.0, 12}}) {
+    sim::SceneRequest request;
+    request.scene = "calibration";
+    request.preset = preset;
+    request.distance_mm = distance;
+#ifdef TOFNAV_SANITIZED
+    request.frames = 10;
+#else
+    request.frames = 30;  // not TOFNAV_POSE_FRAMES: the calibration is the same in every run
+#endif
+    request.seed = static_cast<std::uint64_t>(seed);
+    request.color = false;
+    if (!board) {
+      auto scene = sim::build_scene(request);
+      if (!scene.ok()) throw std::runtime_error(scene.error());
+      const auto meta = nlohmann::json::parse(scene->metadata_json);
+      auto b = calib::parse_board(meta.at("board").dump(), "calibration scene metadata");
+      if (!b.ok()) throw std::runtime_error(b.error());
+      board = *b;
+    }
+    sweeps.push_back(test::scene_source(request));
+  }
+  const camera::Rig rig = sweeps.front()->info().rig;
+  calib::DistanceTarget target;
+  target.board = &*board;
+  target.detect.upsample = 0;  // automatic: x2-4 for the low-resolution amplitude images
+  std::vector<sensor::FrameSource*> sources;
+  for (auto& s : sweeps) sources.push_back(s.get());
+  auto fit = calib::calibrate_distance(sources, target, rig.depth, rig.depth_unit_mm);
+  if (!fit.ok()) throw std::runtime_error(preset + ": " + fit.error());
+  std::printf(
+      "[calib] %s: %d planes, %zu samples, %.0f..%.0f mm; per-plane mean error RMS %.3f -> "
+      "%.3f mm, per-pixel RMS %.3f -> %.3f mm (in-sample)\n",
+      preset.c_str(), fit->planes, fit->samples, fit->correction.min_mm(),
+      fit->correction.max_mm(), fit->plane_mean_rms_before_mm, fit->plane_mean_rms_after_mm,
+      fit->pixel_rms_before_mm, fit->pixel_rms_after_mm);
+  return cache.emplace(preset, std::move(*fit)).first->second;
+}
+
+// The lab scene of `request` through the preset's distance correction.
+EvaluationReport run_corrected(const sim::SceneRequest& request) {
+  std::unique_ptr<sensor::FrameSource> source = test::scene_source(request);
+  calib::RigCalibration calibration;
+  calibration.rig = source->info().rig;  // the distance correction only; intrinsics as simulated
+  calibration.distance = distance_calibration(request.preset).correction;
+  auto corrected = calib::with_calibration(std::move(source), std::move(calibration));
+  if (!corrected.ok()) throw std::runtime_error(corrected.error());
+  return test::run_source(**corrected);
+}
+
+TEST(PoseAcceptance, LabAzureCorrected) {
+  for (double distance : distances()) {
+    sim::SceneRequest request;
+    request.distance_mm = distance;
+    request.frames = frames_for(200);
+    const EvaluationReport r = run_corrected(request);
+    test::print_report("lab azure-nfov " + std::to_string(int(distance)) + " corrected", r);
+    EXPECT_GE(r.recognition_rate, 0.99) << distance;
+    EXPECT_EQ(r.false_poses, 0) << distance;
+    EXPECT_LE(r.axis_error_deg.rms, 0.5) << distance;
+    EXPECT_LE(r.axis_error_deg.max, 1.5) << distance;
+    EXPECT_LE(r.position_error_mm.rms, 2.0) << distance;
+  }
+}
+
+TEST(PoseAcceptance, LabPmd224Corrected) {
+  const char* env = std::getenv("TOFNAV_POSE_DISTANCE");
+  const double distance = env ? std::atof(env) : 1000.0;
+  sim::SceneRequest request;
+  request.preset = "pmd-224";
+  request.distance_mm = distance;
+  request.frames = frames_for(100);
+  const EvaluationReport raw = test::run_scene(request);
+  const EvaluationReport corrected = run_corrected(request);
+  const std::string name = "lab pmd-224 " + std::to_string(int(distance));
+  test::print_report(name, raw);
+  test::print_report(name + " corrected", corrected);
+  EXPECT_LT(corrected.axis_error_deg.rms, raw.axis_error_deg.rms) << "issue 7: the correction "
+                                                                      "lowers the axis error";
+  EXPECT_GE(corrected.recognition_rate, 0.97);
+  EXPECT_LE(corrected.axis_error_deg.rms, distance > 850 ? 2.5 : 1.5);
 }
 
 TEST(PoseAcceptance, Occlusion30) {
