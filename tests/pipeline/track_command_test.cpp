@@ -4,6 +4,7 @@
 // DRF's rotation and translation errors against the recording's truth. Runs the real binary on
 // a short noise-free simulated recording (the wiring, not the sensor's accuracy: that is the
 // drf and pose acceptance tests').
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
+#include "support/command.hpp"
 #include "support/data.hpp"
 
 namespace tofnav::pipeline {
@@ -78,6 +80,63 @@ TEST(TrackCommand, ReportsTheReferenceAndTheImpactorRelativeToIt) {
   EXPECT_LE(r["reference_rotation_error_deg"]["rms"].get<double>(), 0.3);
   EXPECT_LE(r["reference_translation_error_mm"]["rms"].get<double>(), 1.0);
   EXPECT_GE(r["reference_tracking_frames"].get<int>(), 6);
+}
+
+// `track --calibration RIG.json`: calibrate the distance error as docs/calibration.md says
+// (two sweeps of the calibration scene, `calibrate distance`, here from the board's true pose
+// to keep the test short), then track a noisy lab recording at 400 mm with and without it.
+// The simulated offset and wiggling (+1.5 mm, 2 mm amplitude) move the cup centre by about
+// 2.6 mm; corrected it is within about 0.7 mm (the pose acceptance tests give the figures).
+double centre_rms(const fs::path& report) {
+  std::ifstream in(report);
+  const nlohmann::json r = nlohmann::json::parse(in, nullptr, false);
+  if (r.is_discarded()) return -1;
+  return r["position_error_mm"]["rms"].get<double>();
+}
+
+TEST(TrackCommand, CalibrationCorrectsTheDepth) {
+  const fs::path dir = test::scratch_dir("track-calibration");
+  const std::string exe = TOFNAV_EXE, q = " > /dev/null 2>&1";
+  const std::string lab = (dir / "lab").string(), near = (dir / "near").string(),
+                    far = (dir / "far").string(), rig = (dir / "rig.json").string();
+  for (const std::string& c :
+       {exe + " simulate --scene lab --distance 400 --frames 6 --no-color -o " + lab,
+        exe + " simulate --scene calibration --distance 420 --frames 8 --no-color --seed 2 -o " +
+            near,
+        exe + " simulate --scene calibration --distance 800 --frames 8 --no-color --seed 3 -o " +
+            far,
+        exe + " calibrate distance " + near + " " + far + " --truth board -o " + rig}) {
+    ASSERT_EQ(std::system((c + q).c_str()), 0) << c;
+  }
+  const fs::path raw = dir / "raw.json", corrected = dir / "corrected.json";
+  const std::string track = exe + " track " + lab + " --report ";
+  ASSERT_EQ(std::system((track + raw.string() + q).c_str()), 0);
+  ASSERT_EQ(std::system((track + corrected.string() + " --calibration " + rig + q).c_str()), 0);
+  const double before = centre_rms(raw), after = centre_rms(corrected);
+  std::printf("lab azure-nfov 400, 6 frames: centre RMS %.3f mm raw, %.3f mm corrected\n", before,
+              after);
+  EXPECT_GT(before, 1.5);
+  EXPECT_LT(after, 1.0);
+
+  // A calibration of another rig (its depth camera of another size) is refused, naming both.
+  const std::string pmd = (dir / "pmd").string(), pmd_rig = (dir / "pmd.json").string();
+  ASSERT_EQ(std::system((exe + " simulate --scene calibration --preset pmd-224 --frames 2 " +
+                         "--no-color -o " + pmd + q)
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system((exe + " calibrate distance " + pmd + " --truth board -o " + pmd_rig + q)
+                            .c_str()),
+            0);
+  const test::CommandRun bad =
+      test::run_command(track + (dir / "bad.json").string() + " --calibration " + pmd_rig + " 2>&1");
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.out.find("640x576"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("224x172"), std::string::npos) << bad.out;
+  const test::CommandRun missing =
+      test::run_command(track + (dir / "bad.json").string() + " --calibration " +
+                        (dir / "none.json").string() + " 2>&1");
+  EXPECT_NE(missing.exit_code, 0);
+  EXPECT_NE(missing.out.find("none.json"), std::string::npos) << missing.out;
 }
 
 }  // namespace

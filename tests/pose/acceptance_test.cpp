@@ -157,8 +157,14 @@ TEST(PoseAcceptance, LabPmd224Corrected) {
   const std::string name = "lab pmd-224 " + std::to_string(int(distance));
   test::print_report(name, raw);
   test::print_report(name + " corrected", corrected);
-  EXPECT_LT(corrected.axis_error_deg.rms, raw.axis_error_deg.rms) << "issue 7: the correction "
-                                                                      "lowers the axis error";
+  if (raw.verified == 0 || corrected.verified == 0) {
+    ADD_FAILURE() << name << ": verified poses without correction " << raw.verified
+                  << ", with " << corrected.verified << " of " << raw.frames
+                  << ": the axis errors cannot be compared (issue 7)";
+  } else {
+    EXPECT_LT(corrected.axis_error_deg.rms, raw.axis_error_deg.rms)
+        << "issue 7: the correction lowers the axis error";
+  }
   EXPECT_GE(corrected.recognition_rate, 0.97);
   EXPECT_LE(corrected.axis_error_deg.rms, distance > 850 ? 2.5 : 1.5);
 }
