@@ -26,6 +26,7 @@ struct Options {
   std::uint64_t seed = 1;
   int supersampling = 3;
   bool no_noise = false;
+  bool no_systematic = false;
   bool no_color = false;
   bool overwrite = false;
   std::string data_dir;
@@ -58,7 +59,11 @@ int run(const Options& o) {
     req.supersampling = o.supersampling;
     req.color = !o.no_color;
     req.data_dir = o.data_dir;
-    auto s = sim::make_simulated_source(req);
+    auto scene = sim::build_scene(req);
+    if (!scene) throw CommandError{scene.error()};
+    sim::RenderOptions options = sim::render_options(req);
+    if (o.no_systematic) options.systematic_error = false;
+    auto s = sim::make_simulated_source(std::move(*scene), req.preset, options);
     if (!s) throw CommandError{s.error()};
     source = std::move(*s);
   } else {
@@ -66,6 +71,7 @@ int run(const Options& o) {
     if (!scenario) throw CommandError{scenario.error()};
     if (o.frames > 0) scenario->scene.frames = o.frames;
     if (o.no_noise) scenario->options.random_noise = scenario->options.systematic_error = false;
+    if (o.no_systematic) scenario->options.systematic_error = false;
     if (o.no_color) scenario->options.color = false;
     auto s =
         sim::make_simulated_source(std::move(scenario->scene), scenario->preset, scenario->options);
@@ -101,6 +107,9 @@ const bool registered = register_command(
        cmd.add_option("--supersampling", o->supersampling, "n x n sub-samples per ToF pixel")
            ->capture_default_str();
        cmd.add_flag("--no-noise", o->no_noise, "No random noise and no systematic error");
+       cmd.add_flag("--no-systematic-error", o->no_systematic,
+                    "No ToF systematic distance error (wiggling, offset, trend); the random "
+                    "noise kept");
        cmd.add_flag("--no-color", o->no_color, "No colour images");
        cmd.add_flag("--overwrite", o->overwrite, "Replace an existing recording in DIR");
        cmd.add_option("--data-dir", o->data_dir, "shared/data folder (pelvis atlas)");
