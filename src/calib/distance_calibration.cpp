@@ -14,8 +14,8 @@ double rms(double sum_squares, std::size_t n) {
 
 }  // namespace
 
-std::vector<DistanceSample> board_plane_samples(const DepthImage& depth,
-                                                const Detection& detection, const Board& board,
+std::vector<DistanceSample> board_plane_samples(const DepthImage& depth, const Detection& detection,
+                                                const Board& board,
                                                 const camera::PinholeCamera& camera,
                                                 double unit_mm) {
   if (detection.ids.size() < 8) return {};
@@ -61,9 +61,8 @@ Result<DistanceFit> fit_distance_planes(const std::vector<std::vector<DistanceSa
 }
 
 Result<std::vector<std::vector<DistanceSample>>> distance_planes(
-    sensor::FrameSource& source, const DistanceTarget& target,
-    const camera::PinholeCamera& camera, double unit_mm,
-    const std::function<void(int done, int total)>& progress,
+    sensor::FrameSource& source, const DistanceTarget& target, const camera::PinholeCamera& camera,
+    double unit_mm, const std::function<void(int done, int total)>& progress,
     const std::function<void(const std::string& message)>& skipped) {
   if ((target.board == nullptr) == target.truth_object.empty()) {
     return fail("calibrate distance: give either a board or a ground-truth object");

@@ -29,8 +29,8 @@ struct DistanceFit {
 /// Samples of the board in one depth frame: its pose from `detection` (the amplitude image,
 /// at least 8 corners) through `camera`, the pixels within the printed squares around the
 /// inner corners less half a square. Empty when the board is not found or has no pose.
-std::vector<DistanceSample> board_plane_samples(const DepthImage& depth,
-                                                const Detection& detection, const Board& board,
+std::vector<DistanceSample> board_plane_samples(const DepthImage& depth, const Detection& detection,
+                                                const Board& board,
                                                 const camera::PinholeCamera& camera,
                                                 double unit_mm);
 
@@ -53,9 +53,8 @@ struct DistanceTarget {
 /// frame lacks what the target needs (an amplitude image, ground truth) or its depth image
 /// is not of `camera`'s size.
 Result<std::vector<std::vector<DistanceSample>>> distance_planes(
-    sensor::FrameSource& source, const DistanceTarget& target,
-    const camera::PinholeCamera& camera, double unit_mm,
-    const std::function<void(int done, int total)>& progress = {},
+    sensor::FrameSource& source, const DistanceTarget& target, const camera::PinholeCamera& camera,
+    double unit_mm, const std::function<void(int done, int total)>& progress = {},
     const std::function<void(const std::string& message)>& skipped = {});
 
 /// The whole procedure: the planes of every source (e.g. sweeps at several distances, so that

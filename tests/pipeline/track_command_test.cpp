@@ -124,11 +124,11 @@ TEST(TrackCommand, CalibrationCorrectsTheDepth) {
                          "--no-color -o " + pmd + q)
                             .c_str()),
             0);
-  ASSERT_EQ(std::system((exe + " calibrate distance " + pmd + " --truth board -o " + pmd_rig + q)
-                            .c_str()),
+  ASSERT_EQ(std::system(
+                (exe + " calibrate distance " + pmd + " --truth board -o " + pmd_rig + q).c_str()),
             0);
-  const test::CommandRun bad =
-      test::run_command(track + (dir / "bad.json").string() + " --calibration " + pmd_rig + " 2>&1");
+  const test::CommandRun bad = test::run_command(track + (dir / "bad.json").string() +
+                                                 " --calibration " + pmd_rig + " 2>&1");
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.out.find("640x576"), std::string::npos) << bad.out;
   EXPECT_NE(bad.out.find("224x172"), std::string::npos) << bad.out;

@@ -113,9 +113,9 @@ const calib::DistanceFit& distance_calibration(const std::string& preset) {
   std::printf(
       "[calib] %s: %d planes, %zu samples, %.0f..%.0f mm; per-plane mean error RMS %.3f -> "
       "%.3f mm, per-pixel RMS %.3f -> %.3f mm (in-sample)\n",
-      preset.c_str(), fit->planes, fit->samples, fit->correction.min_mm(),
-      fit->correction.max_mm(), fit->plane_mean_rms_before_mm, fit->plane_mean_rms_after_mm,
-      fit->pixel_rms_before_mm, fit->pixel_rms_after_mm);
+      preset.c_str(), fit->planes, fit->samples, fit->correction.min_mm(), fit->correction.max_mm(),
+      fit->plane_mean_rms_before_mm, fit->plane_mean_rms_after_mm, fit->pixel_rms_before_mm,
+      fit->pixel_rms_after_mm);
   return cache.emplace(preset, std::move(*fit)).first->second;
 }
 
@@ -158,8 +158,8 @@ TEST(PoseAcceptance, LabPmd224Corrected) {
   test::print_report(name, raw);
   test::print_report(name + " corrected", corrected);
   if (raw.verified == 0 || corrected.verified == 0) {
-    ADD_FAILURE() << name << ": verified poses without correction " << raw.verified
-                  << ", with " << corrected.verified << " of " << raw.frames
+    ADD_FAILURE() << name << ": verified poses without correction " << raw.verified << ", with "
+                  << corrected.verified << " of " << raw.frames
                   << ": the axis errors cannot be compared (issue 7)";
   } else {
     EXPECT_LT(corrected.axis_error_deg.rms, raw.axis_error_deg.rms)

@@ -44,8 +44,7 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
 }
 
 /// Runs the tracker over every frame of `source` and scores it against the frames' truth.
-inline EvaluationReport run_source(sensor::FrameSource& source,
-                                   const TrackerParams& params = {}) {
+inline EvaluationReport run_source(sensor::FrameSource& source, const TrackerParams& params = {}) {
   const sensor::SourceInfo& info = source.info();
   const camera::RayTable rays(info.rig.depth);
   InstrumentTracker tracker(impactor_model(), params);

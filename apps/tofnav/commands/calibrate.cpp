@@ -375,7 +375,9 @@ int run_distance(const DistanceCmd& o) {
     auto p = calib::distance_planes(
         *source, target, c.rig.depth, c.rig.depth_unit_mm,
         [&](int done, int total) { progress(dir.c_str(), done, total, start); },
-        [](const std::string& m) { std::fprintf(stderr, "\ncalibrate: skipping %s\n", m.c_str()); });
+        [](const std::string& m) {
+          std::fprintf(stderr, "\ncalibrate: skipping %s\n", m.c_str());
+        });
     if (!p) throw CommandError{dir + ": " + p.error()};
     for (auto& v : *p) planes.push_back(std::move(v));
   }
@@ -431,8 +433,8 @@ int run_rig(const RigCmd& o) {
   if (o.distance) {
     std::vector<std::vector<calib::DistanceSample>> planes;
     for (std::size_t i = 0; i < rec.frames.size(); ++i) {
-      planes.push_back(calib::board_plane_samples(rec.frames[i].depth, rec.tof[i].detection,
-                                                  board, c.rig.depth, c.rig.depth_unit_mm));
+      planes.push_back(calib::board_plane_samples(rec.frames[i].depth, rec.tof[i].detection, board,
+                                                  c.rig.depth, c.rig.depth_unit_mm));
     }
     calib::DistanceFitOptions fo;
     fo.knot_spacing_mm = o.knot_spacing;

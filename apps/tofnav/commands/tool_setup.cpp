@@ -22,7 +22,8 @@ std::unique_ptr<sensor::FrameSource> open_recording(const std::string& dir,
   auto calibration = calib::load_rig_calibration(calibration_file);
   if (!calibration) throw CommandError{"--calibration: " + calibration.error()};
   auto calibrated = calib::with_calibration(std::move(source), std::move(*calibration));
-  if (!calibrated) throw CommandError{"--calibration " + calibration_file + ": " + calibrated.error()};
+  if (!calibrated)
+    throw CommandError{"--calibration " + calibration_file + ": " + calibrated.error()};
   return std::move(*calibrated);
 }
 

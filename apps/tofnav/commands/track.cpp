@@ -1,10 +1,10 @@
 // tofnav track DIR [--model MESH] [--tools FILE...] [--reference NAME] [--calibration RIG.json]
-// [--json OUT.jsonl] [--report OUT.json]: tracks the cup impactor (issue 4) and the marker tools, the pelvic DRF
-// among them (issue 5), in every frame of a recording, through the same pipeline::Pipeline as
-// `tofnav navigate`. One JSON line per frame, with `reference_to_camera` (the DRF, filtered)
-// and `impactor_to_reference` when both are tracked in that frame; with ground truth in DIR, a
-// report of recognition, false poses, axis and centre errors, the DRF's rotation (deg) and
-// translation (mm) errors and timing.
+// [--json OUT.jsonl] [--report OUT.json]: tracks the cup impactor (issue 4) and the marker tools,
+// the pelvic DRF among them (issue 5), in every frame of a recording, through the same
+// pipeline::Pipeline as `tofnav navigate`. One JSON line per frame, with `reference_to_camera` (the
+// DRF, filtered) and `impactor_to_reference` when both are tracked in that frame; with ground truth
+// in DIR, a report of recognition, false poses, axis and centre errors, the DRF's rotation (deg)
+// and translation (mm) errors and timing.
 #include <cstdio>
 #include <fstream>
 #include <map>
