@@ -81,6 +81,23 @@ void PoseFilter::propagate(double t_ms, const Eigen::Vector2d& noise_scale) {
   };
   block(0, noise_scale[0] * params_.acceleration_density);
   block(6, noise_scale[1] * params_.angular_acceleration_density);
+  // The camera's own angular acceleration noise, density q_c: a camera rotation dw maps to the
+  // error state as dtheta = -dw, dp = [p]x dw (p' = exp(-dw) p ~ p + p x dw), the same for the
+  // velocities, so its covariance is G (q_c B(dt) (x) I) G^T with G = [[p]x; -I] per derivative.
+  const double qc = noise_scale[1] * params_.camera_angular_acceleration_density;
+  if (qc > 0.0) {
+    const Eigen::Matrix3d px = geometry::skew(p_pos_);
+    const Eigen::Matrix3d g_pp = -px * px, g_pr = -px, g_rr = Eigen::Matrix3d::Identity();
+    const double b[2][2] = {{dt3 / 3.0, dt2 / 2.0}, {dt2 / 2.0, dt}};
+    for (int k = 0; k < 2; ++k)
+      for (int l = 0; l < 2; ++l) {
+        const double c = qc * b[k][l];
+        q.block<3, 3>(3 * k, 3 * l) += c * g_pp;
+        q.block<3, 3>(3 * k, 6 + 3 * l) += c * g_pr;
+        q.block<3, 3>(6 + 3 * k, 3 * l) += c * g_pr.transpose();
+        q.block<3, 3>(6 + 3 * k, 6 + 3 * l) += c * g_rr;
+      }
+  }
   p_ = f * p_ * f.transpose() + q;
   p_ = 0.5 * (p_ + p_.transpose());
   t_ms_ = t_ms;

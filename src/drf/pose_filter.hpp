@@ -42,6 +42,13 @@ struct PoseFilterParams {
   double acceleration_density = 1.0e4;
   /// White-noise angular acceleration spectral density, rad^2/s^3.
   double angular_acceleration_density = 1.0;
+  /// White-noise angular acceleration of the camera itself (rad^2/s^3; 0: a fixed camera).
+  /// A camera turning by dw about its own centre turns every tool by -dw and moves it by
+  /// p x dw (p: the tool's position in the camera), so this noise enters rotation and
+  /// translation correlated (see propagate): a hand-held camera's shake, which moves a tool
+  /// 800 mm away by 14 mm per degree, is then seen in the precisely measured translation and
+  /// tells the filter about the rotation as well.
+  double camera_angular_acceleration_density = 0.0;
   /// Largest process-noise level s (see above); 1 disables the adaptation.
   double max_noise_scale = 1.0e4;
   /// Exponent of the level update; 0 keeps s = 1.
