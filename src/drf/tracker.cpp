@@ -16,6 +16,7 @@ DrfTracker::DrfTracker(std::vector<MarkerGeometry> tools, std::string reference,
     if (tools_[k].name == reference) reference_ = static_cast<int>(k);
   if (reference_ < 0) throw std::invalid_argument("DrfTracker: no tool named '" + reference + "'");
   filters_.assign(tools_.size(), PoseFilter(params_.filter));
+  filters_[static_cast<std::size_t>(reference_)] = PoseFilter(params_.reference_filter);
 }
 
 const camera::OrganizedCloud& DrfTracker::corrected(const camera::OrganizedCloud& cloud) {

@@ -28,11 +28,32 @@
 
 namespace tofnav::drf {
 
+/// The tracker's filter defaults. Every tool's filter models a possibly hand-held camera: its
+/// angular shake (about 1 deg at 0.5-3 Hz, ~1 rad^2/s^3) turns every tool and, 800 mm away,
+/// moves it by 14 mm per degree, which the precise translation then shows
+/// (PoseFilterParams::camera_angular_acceleration_density).
+inline PoseFilterParams instrument_filter_params() {
+  PoseFilterParams p;
+  p.camera_angular_acceleration_density = 1.0;
+  return p;
+}
+/// The reference DRF is fixed to bone: it turns against the camera mostly by the camera's own
+/// motion, its own angular noise is small (a patient moved or a bumped DRF is a manoeuvre the
+/// adaptive level and the restart take).
+inline PoseFilterParams reference_filter_params() {
+  PoseFilterParams p = instrument_filter_params();
+  p.angular_acceleration_density = 0.01;
+  return p;
+}
+
 struct TrackerParams {
   BlobParams blobs;
   CenterParams centers;
   MatchParams match;
-  PoseFilterParams filter;
+  /// Pose filters: `filter` for the instruments (moved by hand), `reference_filter` for the
+  /// reference tool.
+  PoseFilterParams filter = instrument_filter_params();
+  PoseFilterParams reference_filter = reference_filter_params();
   /// Centre depths from the tools' plates (tools with MarkerGeometry::plate_offset), refining
   /// each found tool's pose; see plate_fit.hpp.
   PlateParams plate;
