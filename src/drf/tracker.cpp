@@ -17,6 +17,7 @@ DrfTracker::DrfTracker(std::vector<MarkerGeometry> tools, std::string reference,
   if (reference_ < 0) throw std::invalid_argument("DrfTracker: no tool named '" + reference + "'");
   filters_.assign(tools_.size(), PoseFilter(params_.filter));
   filters_[static_cast<std::size_t>(reference_)] = PoseFilter(params_.reference_filter);
+  reference_association_ = PoseFilter(params_.filter);
 }
 
 const camera::OrganizedCloud& DrfTracker::corrected(const camera::OrganizedCloud& cloud) {
@@ -143,8 +144,11 @@ DrfFrameResult DrfTracker::finish(const std::vector<MeasuredMarker>& centers, do
   // Priors from the filters' predictions, for three-marker matches.
   std::vector<std::optional<ToolPrior>> priors(tools_.size());
   for (std::size_t k = 0; k < tools_.size(); ++k) {
-    if (!filters_[k].initialised()) continue;
-    PoseFilter copy = filters_[k];
+    // The reference's prior comes from its association filter (tracker.hpp).
+    const PoseFilter& source =
+        static_cast<int>(k) == reference_ ? reference_association_ : filters_[k];
+    if (!source.initialised()) continue;
+    PoseFilter copy = source;
     const PoseEstimate p = copy.predict(t_ms);
     if (p.status == TrackStatus::lost) continue;
     priors[k] = ToolPrior{p.pose, p.covariance};
@@ -226,10 +230,14 @@ DrfFrameResult DrfTracker::finish(const std::vector<MeasuredMarker>& centers, do
         r.fre_mm = fit.fre;
         r.markers_used = m.markers_used;
         e = filters_[k].update(t_ms, fit.tool_to_camera, fit.covariance + floor);
+        if (static_cast<int>(k) == reference_) {
+          (void)reference_association_.update(t_ms, fit.tool_to_camera, fit.covariance + floor);
+        }
       }
     }
     if (!found) {
       e = filters_[k].predict(t_ms);
+      if (static_cast<int>(k) == reference_) (void)reference_association_.predict(t_ms);
     }
     r.status = e.status;
     r.tool_to_camera = e.pose;

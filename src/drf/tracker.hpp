@@ -51,7 +51,10 @@ struct TrackerParams {
   CenterParams centers;
   MatchParams match;
   /// Pose filters: `filter` for the instruments (moved by hand), `reference_filter` for the
-  /// reference tool.
+  /// reference tool. The reference's prediction for the matcher (three-marker matches, the
+  /// predicted plate) comes from a second filter of the reference with `filter`'s parameters:
+  /// association wants a prior that errs on the loose side (a bumped DRF, a three-marker pose
+  /// spoiled by a hand beside the spheres), estimation the tightest consistent one.
   PoseFilterParams filter = instrument_filter_params();
   PoseFilterParams reference_filter = reference_filter_params();
   /// Centre depths from the tools' plates (tools with MarkerGeometry::plate_offset), refining
@@ -144,6 +147,7 @@ class DrfTracker {
   camera::PinholeCamera camera_;
   TrackerParams params_;
   std::vector<PoseFilter> filters_;
+  PoseFilter reference_association_;  ///< the reference's prior for the matcher
   camera::OrganizedCloud corrected_;
 };
 

@@ -224,5 +224,126 @@ TEST(PoseFilter, StaticPoseNoiseShrinks) {
   EXPECT_LT(std::sqrt(filtered / n), 0.6 * std::sqrt(raw / n));
 }
 
+// The camera's angular noise after one step from an exactly known, still state: the discrete
+// white-acceleration covariance q_c [dt^3/3, dt^2/2; dt^2/2, dt] mapped by G = [[p]x; -I]
+// (a camera rotation dw moves the tool by p x dw and turns it by -dw).
+TEST(PoseFilter, CameraRotationNoiseHasTheClosedFormCovariance) {
+  PoseFilterParams params;
+  params.acceleration_density = 0.0;
+  params.angular_acceleration_density = 0.0;
+  params.camera_angular_acceleration_density = 2.0;
+  params.initial_velocity_sd = 0.0;
+  params.initial_angular_velocity_sd = 0.0;
+  params.max_noise_scale = 1.0;
+  PoseFilter filter(params);
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.linear() = geometry::so3_exp(Eigen::Vector3d(0.4, -0.3, 2.0));
+  pose.translation() = Eigen::Vector3d(100, -50, 800);
+  (void)filter.update(0.0, pose, Matrix6d::Zero());
+  const double dt = 0.033, qc = 2.0;
+  (void)filter.predict(dt * 1e3);
+  const Matrix12d& p = filter.state_covariance();
+  const Eigen::Matrix3d px = geometry::skew(pose.translation());
+  const double b[2][2] = {{dt * dt * dt / 3, dt * dt / 2}, {dt * dt / 2, dt}};
+  // Blocks: 0 dp, 3 dv, 6 dtheta, 9 dw.
+  for (int k = 0; k < 2; ++k)
+    for (int l = 0; l < 2; ++l) {
+      const double c = qc * b[k][l];
+      const Eigen::Matrix3d pp = p.block<3, 3>(3 * k, 3 * l);
+      const Eigen::Matrix3d pr = p.block<3, 3>(3 * k, 6 + 3 * l);
+      const Eigen::Matrix3d rr = p.block<3, 3>(6 + 3 * k, 6 + 3 * l);
+      EXPECT_LT((pp - c * px * px.transpose()).norm(), 1e-9 * (1.0 + (c * px * px).norm()));
+      EXPECT_LT((pr - c * px * -Eigen::Matrix3d::Identity()).norm(), 1e-9 * (1.0 + c * px.norm()));
+      EXPECT_LT((rr - c * Eigen::Matrix3d::Identity()).norm(), 1e-12);
+    }
+  // Rank 3: a rotation of the camera alone; dp + [p]x dtheta = 0 has no variance.
+  Eigen::Matrix<double, 3, 12> a = Eigen::Matrix<double, 3, 12>::Zero();
+  a.block<3, 3>(0, 0).setIdentity();
+  a.block<3, 3>(0, 6) = px;
+  const double pose_block = p.topLeftCorner<3, 3>().norm();
+  EXPECT_LT((a * p * a.transpose()).norm(), 1e-9 * pose_block);
+}
+
+// A tool still in the world seen by a shaking camera (white angular acceleration of the camera,
+// exactly the discrete model), its pose measured with a precise translation and a poor rotation
+// (a coarse ToF sensor's plate tilt). The filter that knows the camera turns (and the tool
+// hardly moves itself) recovers the rotation across the line of sight from the translation
+// (0.3 mm at 800 mm is 0.02 deg) and beats, in expectation over seeds, the one that lets
+// rotation and translation wander independently with the same variances; about the line of
+// sight the translation says nothing and the two are alike. Its error stays consistent with its
+// covariance.
+TEST(PoseFilter, CameraRotationModelRecoversTheRotationFromTheTranslation) {
+  const double qc = 0.001, dt_ms = 33.0, dt = dt_ms * 1e-3;
+  const Eigen::Vector3d p0(60, -40, 800);
+  PoseFilterParams independent;
+  independent.angular_acceleration_density = qc;
+  independent.acceleration_density = qc * p0.squaredNorm();
+  independent.max_noise_scale = 1.0;
+  // The camera starts at rest (and the filters know it): what the filters learn about the
+  // motion, they learn from their process models.
+  independent.initial_velocity_sd = 0.1;
+  independent.initial_angular_velocity_sd = 1e-4;
+  PoseFilterParams camera = independent;
+  camera.angular_acceleration_density = 1e-6;
+  camera.acceleration_density = 1.0;
+  camera.camera_angular_acceleration_density = qc;
+  const Matrix6d meas_cov = diag_cov(0.3, 1.0 * M_PI / 180.0);
+  const int runs = 12, steps = 120;
+  // Squared rotation errors across and along the line of sight: independent, camera model.
+  double across_a = 0.0, along_a = 0.0, across_b = 0.0, along_b = 0.0, nees = 0.0;
+  int counted = 0;
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Matrix2d q;
+  q << dt * dt * dt / 3, dt * dt / 2, dt * dt / 2, dt;
+  const Eigen::Matrix2d l = Eigen::LLT<Eigen::Matrix2d>(q).matrixL();
+  for (int run = 0; run < runs; ++run) {
+    std::mt19937_64 rng(100 + static_cast<std::uint64_t>(run));
+    PoseFilter fa(independent), fb(camera);
+    Eigen::Isometry3d tool0 = Eigen::Isometry3d::Identity();
+    tool0.linear() = geometry::so3_exp(Eigen::Vector3d(2.9, 0.2, -0.1));
+    tool0.translation() = p0;
+    // Camera orientation (camera -> world, from the start) and angular velocity (camera frame).
+    Eigen::Matrix3d rc = Eigen::Matrix3d::Identity();
+    Eigen::Vector3d w = Eigen::Vector3d::Zero();
+    for (int k = 0; k < steps; ++k) {
+      if (k > 0) {
+        Eigen::Vector3d dtheta, dw;
+        for (int axis = 0; axis < 3; ++axis) {
+          const Eigen::Vector2d d = std::sqrt(qc) * l * Eigen::Vector2d(n(rng), n(rng));
+          dtheta[axis] = d[0];
+          dw[axis] = d[1];
+        }
+        rc = rc * geometry::so3_exp(w * dt + dtheta);
+        w += dw;
+      }
+      Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+      truth.linear() = rc.transpose() * tool0.linear();
+      truth.translation() = rc.transpose() * tool0.translation();
+      const auto z = perturb(truth, sample(rng, meas_cov));
+      const PoseEstimate ea = fa.update(k * dt_ms, z, meas_cov);
+      const PoseEstimate eb = fb.update(k * dt_ms, z, meas_cov);
+      if (k < 20) continue;
+      const Eigen::Vector3d sight = truth.translation().normalized();
+      const Vector6d a = pose_error(ea.pose, truth), b = pose_error(eb.pose, truth);
+      along_a += std::pow(a.tail<3>().dot(sight), 2);
+      across_a += a.tail<3>().squaredNorm() - std::pow(a.tail<3>().dot(sight), 2);
+      along_b += std::pow(b.tail<3>().dot(sight), 2);
+      across_b += b.tail<3>().squaredNorm() - std::pow(b.tail<3>().dot(sight), 2);
+      nees += b.dot(eb.covariance.ldlt().solve(b));
+      ++counted;
+    }
+  }
+  const auto deg = [&](double sq) { return std::sqrt(sq / counted) * 180.0 / M_PI; };
+  nees /= counted;
+  std::cout << "rotation RMS across / along the line of sight: independent " << deg(across_a)
+            << " / " << deg(along_a) << " deg, camera model " << deg(across_b) << " / "
+            << deg(along_b) << " deg (measured 1.0 deg per axis); camera-model NEES " << nees
+            << " (6 expected)\n";
+  EXPECT_LT(deg(across_b), 0.5 * deg(across_a));
+  EXPECT_LT(deg(along_b), 1.2 * deg(along_a));
+  EXPECT_GT(nees, 4.5);
+  EXPECT_LT(nees, 7.5);
+}
+
 }  // namespace
 }  // namespace tofnav::drf
