@@ -4,7 +4,9 @@
 // error-state Kalman filter"). Nominal state: position p, velocity v, orientation R, angular
 // velocity w (camera frame, rad/s). Error state [dp dv dtheta dw], perturbations on the left
 // as in marker_pose.hpp: R_true = exp(dtheta) R. Motion: p += v dt, R = exp(w dt) R, driven by
-// white acceleration noise (spectral densities below). Measurement: a pose with a 6x6
+// white acceleration noise (spectral densities below), optionally also by the camera's own
+// white angular acceleration, which turns the tool and moves it across the line of sight
+// together (a hand-held camera). Measurement: a pose with a 6x6
 // covariance [dp; dtheta]. Innovations beyond the chi-square gate (6 dof) are rejected as
 // outliers; without accepted measurements the filter predicts with growing covariance and
 // reports `lost` after `lost_after_ms`.
