@@ -4,7 +4,9 @@
 // error-state Kalman filter"). Nominal state: position p, velocity v, orientation R, angular
 // velocity w (camera frame, rad/s). Error state [dp dv dtheta dw], perturbations on the left
 // as in marker_pose.hpp: R_true = exp(dtheta) R. Motion: p += v dt, R = exp(w dt) R, driven by
-// white acceleration noise (spectral densities below). Measurement: a pose with a 6x6
+// white acceleration noise (spectral densities below), optionally also by the camera's own
+// white angular acceleration, which turns the tool and moves it across the line of sight
+// together (a hand-held camera). Measurement: a pose with a 6x6
 // covariance [dp; dtheta]. Innovations beyond the chi-square gate (6 dof) are rejected as
 // outliers; without accepted measurements the filter predicts with growing covariance and
 // reports `lost` after `lost_after_ms`.
@@ -42,6 +44,13 @@ struct PoseFilterParams {
   double acceleration_density = 1.0e4;
   /// White-noise angular acceleration spectral density, rad^2/s^3.
   double angular_acceleration_density = 1.0;
+  /// White-noise angular acceleration of the camera itself (rad^2/s^3; 0: a fixed camera).
+  /// A camera turning by dw about its own centre turns every tool by -dw and moves it by
+  /// p x dw (p: the tool's position in the camera), so this noise enters rotation and
+  /// translation correlated (see propagate): a hand-held camera's shake, which moves a tool
+  /// 800 mm away by 14 mm per degree, is then seen in the precisely measured translation and
+  /// tells the filter about the rotation as well.
+  double camera_angular_acceleration_density = 0.0;
   /// Largest process-noise level s (see above); 1 disables the adaptation.
   double max_noise_scale = 1.0e4;
   /// Exponent of the level update; 0 keeps s = 1.
