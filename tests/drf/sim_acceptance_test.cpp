@@ -6,7 +6,9 @@
 // Built only when the simulator module exists.
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -211,8 +213,26 @@ TEST(DrfSimAcceptance, ThrAzureWithSpuriousBlobs) {
 }
 
 TEST(DrfSimAcceptance, HandheldPmd224) {
-  for (double d : {500.0, 800.0})
-    expect_accuracy(run("handheld", "pmd-224", d, frames(120), false, 35), 0.8, 2.0);
+  // Four seeds pooled per distance: at 800 mm single 120-frame runs spread 0.755-0.814 deg
+  // around the limit (seeds 35-38), one run alone would pass or fail by the seed's luck.
+  for (double d : {500.0, 800.0}) {
+    Figures pooled;
+    for (std::uint64_t seed = 35; seed <= 38; ++seed) {
+      const Figures f = run("handheld", "pmd-224", d, frames(120), false, seed);
+      pooled.frames += f.frames;
+      pooled.frames_3plus += f.frames_3plus;
+      pooled.identified += f.identified;
+      pooled.wrong += f.wrong;
+      pooled.tracking += f.tracking;
+      for (auto [to, from] : {std::pair{&pooled.rot, &f.rot}, {&pooled.trans, &f.trans}})
+        to->insert(to->end(), from->begin(), from->end());
+    }
+    std::printf(
+        "handheld pmd-224 %.0f mm, seeds 35-38 pooled: %d frames, rotation rms %.3f deg, "
+        "translation rms %.3f mm\n",
+        d, pooled.frames, summarize(pooled.rot).rms, summarize(pooled.trans).rms);
+    expect_accuracy(pooled, 0.8, 2.0);
+  }
 }
 
 }  // namespace
