@@ -4,6 +4,9 @@
 // the whole workflow (run both in one invocation to compare them):
 //   bench_sim --benchmark_filter=azure
 //   bench_sim --benchmark_filter=Thr
+#include <optional>
+#include <string>
+
 #include <benchmark/benchmark.h>
 
 #include <tbb/global_control.h>
@@ -14,6 +17,20 @@ namespace {
 
 using namespace tofnav;
 
+/// The renderer of a request (the benchmark skipped with the error when the scene fails).
+std::optional<sim::Renderer> make_renderer(benchmark::State& state, const sim::SceneRequest& req,
+                                           bool truth, bool adaptive) {
+  auto scene = sim::build_scene(req);
+  if (!scene) {
+    state.SkipWithError(scene.error().c_str());
+    return std::nullopt;
+  }
+  sim::RenderOptions options = sim::render_options(req);
+  options.truth = truth;
+  options.adaptive_supersampling = adaptive;
+  return sim::Renderer(*scene, *sim::preset(req.preset), options);
+}
+
 void render(benchmark::State& state, const std::string& preset, bool color, bool truth) {
   const int threads = static_cast<int>(state.range(0));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -21,14 +38,9 @@ void render(benchmark::State& state, const std::string& preset, bool color, bool
   req.preset = preset;
   req.frames = 1000;
   req.color = color;
-  auto scene = sim::build_scene(req);
-  if (!scene) {
-    state.SkipWithError(scene.error().c_str());
-    return;
-  }
-  sim::RenderOptions options = sim::render_options(req);
-  options.truth = truth;
-  sim::Renderer renderer(*scene, *sim::preset(preset), options);
+  auto made = make_renderer(state, req, truth, true);
+  if (!made) return;
+  sim::Renderer& renderer = *made;
   int frame = 0;
   for (auto _ : state) {
     sim::RenderedFrame f = renderer.render(frame++);
@@ -63,15 +75,9 @@ void thr(benchmark::State& state, bool adaptive, bool truth) {
   req.scene = "thr";
   req.frames = 560;
   req.color = false;
-  auto scene = sim::build_scene(req);
-  if (!scene) {
-    state.SkipWithError(scene.error().c_str());
-    return;
-  }
-  sim::RenderOptions options = sim::render_options(req);
-  options.truth = truth;
-  options.adaptive_supersampling = adaptive;
-  sim::Renderer renderer(*scene, *sim::preset(req.preset), options);
+  auto made = make_renderer(state, req, truth, adaptive);
+  if (!made) return;
+  sim::Renderer& renderer = *made;
   int k = 0;
   double centre_only = 0, pixels = 0;
   for (auto _ : state) {

@@ -44,6 +44,15 @@ std::vector<double> distances() {
   return {400.0, 700.0, 1000.0};
 }
 
+// Issue 4's lab azure-nfov figures.
+void expect_lab_azure_figures(const EvaluationReport& r, double distance) {
+  EXPECT_GE(r.recognition_rate, 0.99) << distance;
+  EXPECT_EQ(r.false_poses, 0) << distance;
+  EXPECT_LE(r.axis_error_deg.rms, 0.5) << distance;
+  EXPECT_LE(r.axis_error_deg.max, 1.5) << distance;
+  EXPECT_LE(r.position_error_mm.rms, 2.0) << distance;
+}
+
 TEST(PoseAcceptance, LabAzure) {
   for (double distance : distances()) {
     sim::SceneRequest request;
@@ -51,11 +60,7 @@ TEST(PoseAcceptance, LabAzure) {
     request.frames = frames_for(200);
     const EvaluationReport r = test::run_scene(request);
     test::print_report("lab azure-nfov " + std::to_string(int(distance)), r);
-    EXPECT_GE(r.recognition_rate, 0.99) << distance;
-    EXPECT_EQ(r.false_poses, 0) << distance;
-    EXPECT_LE(r.axis_error_deg.rms, 0.5) << distance;
-    EXPECT_LE(r.axis_error_deg.max, 1.5) << distance;
-    EXPECT_LE(r.position_error_mm.rms, 2.0) << distance;
+    expect_lab_azure_figures(r, distance);
   }
 }
 
@@ -137,11 +142,7 @@ TEST(PoseAcceptance, LabAzureCorrected) {
     request.frames = frames_for(200);
     const EvaluationReport r = run_corrected(request);
     test::print_report("lab azure-nfov " + std::to_string(int(distance)) + " corrected", r);
-    EXPECT_GE(r.recognition_rate, 0.99) << distance;
-    EXPECT_EQ(r.false_poses, 0) << distance;
-    EXPECT_LE(r.axis_error_deg.rms, 0.5) << distance;
-    EXPECT_LE(r.axis_error_deg.max, 1.5) << distance;
-    EXPECT_LE(r.position_error_mm.rms, 2.0) << distance;
+    expect_lab_azure_figures(r, distance);
   }
 }
 

@@ -85,6 +85,15 @@ void expect_equivalent(const Comparison& c) {
   EXPECT_LE(c.valid_differ, std::max(2, c.valid_full / 2000));
 }
 
+/// The demo's scene and sensor: thr, azure-nfov, its whole workflow, no colour.
+SceneRequest thr_request() {
+  SceneRequest req;
+  req.scene = "thr";
+  req.frames = 560;
+  req.color = false;
+  return req;
+}
+
 TEST(AdaptiveSupersampling, PlateBeforeWallMatchesFullRender) {
   const ToFPreset p = preset_or_die("azure-nfov");
   Scene s;
@@ -117,10 +126,7 @@ TEST(AdaptiveSupersampling, PlateBeforeWallMatchesFullRender) {
 
 TEST(AdaptiveSupersampling, ThrSceneMatchesFullRender) {
   // The demo's scene and sensor, frames in the pivot, landmark and navigation phases.
-  SceneRequest req;
-  req.scene = "thr";
-  req.frames = 560;
-  req.color = false;
+  const SceneRequest req = thr_request();
   auto scene = build_scene(req);
   ASSERT_TRUE(scene) << scene.error();
   RenderOptions o = render_options(req);
@@ -147,10 +153,7 @@ TEST(AdaptiveSupersampling, ThrSceneMatchesFullRender) {
 TEST(AdaptiveSupersampling, ThrTruthAsCastByBruteForce) {
   // The visible fractions (from the mask, the object alone cast only where the mask is another
   // object) equal casting both the object alone and the whole scene on every pixel.
-  SceneRequest req;
-  req.scene = "thr";
-  req.frames = 560;
-  req.color = false;
+  const SceneRequest req = thr_request();
   auto scene = build_scene(req);
   ASSERT_TRUE(scene) << scene.error();
   const ToFPreset p = *preset(req.preset);
