@@ -165,6 +165,8 @@ TEST(AdaptiveSupersampling, ThrTruthAsCastByBruteForce) {
   const std::vector<int> frames = {60, 250, 480};
 #endif
   int compared = 0;
+  int in_truth = 0;
+  for (const SceneObject& o : scene->objects) in_truth += o.in_truth ? 1 : 0;
   for (const int f : frames) {
     const RenderedFrame rendered = renderer.render(f);
     const SceneState state = scene_state(*scene, scene->t_ms(f), req.seed);
@@ -179,7 +181,9 @@ TEST(AdaptiveSupersampling, ThrTruthAsCastByBruteForce) {
       ++compared;
     }
   }
-  EXPECT_GT(compared, 10);
+  // Impactor, pointer, DRF and the anatomy at least, on every frame rendered.
+  EXPECT_GE(in_truth, 4);
+  EXPECT_EQ(compared, in_truth * static_cast<int>(frames.size()));
 }
 
 TEST(AdaptiveSupersampling, OffOrEvenSubSamplingCastsAll) {
