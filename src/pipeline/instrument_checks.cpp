@@ -60,43 +60,4 @@ std::optional<double> foreground_share(const pose::Model& model,
   return double(on_foreground) / supported;
 }
 
-namespace {
-/// Depth evidence for a pose: supported points less free-space violations (twice) and
-/// misaligned normals. Unlike Verification::rank it leaves out the silhouette terms, which a
-/// cup seated in the acetabulum fails for either end.
-double evidence(const pose::Verification& v) {
-  return v.supported - 2.0 * v.violated - v.misaligned;
-}
-}  // namespace
-
-std::optional<double> flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
-                                 const camera::OrganizedCloud& cloud,
-                                 const camera::PinholeCamera& camera,
-                                 const pose::VerifyParams& params, const pose::IcpParams* icp) {
-  const double own = evidence(
-      pose::verify_pose(model, model.verify_points, model_to_camera, cloud, camera, params));
-  if (own <= 0) return std::nullopt;
-  const Eigen::Vector3d axis = model.symmetry_axis.normalized();
-  double best = -1e300;
-  // Turned about the bounding-box centre and about the model origin (the cup centre of the
-  // impactor), each about two axes across the symmetry axis: x -> c + R (x - c).
-  for (const Eigen::Vector3d& pivot : {model.centre, Eigen::Vector3d::Zero().eval()}) {
-    Eigen::Vector3d across = axis.unitOrthogonal();
-    for (int k = 0; k < 2; ++k) {
-      const Eigen::Matrix3d turn = Eigen::AngleAxisd(M_PI, across).toRotationMatrix();
-      Eigen::Isometry3d flip = Eigen::Isometry3d::Identity();
-      flip.linear() = turn;
-      flip.translation() = pivot - turn * pivot;
-      Eigen::Isometry3d flipped = model_to_camera * flip;
-      if (icp != nullptr)
-        flipped = pose::refine_icp(model, flipped, cloud, camera, *icp).model_to_camera;
-      best = std::max(best, evidence(pose::verify_pose(model, model.verify_points, flipped, cloud,
-                                                       camera, params)));
-      across = axis.cross(across).normalized();
-    }
-    if ((pivot - Eigen::Vector3d::Zero()).norm() < 1e-9) break;
-  }
-  return best / own;
-}
-
 }  // namespace tofnav::pipeline

@@ -1,6 +1,6 @@
 #pragma once
 // Checks of a markerless instrument pose that need more than the pose module sees: the
-// learnt static background and the instrument's end-over-end ambiguity. Used by Pipeline.
+// learnt static background. Used by Pipeline (the end-over-end check is pose/flip.hpp).
 
 #include <optional>
 
@@ -9,9 +9,7 @@
 #include "camera/cloud.hpp"
 #include "camera/pinhole.hpp"
 #include "core/image.hpp"
-#include "pose/icp.hpp"
 #include "pose/model.hpp"
-#include "pose/verify.hpp"
 
 namespace tofnav::pipeline {
 
@@ -28,16 +26,5 @@ std::optional<double> foreground_share(const pose::Model& model,
                                        const camera::OrganizedCloud& cloud,
                                        const camera::PinholeCamera& camera,
                                        const Image8& foreground, double tolerance_mm);
-
-/// Depth evidence (supported - 2 violated - misaligned points) of the pose turned end over end
-/// over that of the pose itself; nullopt when the pose itself has none. The turns are 180 deg about
-/// two axes across the symmetry axis, through the bounding-box centre and through the model
-/// origin (the impactor's cup centre); with `icp` each turned pose is first refined by ICP.
-/// The best of them counts.
-std::optional<double> flip_ratio(const pose::Model& model, const Eigen::Isometry3d& model_to_camera,
-                                 const camera::OrganizedCloud& cloud,
-                                 const camera::PinholeCamera& camera,
-                                 const pose::VerifyParams& params,
-                                 const pose::IcpParams* icp = nullptr);
 
 }  // namespace tofnav::pipeline

@@ -140,20 +140,8 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
         instrument_->reset();
       }
     }
-    // The end-over-end check: on every new acquisition, and now and then while tracking.
-    if (r.instrument.status == TrackStatus::tracking &&
-        (r.instrument.redetected || frame.index % config_.acquisition.tracked_check_every == 0)) {
-      pose::VerifyParams verify = config_.pose.verify;
-      verify.tolerance_mm = std::max(verify.tolerance_mm, 2.5 * r.instrument.inlier_rms_mm);
-      r.instrument_flip_ratio = flip_ratio(*config_.instrument, r.instrument.model_to_camera, cloud,
-                                           rig_.depth, verify, &config_.pose.icp);
-      const double limit = r.instrument.redetected ? config_.acquisition.max_flip_ratio
-                                                   : config_.acquisition.max_tracked_flip_ratio;
-      if (!r.instrument_flip_ratio || *r.instrument_flip_ratio >= limit) {
-        r.instrument.status = TrackStatus::unverified;  // cannot tell the ends apart
-        instrument_->reset();
-      }
-    }
+    // The end-over-end check ran in the tracker (pose::TrackerParams::flip_check_every).
+    r.instrument_flip_ratio = r.instrument.flip_ratio;
     // The motion gate against the last accepted axis, in the reference frame.
     if (r.instrument.status == TrackStatus::tracking && reference &&
         config_.acquisition.max_turn_rate_deg_s > 0) {

@@ -69,7 +69,7 @@ struct FrameResult {
   /// computed); a pose resting on static background is downgraded to `unverified`.
   std::optional<double> instrument_foreground_share;
   /// Depth evidence of the instrument pose turned end over end (180 deg about an axis across
-  /// its symmetry axis) / that of the pose itself (see flip_ratio), when computed. Near or
+  /// its symmetry axis) / that of the pose itself (pose::check_flip), when computed. Near or
   /// above 1 the view cannot tell the ends apart (the shaft alone in view).
   std::optional<double> instrument_flip_ratio;
   /// Angle of the instrument axis (reference frame) from the last accepted one, when gated.
@@ -112,12 +112,7 @@ struct BackgroundConfig {
 
 /// Checks of a newly detected instrument pose before it is accepted as `tracking`.
 struct AcquisitionConfig {
-  /// A re-detected pose whose end-over-end flip ranks at least this share of its own rank is
-  /// ambiguous and stays `unverified` (a flipped cup reads as 180 - inclination, -anteversion).
-  double max_flip_ratio = 0.8;
-  /// A tracked pose whose flip explains the depth better than this is dropped (re-detected).
-  double max_tracked_flip_ratio = 1.05;
-  int tracked_check_every = 5;  ///< frames between end-over-end checks while tracking
+  // The end-over-end check runs in the tracker: pose::TrackerParams::flip_check_every.
   /// After a detection that found nothing to track, the next detections from scratch run on
   /// every n-th frame only (tracking from the last pose still runs on every frame): while the
   /// instrument is away, detection would otherwise dominate the frame time.

@@ -123,11 +123,6 @@ struct Candidate {
 /// Rank of a refined candidate: Verification::rank scaled by the silhouette evidence and
 /// halved for support from one direction only (a pose lying in a plane), scaled by the
 /// agreement in the model's anchor region.
-double rank_of(const Model& model, const Verification& v) {
-  const double contour = v.contour > 0 ? double(v.contour_supported) / v.contour : 0.0;
-  const double anchor = model.anchor_verify_points > 0 ? 0.25 + v.anchor_score : 1.0;
-  return v.rank() * (0.25 + contour) * (v.normal_spread >= 0.1 ? 1.0 : 0.5) * anchor;
-}
 
 /// Rank of an unrefined hypothesis: support, lightly penalised violations and occlusion
 /// (poses sunk into a surface), scaled by the silhouette evidence.
@@ -166,6 +161,12 @@ void keep(std::vector<Candidate>& list, const Model& model, const Candidate& c,
 }
 
 }  // namespace
+
+double detection_rank(const Model& model, const Verification& v) {
+  const double contour = v.contour > 0 ? double(v.contour_supported) / v.contour : 0.0;
+  const double anchor = model.anchor_verify_points > 0 ? 0.25 + v.anchor_score : 1.0;
+  return v.rank() * (0.25 + contour) * (v.normal_spread >= 0.1 ? 1.0 : 0.5) * anchor;
+}
 
 Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
                  const camera::PinholeCamera& camera, const DetectorParams& params,
@@ -231,7 +232,7 @@ Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
     if (icp.inliers < icp_params.min_inliers) return false;
     const Verification v =
         verify_pose(model, model.verify_points, icp.model_to_camera, cloud, camera, verify_params);
-    const double rank = rank_of(model, v);
+    const double rank = detection_rank(model, v);
     out.candidates.push_back({c.pose, icp.model_to_camera, c.rank, rank, v, icp});
     const bool accepted = params.accept ? params.accept(icp) : true;
     if ((accepted && !best_accepted) || (accepted == best_accepted && rank > best_rank)) {

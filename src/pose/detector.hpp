@@ -68,6 +68,10 @@ struct Detection {
   std::vector<CandidatePose> candidates;  ///< the distinct candidates, refined
 };
 
+/// The rank by which detection orders its refined candidates: Verification::rank scaled by
+/// the silhouette's agreement, the spread of the supported normals and the anchor's score.
+double detection_rank(const Model& model, const Verification& v);
+
 /// Finds the model in the cloud. `foreground`, when given, restricts the sampled scene
 /// points (verification always uses the whole cloud).
 Detection detect(const Model& model, const camera::OrganizedCloud& cloud,

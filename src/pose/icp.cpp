@@ -32,7 +32,9 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
   std::vector<std::uint8_t> visible;
   Eigen::Isometry3d visibility_pose = initial;
   bool have_visibility = false;
-  for (int iteration = 0; iteration < params.max_iterations; ++iteration) {
+  const bool evaluate_only = params.max_iterations == 0;
+  if (evaluate_only) gate = params.min_gate_mm;
+  for (int iteration = 0; iteration < std::max(1, params.max_iterations); ++iteration) {
     if (params.self_occlusion) {
       const Eigen::Isometry3d delta = visibility_pose.inverse() * result.model_to_camera;
       const double moved = (delta * model.centre - model.centre).norm() +
@@ -101,6 +103,11 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
     result.rms_mm = inliers > 0 ? std::sqrt(sq / inliers) : 0.0;
     if (inliers < params.min_inliers) {
       result.converged = false;
+      return result;
+    }
+    if (evaluate_only) {
+      result.iterations = 0;
+      result.converged = true;
       return result;
     }
     // Levenberg damping keeps the weakly observed directions still; the spin of a symmetric

@@ -16,7 +16,7 @@
 namespace tofnav::pose {
 
 struct IcpParams {
-  int max_iterations = 30;
+  int max_iterations = 30;      ///< 0: no step, the residual at the initial pose (gate min_gate_mm)
   double initial_gate_mm = 20;  ///< pairs farther apart are trimmed (first iteration)
   double min_gate_mm = 4;       ///< the gate shrinks to max(this, 3 x RMS)
   int search_radius_px = 1;     ///< association window around the projection

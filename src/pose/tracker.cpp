@@ -121,8 +121,11 @@ bool InstrumentTracker::anchor_ok(const Verification& v) const {
   if (v.anchor_in_view < params_.min_anchor_facing * n) return false;  // out of view
   const bool hidden = v.anchor_occluded >= params_.min_anchor_occluded * v.anchor_facing;
   if (!hidden) {
-    return v.anchor_score >= params_.min_anchor_score &&
-           v.anchor_supported >= params_.min_anchor_support * n;
+    const bool relaxed = denoised_ && tracking_path_;
+    return v.anchor_score >=
+               (relaxed ? params_.min_anchor_score_smoothed : params_.min_anchor_score) &&
+           v.anchor_supported >=
+               (relaxed ? params_.min_anchor_support_smoothed : params_.min_anchor_support) * n;
   }
   // Hidden behind an occluder: most of it occluded, (almost) nothing seen through it.
   // The rest of the model must then agree all the better (a pose pushed behind the scene
@@ -134,10 +137,10 @@ bool InstrumentTracker::anchor_ok(const Verification& v) const {
          v.contour_share >= params_.hidden_anchor_min_contour;
 }
 
-Verification InstrumentTracker::verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
-                                       const camera::PinholeCamera& camera) const {
+std::pair<VerifyParams, double> InstrumentTracker::verify_setup(
+    const Eigen::Isometry3d& model_to_camera, double rms_mm) const {
   // The tolerance follows the measured noise (ICP residual) where it is larger.
-  const double z = std::max(1.0, (icp.model_to_camera * model_->centre).z());
+  const double z = std::max(1.0, (model_to_camera * model_->centre).z());
   VerifyParams vp = params_.verify;
   vp.self_occlusion = true;
   vp.discontinuity_neutral = denoised_;
@@ -148,7 +151,13 @@ Verification InstrumentTracker::verify(const IcpResult& icp, const camera::Organ
     vp.normal_baseline_mm = std::max(vp.normal_baseline_mm, params_.normal_baseline_noise * noise);
   }
   const double base = vp.tolerance_mm + vp.tolerance_rel * z;
-  const double scale = std::max(1.0, params_.noise_tolerance_factor * icp.rms_mm / base);
+  const double scale = std::max(1.0, params_.noise_tolerance_factor * rms_mm / base);
+  return {vp, scale};
+}
+
+Verification InstrumentTracker::verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
+                                       const camera::PinholeCamera& camera) const {
+  const auto [vp, scale] = verify_setup(icp.model_to_camera, icp.rms_mm);
   return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp, scale);
 }
 
@@ -168,6 +177,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   // frame is smoothed first (edge-preserving), and the tolerances follow the noise left.
   const NoiseProfile profile(raw_cloud);
   double noise = profile.within(params_.max_depth_mm);
+  const double raw_noise = noise;
   camera::OrganizedCloud smoothed;
   double noise_scale = 1.0;
   if (params_.denoise_above_mm > 0 && noise > params_.denoise_above_mm) {
@@ -186,6 +196,21 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   const TrackerParams saved = params_;
   saved_tolerance_mm_ = params_.verify.tolerance_mm;
   params_ = tuned;
+  // ICP: on the raw depth of a smoothed frame (TrackerParams::icp_on_raw). Its residual,
+  // noise-dominated there, is reported scaled as the smoothing scales the noise: what the
+  // verification's tolerance and max_rms_mm expect. (Measured on the smoothed depth instead,
+  // the flattened inside of a cup seen from its opening left 4.5-6 mm at the true pose.)
+  IcpParams raw_icp = params_.icp;
+  raw_icp.min_gate_mm = std::max(saved.icp.min_gate_mm, 3.0 * raw_noise);
+  raw_icp.initial_gate_mm = std::max(saved.icp.initial_gate_mm, 6.0 * raw_noise);
+  const Refine refine = [&](const Eigen::Isometry3d& from) {
+    if (!denoised_ || !params_.icp_on_raw) {
+      return refine_icp(*model_, from, cloud, depth_camera, params_.icp);
+    }
+    IcpResult r = refine_icp(*model_, from, raw_cloud, depth_camera, raw_icp);
+    r.rms_mm *= noise_scale;
+    return r;
+  };
   auto finish = [&](const IcpResult& icp, const Verification& v, TrackStatus status) {
     out.status = status;
     out.model_to_camera = icp.model_to_camera;
@@ -204,8 +229,9 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   }
   if (last_) predictions.push_back(*last_);
   bool tracked = false;
+  tracking_path_ = true;
   for (const Eigen::Isometry3d& prediction : predictions) {
-    const IcpResult icp = refine_icp(*model_, prediction, cloud, depth_camera, params_.icp);
+    const IcpResult icp = refine(prediction);
     const Eigen::Vector3d moved =
         icp.model_to_camera * model_->centre - prediction * model_->centre;
     if (moved.norm() > params_.max_track_step_mm ||
@@ -220,7 +246,10 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     }
   }
 
+  tracking_path_ = false;
+
   // 2. Re-detect (restricted to the foreground when there is one, then without it).
+  std::vector<Eigen::Isometry3d> opposite;
   if (!tracked && hints.allow_detection) {
     out.redetected = true;
     bool have_pose = false;
@@ -238,10 +267,19 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       Detection d = detect(*model_, cloud, depth_camera, detector, params_.normals, params_.icp,
                            params_.verify, mask);
       if (!d.found) continue;
+      // Its candidates with the other end where its pose has one: the alternatives of the
+      // end-over-end check (a turn about a fixed pivot does not reach an alternative tilted
+      // or shifted from it).
+      const Eigen::Vector3d found_axis = d.model_to_camera.linear() * model_->symmetry_axis;
+      opposite.clear();
+      for (const CandidatePose& c : d.candidates) {
+        if ((c.refined.linear() * model_->symmetry_axis).dot(found_axis) < 0) {
+          opposite.push_back(c.refined);
+        }
+      }
       // The detector polishes its candidates briefly; the pose it keeps gets a full ICP (a
       // first acquisition of a moving cup was 10+ deg off after the short polish).
-      if (const IcpResult full =
-              refine_icp(*model_, d.icp.model_to_camera, cloud, depth_camera, params_.icp);
+      if (const IcpResult full = refine(d.icp.model_to_camera);
           full.inliers >= params_.icp.min_inliers) {
         d.icp = full;
       }
@@ -254,6 +292,54 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
         have_pose = true;
       }
     }
+  }
+
+  // 3. The end-over-end check: on every detection, and now and then while tracking.
+  if (tracked && params_.flip_check_every > 0 &&
+      (out.redetected || ++tracked_since_flip_check_ >= params_.flip_check_every)) {
+    tracked_since_flip_check_ = 0;
+    const auto [vp, scale] = verify_setup(out.model_to_camera, out.inlier_rms_mm);
+    std::optional<FlipCheck> flip =
+        check_flip(*model_, out.model_to_camera, cloud, depth_camera, vp, refine, scale);
+    if (flip && out.redetected) {
+      for (std::size_t k = 0; k < std::min<std::size_t>(opposite.size(), 4); ++k) {
+        const IcpResult other = refine(opposite[k]);
+        const Verification v = verify_pose(*model_, model_->verify_points, other.model_to_camera,
+                                           cloud, depth_camera, vp, scale);
+        if (const double e = flip_evidence(v); e > flip->flipped) {
+          flip->flipped = e;
+          flip->best = other;
+          flip->best_verification = v;
+        }
+      }
+    }
+    if (flip) out.flip_ratio = flip->ratio();
+    if (!flip) {
+      tracked = false;  // no depth evidence of its own
+    } else if (out.redetected) {
+      if (flip->ratio() >= params_.switch_flip_ratio && flip->refined) {
+        // The other end explains the depth clearly better: the detection took the wrong end.
+        const IcpResult& turned = flip->best;
+        if (const Verification v = verify(turned, cloud, depth_camera); accept(turned, v)) {
+          finish(turned, v, TrackStatus::tracking);
+          out.flip_ratio = 1.0 / flip->ratio();
+          out.flipped = true;
+        } else {
+          tracked = false;
+        }
+      } else if (flip->ratio() >= params_.max_flip_ratio) {
+        // The depth alone cannot tell the ends apart; the silhouette may (a free-standing
+        // instrument's outline against its background): detection's rank decides when it
+        // clearly prefers the pose.
+        const double own_rank = detection_rank(*model_, flip->own_verification);
+        const double other_rank = detection_rank(*model_, flip->best_verification);
+        if (!(own_rank > 0 && other_rank < params_.max_flip_ratio * own_rank)) tracked = false;
+      }
+    } else if (flip->ratio() >= params_.max_tracked_flip_ratio) {
+      tracked = false;  // tracking followed the wrong end: re-detect
+      last_.reset();
+    }
+    if (!tracked) out.status = TrackStatus::unverified;
   }
 
   if (tracked) {

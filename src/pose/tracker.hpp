@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -18,6 +19,7 @@
 #include "core/track_status.hpp"
 #include "pose/denoise.hpp"
 #include "pose/detector.hpp"
+#include "pose/flip.hpp"
 #include "pose/icp.hpp"
 #include "pose/model.hpp"
 #include "pose/normals.hpp"
@@ -47,7 +49,11 @@ struct PoseResult {
   int inliers = 0;
   bool redetected = false;  ///< detection ran in this frame
   bool denoised = false;    ///< the frame was smoothed first (TrackerParams::denoise_above_mm)
-  double ms = 0;            ///< time spent in process()
+  /// The end-over-end check (TrackerParams::flip_check_every), when it ran this frame: the
+  /// depth evidence of the pose turned end over end / that of the pose (see check_flip).
+  std::optional<double> flip_ratio;
+  bool flipped = false;  ///< the detected pose was replaced by its end-over-end turn
+  double ms = 0;         ///< time spent in process()
 };
 
 struct TrackerParams {
@@ -78,6 +84,12 @@ struct TrackerParams {
   /// least `min_anchor_occluded` of its facing points occluded, hardly any violated.
   double min_anchor_score = 0.75;
   double min_anchor_support = 0.1;
+  /// The same for a pose tracked (not detected) on a smoothed frame: the smoothing flattens
+  /// the inside of a cup a few pixels wide (at the true pose on pmd-224 at 1000 mm: anchor
+  /// score 0.67-0.92, 14-25 supported of 154). Detections keep the stricter figures: relaxed
+  /// for them too, lab pmd-224 at 1000 mm had 11 false poses instead of 1.
+  double min_anchor_score_smoothed = 0.65;
+  double min_anchor_support_smoothed = 0.09;
   double min_anchor_facing = 0.2;
   double min_anchor_occluded = 0.6;
   double hidden_anchor_max_violation = 0.03;  ///< with a hidden anchor: violation share ...
@@ -104,6 +116,22 @@ struct TrackerParams {
   /// The verification's measured-normal baseline grows to this x the depth noise.
   double normal_baseline_noise = 6.0;
   DenoiseParams denoise;
+  /// On a smoothed frame ICP still fits the raw depth (point-to-plane on the model's normals
+  /// with robust weights: the noise averages out over the points), and its residual is then
+  /// measured on the smoothed depth for verification. The smoothing flattens concave detail
+  /// smaller than its window: ICP on it slid 6-12 mm along the axis of a cup seen from its
+  /// opening on pmd-224 at 700 mm (raw: 1-2.5 mm).
+  bool icp_on_raw = true;
+  /// The end-over-end check (see check_flip): on every detection and on every
+  /// `flip_check_every`-th tracked frame (0 = never). A detected pose whose turn explains the
+  /// depth at least `max_flip_ratio` as well as it does is ambiguous and stays `unverified`,
+  /// unless the turn explains it clearly better (>= `switch_flip_ratio`) and verifies: then the
+  /// turn is taken. A tracked pose whose turn explains the depth better than
+  /// `max_tracked_flip_ratio` is dropped (re-detected next frame).
+  int flip_check_every = 5;
+  double max_flip_ratio = 0.8;
+  double switch_flip_ratio = 1.25;
+  double max_tracked_flip_ratio = 1.05;
 };
 
 class InstrumentTracker {
@@ -119,6 +147,9 @@ class InstrumentTracker {
   bool anchor_ok(const Verification& v) const;
   Verification verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
                       const camera::PinholeCamera& camera) const;
+  /// The verification parameters and tolerance scale for a pose with ICP RMS `rms_mm`.
+  std::pair<VerifyParams, double> verify_setup(const Eigen::Isometry3d& model_to_camera,
+                                               double rms_mm) const;
 
   std::shared_ptr<const Model> model_;
   TrackerParams params_;
@@ -129,6 +160,8 @@ class InstrumentTracker {
   std::function<double(double)> noise_;  ///< depth noise at a depth, during process()
   double saved_tolerance_mm_ = 0;
   bool denoised_ = false;  ///< this frame was smoothed (a noisy, low-resolution sensor)
+  int tracked_since_flip_check_ = 0;
+  bool tracking_path_ = false;  ///< accept() judges a pose tracked from a prediction
 };
 
 }  // namespace tofnav::pose

@@ -3,6 +3,7 @@
 
 #include "pipeline/instrument_checks.hpp"
 
+#include "pose/flip.hpp"
 #include "pose/synthetic.hpp"
 
 #include <gtest/gtest.h>
@@ -114,15 +115,15 @@ TEST(InstrumentChecks, AFullViewTellsTheEndsApart) {
   const auto cloud = cast(cam, lollipop_hits(pose));
   for (const bool icp : {false, true}) {
     const pose::IcpParams params;
-    const auto ratio = flip_ratio(model, pose, cloud, cam, {}, icp ? &params : nullptr);
-    ASSERT_TRUE(ratio);
-    EXPECT_LT(*ratio, 0.5) << "the ball end must make the flipped pose clearly worse (icp " << icp
-                           << ")";
+    const auto flip = pose::check_flip(model, pose, cloud, cam, {}, icp ? &params : nullptr);
+    ASSERT_TRUE(flip);
+    EXPECT_LT(flip->ratio(), 0.5) << "the ball end must make the flipped pose clearly worse (icp "
+                                  << icp << ")";
   }
   // A pose off the measured surface has no evidence of its own.
   Eigen::Isometry3d away = pose;
   away.translation().z() += 100;
-  EXPECT_FALSE(flip_ratio(model, away, cloud, cam, {}));
+  EXPECT_FALSE(pose::check_flip(model, away, cloud, cam, {}));
 }
 
 TEST(InstrumentChecks, TheRodAloneInViewIsAmbiguous) {
@@ -141,9 +142,9 @@ TEST(InstrumentChecks, TheRodAloneInViewIsAmbiguous) {
     });
   }
   const auto cloud = cast(cam, hits);
-  const auto ratio = flip_ratio(model, pose, cloud, cam, {});
-  ASSERT_TRUE(ratio);
-  EXPECT_GT(*ratio, 0.8) << "with the ends hidden the flip explains the view as well";
+  const auto flip = pose::check_flip(model, pose, cloud, cam, {});
+  ASSERT_TRUE(flip);
+  EXPECT_GT(flip->ratio(), 0.8) << "with the ends hidden the flip explains the view as well";
 }
 
 TEST(InstrumentChecks, ForegroundShareCountsSupportedPointsOnForeground) {

@@ -183,5 +183,57 @@ TEST(NoisyDepth, TrackerHoldsTheTruePoseOnPmd224Frames) {
   }
 }
 
+TEST(NoisyDepth, AWrongEndIsNeverReported) {
+  // The end-over-end ambiguity of a low-resolution sensor: the tracker is handed the true pose
+  // turned 180 deg across the cup axis (about the cup centre) as the first frame's prediction.
+  // The end-over-end check (TrackerParams::flip_check_every, every frame here) must never let it
+  // be reported as tracking, and detection must find the right end on the frames after.
+  sim::SceneRequest request;
+  request.preset = "pmd-224";
+  request.distance_mm = 700;
+  request.frames = 6;
+  request.color = false;
+  sim::RenderOptions options = sim::render_options(request);
+  options.systematic_error = false;
+  auto scene = sim::build_scene(request);
+  ASSERT_TRUE(scene.ok()) << scene.error();
+  auto source = sim::make_simulated_source(std::move(scene.value()), request.preset, options);
+  ASSERT_TRUE(source.ok()) << source.error();
+  const sensor::SourceInfo info = (*source)->info();
+  const camera::RayTable rays(info.rig.depth);
+  TrackerParams params;
+  params.flip_check_every = 1;
+  InstrumentTracker tracker(test::impactor_model(), params);
+  int index = 0, right = 0, checked = 0;
+  while (auto next = (*source)->next()) {
+    ASSERT_TRUE(next->ok()) << next->error();
+    const sensor::Frame& frame = next->value();
+    const Eigen::Isometry3d truth = frame.truth->objects.at("impactor").to_camera;
+    FrameHints hints;
+    if (index == 0) {
+      Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+      turn.linear() = Eigen::AngleAxisd(180 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
+      hints.predicted_model_to_camera = truth * turn;
+    }
+    const PoseResult r =
+        tracker.process(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm),
+                        info.rig.depth, frame.t_ms, hints);
+    const PoseError e = pose_error(r.model_to_camera, truth);
+    std::printf("frame %d: %s, flip ratio %.2f%s, axis %.1f deg, centre %.1f mm\n", index,
+                std::string(to_string(r.status)).c_str(), r.flip_ratio.value_or(-1),
+                r.flipped ? " (turned)" : "", e.axis_deg, e.centre_mm);
+    checked += r.flip_ratio.has_value();
+    if (r.status == TrackStatus::tracking) {
+      EXPECT_LT(e.axis_deg, 5.0) << "frame " << index;
+      EXPECT_LT(e.centre_mm, 10.0) << "frame " << index;
+      ++right;
+    }
+    ++index;
+  }
+  EXPECT_EQ(index, 6);
+  EXPECT_GE(right, 4);
+  EXPECT_GE(checked, right);
+}
+
 }  // namespace
 }  // namespace tofnav::pose

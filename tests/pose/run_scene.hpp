@@ -66,12 +66,15 @@ inline EvaluationReport run_source(sensor::FrameSource& source, const TrackerPar
       const PoseError e = pose_error(r.model_to_camera, truth->to_camera);
       std::printf(
           "frame %d %s redet %d score %.2f rms %.2f inl %d axis %.2f centre %.2f vis %.2f ms "
-          "%.1f\n",
+          "%.1f flip %.2f%s\n",
           frame.index, std::string(to_string(r.status)).c_str(), int(r.redetected), r.score,
-          r.inlier_rms_mm, r.inliers, e.axis_deg, e.centre_mm, truth->visible_fraction, r.ms);
-      std::printf("   est t %s axis %s | truth t %s\n",
+          r.inlier_rms_mm, r.inliers, e.axis_deg, e.centre_mm, truth->visible_fraction, r.ms,
+          r.flip_ratio.value_or(-1), r.flipped ? " turned" : "");
+      const Eigen::Vector3d truth_axis =
+          truth->to_camera.linear() * impactor_model()->symmetry_axis.normalized();
+      std::printf("   est t %s axis %s | truth t %s axis %s\n",
                   fmt3(r.model_to_camera.translation()).c_str(), fmt3(r.axis_camera).c_str(),
-                  fmt3(truth->to_camera.translation()).c_str());
+                  fmt3(truth->to_camera.translation()).c_str(), fmt3(truth_axis).c_str());
       for (const auto* pose : {&r.model_to_camera, &truth->to_camera}) {
         const Verification v = verify_pose(*impactor_model(), impactor_model()->verify_points,
                                            *pose, cloud, info.rig.depth, params.verify);
