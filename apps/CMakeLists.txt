@@ -1,12 +1,15 @@
 # The `tofnav` command line: one file per subcommand under tofnav/commands/, each registering
 # itself (command.hpp); main.cpp knows none of them by name.
-execute_process(COMMAND git -C "${PROJECT_SOURCE_DIR}" rev-parse --short HEAD
-                OUTPUT_VARIABLE TOFNAV_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT TOFNAV_GIT_HASH)
-  set(TOFNAV_GIT_HASH "unknown")
-endif()
-configure_file(tofnav/version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp" @ONLY)
+# version.hpp carries the commit the binary was built from: regenerated on every build (not
+# only at configure time), rewritten only when the commit changed.
+set(TOFNAV_VERSION_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/version.hpp")
+add_custom_target(tofnav_version
+  COMMAND "${CMAKE_COMMAND}" "-DSOURCE_DIR=${PROJECT_SOURCE_DIR}"
+          "-DIN=${CMAKE_CURRENT_SOURCE_DIR}/tofnav/version.hpp.in" "-DOUT=${TOFNAV_VERSION_HEADER}"
+          "-DPROJECT_VERSION=${PROJECT_VERSION}" -P "${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake"
+  BYPRODUCTS "${TOFNAV_VERSION_HEADER}"
+  COMMENT "tofnav: version header"
+  VERBATIM)
 
 file(GLOB TOFNAV_COMMAND_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tofnav/commands/*.cpp")
 add_executable(tofnav tofnav/main.cpp tofnav/command.cpp ${TOFNAV_COMMAND_SOURCES})
@@ -19,3 +22,4 @@ foreach(module IN LISTS TOFNAV_MODULES)
   endif()
 endforeach()
 target_link_libraries(tofnav PRIVATE ${TOFNAV_APP_LIBS} tofnav_flags)
+add_dependencies(tofnav tofnav_version)
