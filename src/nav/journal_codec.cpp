@@ -29,7 +29,9 @@ json pivot_json(const PivotCalibration& p) {
           {"rms_mm", p.rms},
           {"max_residual_mm", p.max_residual},
           {"rotation_range_deg", degrees(p.rotation_range)},
-          {"samples", p.samples}};
+          {"samples", p.samples},
+          {"tip_sigma_mm", p.tip_sigma},
+          {"expected_rms_mm", p.expected_rms}};
 }
 
 PivotCalibration pivot_from(const json& v, const std::string& f) {
@@ -42,6 +44,8 @@ PivotCalibration pivot_from(const json& v, const std::string& f) {
   p.max_residual = number(at(v, f, "max_residual_mm"), join(f, "max_residual_mm"));
   p.rotation_range = radians(number(at(v, f, "rotation_range_deg"), join(f, "rotation_range_deg")));
   p.samples = static_cast<int>(integer(at(v, f, "samples"), join(f, "samples")));
+  p.tip_sigma = number_or(v, f, "tip_sigma_mm", 0.0);  // journals before these fields
+  p.expected_rms = number_or(v, f, "expected_rms_mm", 0.0);
   return p;
 }
 

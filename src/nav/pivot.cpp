@@ -2,12 +2,75 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include <Eigen/SVD>
 
 #include "geometry/rotation.hpp"
 
 namespace tofnav::nav {
+
+namespace {
+
+Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
+  Eigen::Matrix3d k;
+  k << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
+  return k;
+}
+
+/// Variance (trace) of the point `x` (camera frame) moved by a left perturbation of `pose`.
+double point_variance(const Eigen::Vector3d& lever, const Eigen::Matrix<double, 6, 6>& cov) {
+  Eigen::Matrix<double, 3, 6> j;
+  j << Eigen::Matrix3d::Identity(), -skew(lever);
+  return (j * cov * j.transpose()).trace();
+}
+
+}  // namespace
+
+double tip_variance(const Eigen::Isometry3d& pointer_to_camera,
+                    const Eigen::Matrix<double, 6, 6>& pointer_covariance,
+                    const Eigen::Isometry3d& reference_to_camera,
+                    const Eigen::Matrix<double, 6, 6>& reference_covariance,
+                    const Eigen::Vector3d& tip_in_marker) {
+  const Eigen::Vector3d tip = pointer_to_camera * tip_in_marker;
+  // Independent errors of the two poses; rotating into the reference keeps the trace.
+  return point_variance(pointer_to_camera.linear() * tip_in_marker, pointer_covariance) +
+         point_variance(tip - reference_to_camera.translation(), reference_covariance);
+}
+
+double expected_pivot_rms(std::span<const double> tip_variances) {
+  const double n = static_cast<double>(tip_variances.size());
+  if (n < 3) return 0.0;
+  double sum = 0.0;
+  for (double v : tip_variances) sum += v;
+  return std::sqrt((3.0 * n - 6.0) / (3.0 * n) * sum / n);
+}
+
+bool residual_explained_by_noise(const PivotCalibration& c) {
+  if (!c.ok || c.expected_rms <= 0.0 || c.samples < 3) return false;
+  // chi2_{0.99}(k) / k by Wilson-Hilferty: (1 - 2/(9k) + z sqrt(2/(9k)))^3, z = 2.326.
+  const double k = 3.0 * c.samples - 6.0;
+  const double a = 2.0 / (9.0 * k);
+  const double bound = std::pow(1.0 - a + 2.326 * std::sqrt(a), 3);
+  return c.rms * c.rms <= bound * c.expected_rms * c.expected_rms;
+}
+
+std::string pivot_rejection(const PivotCalibration& c, double max_rms) {
+  if (!c.ok) return c.problem;
+  if (c.rms <= max_rms || residual_explained_by_noise(c)) return "";
+  char buf[200];
+  if (c.expected_rms > 0.0) {
+    std::snprintf(buf, sizeof buf,
+                  "pivot calibration residual %.2f mm exceeds %.2f mm and what the tracking "
+                  "noise explains (%.2f mm expected): calibrate again",
+                  c.rms, max_rms, c.expected_rms);
+  } else {
+    std::snprintf(buf, sizeof buf,
+                  "pivot calibration residual %.2f mm exceeds %.2f mm: calibrate again", c.rms,
+                  max_rms);
+  }
+  return buf;
+}
 
 PivotCalibration calibrate_pivot(std::span<const Eigen::Isometry3d> pointer_to_reference,
                                  const PivotParams& params) {
@@ -62,6 +125,13 @@ PivotCalibration calibrate_pivot(std::span<const Eigen::Isometry3d> pointer_to_r
     out.max_residual = std::max(out.max_residual, r);
   }
   out.rms = std::sqrt(sum / n);
+  if (3 * n > 6) {
+    const Eigen::VectorXd inv_sv2 = sv.array().square().inverse();
+    const Eigen::MatrixXd v = svd.matrixV();
+    const Eigen::MatrixXd n_inv = v * inv_sv2.asDiagonal() * v.transpose();
+    const double per_coordinate = sum / (3.0 * n - 6.0);
+    out.tip_sigma = std::sqrt(per_coordinate * n_inv.topLeftCorner<3, 3>().trace());
+  }
   out.ok = true;
   return out;
 }

@@ -35,7 +35,38 @@ struct PivotCalibration {
   double max_residual = 0.0;                                     ///< mm
   double rotation_range = 0.0;                                   ///< rad, cone swept by the shaft
   int samples = 0;
+  /// Standard uncertainty of tip_in_marker from the fit itself (mm): the residual's variance
+  /// per coordinate times the tip block of the inverse normal matrix.
+  double tip_sigma = 0.0;
+  /// RMS residual the tracked poses' own uncertainty predicts (mm, expected_pivot_rms); 0 when
+  /// no uncertainty was given.
+  double expected_rms = 0.0;
 };
+
+/// Variance (mm^2, trace of the covariance) of the tip `tip_in_marker` expressed in the
+/// reference frame, from the filtered pointer and reference poses in the camera and their
+/// covariances [dp; dtheta] (perturbation on the left, camera frame, as drf/pose_filter.hpp):
+/// x = R m + p moves by dp - [R m]x dtheta.
+double tip_variance(const Eigen::Isometry3d& pointer_to_camera,
+                    const Eigen::Matrix<double, 6, 6>& pointer_covariance,
+                    const Eigen::Isometry3d& reference_to_camera,
+                    const Eigen::Matrix<double, 6, 6>& reference_covariance,
+                    const Eigen::Vector3d& tip_in_marker);
+
+/// The RMS residual of a pivot fit over poses whose tip variances are `tip_variances` when the
+/// tip stayed in the divot: E[sum r^2] = (3n - 6) / (3n) sum sigma_i^2 (6 unknowns).
+double expected_pivot_rms(std::span<const double> tip_variances);
+
+/// Whether the fit's residual is explained by the poses' measured uncertainty: rms^2 within
+/// the 99 % chi-square bound with 3n - 6 degrees of freedom (Wilson-Hilferty), scaled by
+/// expected_rms^2. False without expected_rms. A larger residual means the tip slipped or a
+/// pose is wrong, whatever the sensor.
+bool residual_explained_by_noise(const PivotCalibration& c);
+
+/// Acceptance of a pivot calibration: ok, and its residual within `max_rms` (mm) or explained
+/// by the measured uncertainty of the poses (a noisier sensor gives a larger residual for the
+/// same tip; tip_sigma then says how well the tip is known). "" when accepted, else why not.
+std::string pivot_rejection(const PivotCalibration& c, double max_rms);
 
 /// `pointer_to_reference`: poses of the pointer's marker frame during the pivoting motion.
 PivotCalibration calibrate_pivot(std::span<const Eigen::Isometry3d> pointer_to_reference,

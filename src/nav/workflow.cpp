@@ -67,14 +67,9 @@ Status Workflow::check_tools(const ToolCheck& check) {
     }
     if (!check.pivot) {
       add("the pointer tip is not calibrated (pivot calibration missing)");
-    } else if (!check.pivot->ok) {
-      add(check.pivot->problem);
-    } else if (check.pivot->rms > setup_.max_pivot_rms) {
-      char buf[120];
-      std::snprintf(buf, sizeof buf,
-                    "pivot calibration residual %.2f mm exceeds %.2f mm: calibrate again",
-                    check.pivot->rms, setup_.max_pivot_rms);
-      add(buf);
+    } else if (const std::string why = pivot_rejection(*check.pivot, setup_.max_pivot_rms);
+               !why.empty()) {
+      add(why);
     }
   }
   if (!problems.empty()) return fail("tool check: " + problems);

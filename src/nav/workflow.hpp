@@ -24,8 +24,10 @@ std::optional<Phase> phase_from(std::string_view name);
 
 struct SessionSetup {
   NavigationParams navigation;
-  bool use_pointer = true;     ///< landmarks digitised with the pointer (else from a plan)
-  double max_pivot_rms = 1.0;  ///< mm, pointer tip calibration
+  bool use_pointer = true;  ///< landmarks digitised with the pointer (else from a plan)
+  /// mm, pointer tip calibration residual; a larger one is accepted when the tracked poses'
+  /// own uncertainty explains it (nav::pivot_rejection).
+  double max_pivot_rms = 1.0;
   LandmarkCheckParams checks;
 };
 

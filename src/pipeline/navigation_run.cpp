@@ -147,23 +147,39 @@ void NavigationRun::tool_check(const FrameResult& r, NavigationFrameReport& repo
   // whether the tip stayed in one place).
   if (!pivot_) {
     if (pointer_tracked && r.reference_status == TrackStatus::tracking) {
-      pointer_poses_.push_back({r.t_ms, r.reference_to_camera.inverse() * pointer->to_camera});
+      pointer_poses_.push_back({r.t_ms, r.reference_to_camera.inverse() * pointer->to_camera,
+                                pointer->to_camera, r.reference_to_camera, pointer->covariance,
+                                r.reference_covariance});
       ++pointer_poses_added_;
     }
     while (!pointer_poses_.empty() &&
-           pointer_poses_.front().first < r.t_ms - options_.pivot_window_ms) {
+           pointer_poses_.front().t_ms < r.t_ms - options_.pivot_window_ms) {
       pointer_poses_.pop_front();
     }
     if (static_cast<int>(pointer_poses_.size()) >= options_.pivot_min_samples &&
         pointer_poses_added_ % 3 == 0) {
       std::vector<Eigen::Isometry3d> window;
-      for (const auto& [t, p] : pointer_poses_) window.push_back(p);
+      for (const PointerSample& p : pointer_poses_) window.push_back(p.pointer_to_reference);
       nav::PivotCalibration c = trimmed_pivot(window, options_.pivot_min_samples);
-      if (c.ok && c.rms <= options_.setup.max_pivot_rms) {
+      if (c.ok) {
+        // What the filters' own uncertainty lets the residual be (over the whole window; the
+        // trimmed outliers barely change the mean variance).
+        std::vector<double> variances;
+        for (const PointerSample& p : pointer_poses_) {
+          variances.push_back(nav::tip_variance(p.pointer_to_camera, p.pointer_covariance,
+                                                p.reference_to_camera, p.reference_covariance,
+                                                c.tip_in_marker));
+        }
+        c.expected_rms = nav::expected_pivot_rms(variances);
+      }
+      if (c.ok && nav::pivot_rejection(c, options_.setup.max_pivot_rms).empty()) {
         pivot_ = c;
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "pivot_calibrated: rms %.2f mm, %d poses, cone %.0f deg",
-                      c.rms, c.samples, nav::degrees(c.rotation_range));
+        char buf[200];
+        std::snprintf(buf, sizeof buf,
+                      "pivot_calibrated: rms %.2f mm (noise %.2f), %d poses, cone %.0f deg, tip "
+                      "sigma %.2f mm",
+                      c.rms, c.expected_rms, c.samples, nav::degrees(c.rotation_range),
+                      c.tip_sigma);
         report.events.push_back(buf);
       }
     }

@@ -123,7 +123,14 @@ class NavigationRun final : public ResultSink {
   std::function<void(const NavigationFrameReport&)> on_frame_;
   // Tool check.
   bool seen_reference_ = false, seen_impactor_ = false, seen_pointer_ = false;
-  std::deque<std::pair<double, Eigen::Isometry3d>> pointer_poses_;  ///< t_ms, pointer -> DRF
+  struct PointerSample {
+    double t_ms = 0;
+    Eigen::Isometry3d pointer_to_reference;
+    // Camera-frame poses and covariances, for the tip's measurement uncertainty.
+    Eigen::Isometry3d pointer_to_camera, reference_to_camera;
+    drf::Matrix6d pointer_covariance, reference_covariance;
+  };
+  std::deque<PointerSample> pointer_poses_;
   long pointer_poses_added_ = 0;
   std::optional<nav::PivotCalibration> pivot_;
   // Digitisation.

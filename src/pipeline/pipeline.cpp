@@ -95,8 +95,9 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
     r.reference_fre_mm = d.fre_mm;
     r.reference_markers = d.markers_used;
     for (const drf::ToolResult& tool : d.tools) {
-      r.tools.push_back(
-          {tool.name, tool.status, tool.tool_to_camera, tool.markers_used, tool.fre_mm});
+      if (tool.name == config_.reference) r.reference_covariance = tool.covariance;
+      r.tools.push_back({tool.name, tool.status, tool.tool_to_camera, tool.markers_used,
+                         tool.fre_mm, tool.covariance});
     }
     r.times.drf_ms = ms_since(t);
   }

@@ -45,6 +45,7 @@ struct ToolPose {
   Eigen::Isometry3d to_camera = Eigen::Isometry3d::Identity();  ///< filtered
   int markers_used = 0;
   double fre_mm = 0;
+  drf::Matrix6d covariance = drf::Matrix6d::Zero();  ///< of to_camera, [dp; dtheta] (left)
 };
 
 struct FrameResult {
@@ -53,6 +54,7 @@ struct FrameResult {
   // The reference (pelvic DRF).
   TrackStatus reference_status = TrackStatus::lost;
   Eigen::Isometry3d reference_to_camera = Eigen::Isometry3d::Identity();
+  drf::Matrix6d reference_covariance = drf::Matrix6d::Zero();  ///< [dp; dtheta] (left)
   double reference_fre_mm = 0;
   int reference_markers = 0;
   std::vector<ToolPose> tools;  ///< every marker tool, reference included, in config order

@@ -123,5 +123,109 @@ TEST(HipCentre, SmallMotionOrAMovingPelvisIsRefused) {
   EXPECT_NE(h.problem.find("moved"), std::string::npos) << h.problem;
 }
 
+// A pivot measured as pmd-224 measures it (thr scene, filtered poses with the distance
+// correction): the pointer's pose in the camera with about 1.6 mm of tip scatter, the DRF's
+// with about 1.4 mm at the tip's lever; both as left perturbations drawn from the covariances
+// the filters report. The truth is the simulated tip and divot.
+struct NoisyPivot {
+  std::vector<Eigen::Isometry3d> pointer_to_reference;
+  std::vector<double> tip_variances;  ///< from the covariances, at the true tip
+};
+
+NoisyPivot measured_pivot(const Eigen::Vector3d& tip, const Eigen::Vector3d& divot, int n,
+                          std::uint64_t seed, double slip_mm = 0.0) {
+  const std::vector<Eigen::Isometry3d> truth = pivoting(tip, divot, radians(25), n, 0, seed);
+  std::mt19937_64 rng(seed + 1000);
+  std::normal_distribution<double> g(0, 1);
+  Eigen::Matrix<double, 6, 6> pointer_cov = Eigen::Matrix<double, 6, 6>::Zero();
+  pointer_cov.diagonal() << 0.4, 0.4, 1.0, 3e-5, 3e-5, 3e-5;  // mm^2, rad^2
+  Eigen::Matrix<double, 6, 6> reference_cov = Eigen::Matrix<double, 6, 6>::Zero();
+  reference_cov.diagonal() << 0.1, 0.1, 0.3, 2e-5, 2e-5, 2e-5;
+  const Eigen::LLT<Eigen::Matrix<double, 6, 6>> lp(pointer_cov), lr(reference_cov);
+  auto perturbed = [&](const Eigen::Isometry3d& pose,
+                       const Eigen::LLT<Eigen::Matrix<double, 6, 6>>& l) {
+    Eigen::Matrix<double, 6, 1> z;
+    for (int k = 0; k < 6; ++k) z(k) = g(rng);
+    const Eigen::Matrix<double, 6, 1> e = l.matrixL() * z;
+    const Eigen::Matrix3d r = geometry::so3_exp(e.tail<3>());
+    return geometry::make_rigid(r * pose.linear(), pose.translation() + e.head<3>());
+  };
+  // The DRF 150 mm beside the divot, 700 mm from the camera.
+  const Eigen::Isometry3d reference_to_camera =
+      geometry::make_rigid(geometry::rotation_from_uniform(0.7, 0.1, 0.4), {40, -30, 700});
+  NoisyPivot out;
+  for (int i = 0; i < n; ++i) {
+    Eigen::Isometry3d to_reference = truth[i];
+    if (i >= n / 2) to_reference.translation() += Eigen::Vector3d(slip_mm, 0, 0);
+    const Eigen::Isometry3d pointer_to_camera = reference_to_camera * to_reference;
+    const Eigen::Isometry3d ref_measured = perturbed(reference_to_camera, lr);
+    const Eigen::Isometry3d ptr_measured = perturbed(pointer_to_camera, lp);
+    out.pointer_to_reference.push_back(ref_measured.inverse() * ptr_measured);
+    out.tip_variances.push_back(
+        tip_variance(pointer_to_camera, pointer_cov, reference_to_camera, reference_cov, tip));
+  }
+  return out;
+}
+
+TEST(Pivot, TipVarianceMatchesMonteCarlo) {
+  const Eigen::Vector3d tip(0, -180, 0), divot(20, 150, -10);
+  const NoisyPivot p = measured_pivot(tip, divot, 4000, 7);
+  const std::vector<Eigen::Isometry3d> truth = pivoting(tip, divot, radians(25), 4000, 0, 7);
+  double scatter = 0, predicted = 0;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    scatter += (p.pointer_to_reference[i] * tip - truth[i] * tip).squaredNorm();
+    predicted += p.tip_variances[i];
+  }
+  EXPECT_NEAR(std::sqrt(scatter / predicted), 1.0, 0.05);
+  EXPECT_GT(std::sqrt(predicted / truth.size()), 1.5);  // pmd-224's level, not azure's
+}
+
+TEST(Pivot, NoisySensorAcceptedOnItsOwnUncertaintyAndTipWithinItsSigma) {
+  const Eigen::Vector3d tip(0, -180, 0), divot(20, 150, -10);
+  double normalised = 0;
+  int accepted = 0, above_fixed_limit = 0;
+  const int trials = 40;
+  for (int s = 0; s < trials; ++s) {
+    const NoisyPivot p = measured_pivot(tip, divot, 30, 100 + s);
+    PivotCalibration c = calibrate_pivot(p.pointer_to_reference);
+    ASSERT_TRUE(c.ok) << c.problem;
+    c.expected_rms = expected_pivot_rms(p.tip_variances);
+    EXPECT_NEAR(c.rms / c.expected_rms, 1.0, 0.3);
+    above_fixed_limit += c.rms > 1.0;
+    accepted += pivot_rejection(c, 1.0).empty();
+    normalised += (c.tip_in_marker - tip).squaredNorm() / (c.tip_sigma * c.tip_sigma);
+  }
+  EXPECT_EQ(above_fixed_limit, trials) << "a 1 mm residual limit rejects every such pivot";
+  EXPECT_GE(accepted, trials - 2) << "99 % bound: at most a couple refused by chance";
+  // tip_sigma is the fit's honest standard uncertainty: E[|error|^2 / sigma^2] = 1.
+  EXPECT_NEAR(normalised / trials, 1.0, 0.35);
+}
+
+// A 10 mm slip halfway (4-5 x the tip scatter; a fit absorbs half of it) is refused; a slip
+// within the noise is not detectable from 30 poses and moves the tip by about tip_sigma.
+TEST(Pivot, SlippingTipIsNotExplainedByNoise) {
+  const Eigen::Vector3d tip(0, -180, 0), divot(20, 150, -10);
+  int accepted = 0;
+  for (int s = 0; s < 20; ++s) {
+    const NoisyPivot p = measured_pivot(tip, divot, 30, 300 + s, /*slip_mm=*/10.0);
+    PivotCalibration c = calibrate_pivot(p.pointer_to_reference);
+    ASSERT_TRUE(c.ok) << c.problem;
+    c.expected_rms = expected_pivot_rms(p.tip_variances);
+    EXPECT_FALSE(residual_explained_by_noise(c))
+        << "rms " << c.rms << " expected " << c.expected_rms;
+    accepted += pivot_rejection(c, 1.0).empty();
+  }
+  EXPECT_EQ(accepted, 0);
+}
+
+TEST(Pivot, WithoutUncertaintyTheFixedLimitStands) {
+  const Eigen::Vector3d tip(0, -180, 0), divot(20, 150, -10);
+  const NoisyPivot p = measured_pivot(tip, divot, 30, 5);
+  const PivotCalibration c = calibrate_pivot(p.pointer_to_reference);  // expected_rms = 0
+  ASSERT_TRUE(c.ok);
+  EXPECT_GT(c.rms, 1.0);
+  EXPECT_NE(pivot_rejection(c, 1.0).find("exceeds 1.00 mm"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace tofnav::nav

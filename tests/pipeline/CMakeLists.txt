@@ -13,7 +13,7 @@ add_dependencies(navigate_kill_tests tofnav)
 # Issue 6 acceptance: the thr scene navigated end to end (simulator in process).
 tofnav_add_test(thr_acceptance_tests
   SOURCES thr_acceptance_test.cpp
-  DEPS tofnav::pipeline tofnav::sim
+  DEPS tofnav::pipeline tofnav::sim tofnav::calib nlohmann_json::nlohmann_json
   LABELS acceptance TIMEOUT 3000)
 
 # `tofnav track`: reference DRF and impactor_to_reference in its JSON lines and report.

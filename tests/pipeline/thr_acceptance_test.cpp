@@ -1,12 +1,16 @@
 // Issue 6 acceptance: the whole navigation workflow on the simulated `thr` scene (pointer pivot,
 // landmark digitisation, impactor brought to the planned cup), end to end through the
 // pipeline (DRF tracker, markerless impactor tracker) and the journaled session. The angle
-// errors are against the simulator's truth and include every stage.
+// errors are against the simulator's truth and include every stage. pmd-224 runs through the
+// ToF distance correction, calibrated as a user would (tests/support/distance_calibration.hpp):
+// its uncorrected wiggling (+-12 mm, period 625 mm) moves the pointer 10-13 mm along its rays
+// by an amount that changes as the pointer pivots, and no tip calibration survives that.
 #include <cstdio>
 #include <filesystem>
 
 #include <gtest/gtest.h>
 
+#include "calib/calibrated_source.hpp"
 #include "drf/marker_geometry_io.hpp"
 #include "pipeline/navigation_run.hpp"
 #include "pipeline/pipeline.hpp"
@@ -14,6 +18,7 @@
 #include "sim/impactor.hpp"
 #include "sim/simulator.hpp"
 #include "support/data.hpp"
+#include "support/distance_calibration.hpp"
 
 namespace tofnav::pipeline {
 namespace {
@@ -32,7 +37,7 @@ struct Figures {
   double final_ri_error = 0, final_ra_error = 0;
 };
 
-std::optional<Figures> run_thr(const std::string& preset) {
+std::optional<Figures> run_thr(const std::string& preset, bool distance_corrected = false) {
   sim::SceneRequest req;
   req.scene = "thr";
   req.preset = preset;
@@ -40,6 +45,14 @@ std::optional<Figures> run_thr(const std::string& preset) {
   auto source = sim::make_scene_source(req);
   EXPECT_TRUE(source) << source.error();
   if (!source) return std::nullopt;
+  if (distance_corrected) {
+    calib::RigCalibration calibration;
+    calibration.rig = (*source)->info().rig;  // the distance correction only
+    calibration.distance = test::simulated_distance_calibration(preset).correction;
+    source = calib::with_calibration(std::move(*source), std::move(calibration));
+    EXPECT_TRUE(source) << source.error();
+    if (!source) return std::nullopt;
+  }
 
   PipelineConfig config;
   config.tools = {tool("pelvic-drf"), tool("pointer")};
@@ -113,7 +126,7 @@ TEST(ThrAcceptance, Pmd224) {
 #ifdef TOFNAV_SANITIZED
   GTEST_SKIP() << "560 rendered frames: measured in the normal build";
 #endif
-  const auto f = run_thr("pmd-224");
+  const auto f = run_thr("pmd-224", /*distance_corrected=*/true);
   ASSERT_TRUE(f);
   const AngleErrors& e = *f->summary.navigation_errors;
   EXPECT_LE(e.inclination.rms, 2.5);
