@@ -19,6 +19,17 @@ std::pair<Eigen::Vector3d, double> mean_and_spread(It first, It last) {
   return {mean, spread};
 }
 
+/// The spread limit of a window: max_spread, or what the samples' measurement noise explains.
+template <class It>
+double spread_limit(It first, It last, double max_spread) {
+  double sum = 0.0;
+  int n = 0;
+  for (It it = first; it != last; ++it, ++n) sum += it->variance;
+  if (n == 0 || sum <= 0.0) return max_spread;
+  constexpr double chi2_3dof_999 = 16.27;
+  return std::max(max_spread, std::sqrt(chi2_3dof_999 * sum / n / 3.0));
+}
+
 bool usable(const TipSample& s) {
   return s.status == TrackStatus::tracking && s.tip.allFinite() && std::isfinite(s.t_ms);
 }
@@ -59,7 +70,8 @@ StillProgress StillnessDetector::add(const TipSample& sample) {
   window_.push_back(sample);
   bool trimmed = false;
   while (window_.size() > 1 &&
-         mean_and_spread(window_.begin(), window_.end()).second > params_.max_spread) {
+         mean_and_spread(window_.begin(), window_.end()).second >
+             spread_limit(window_.begin(), window_.end(), params_.max_spread)) {
     window_.pop_front();
     trimmed = true;
   }

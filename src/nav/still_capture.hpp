@@ -4,7 +4,9 @@
 //
 // Stillness: over a sliding window of consecutive tracked samples (no gap > max_gap_ms), every
 // tip position lies within max_spread of the window mean; the window must last min_duration_ms
-// with at least min_samples. A sample that is not `tracking` restarts the window.
+// with at least min_samples. A sample that is not `tracking` restarts the window. A still tip
+// measured with noise scatters by that noise: the spread limit grows to what the samples'
+// measurement variance explains (a sensor's noise is not motion).
 
 #include <deque>
 #include <optional>
@@ -25,11 +27,17 @@ struct TipSample {
   double t_ms = 0.0;
   Eigen::Vector3d tip = Eigen::Vector3d::Zero();
   TrackStatus status = TrackStatus::tracking;
+  /// Measurement variance of `tip` (mm^2, trace of its covariance; nav::tip_variance); 0 when
+  /// unknown.
+  double variance = 0.0;
 };
 
 struct StillParams {
   double min_duration_ms = 1000.0;
-  double max_spread = 1.0;    ///< mm, largest distance of a tip position from the window mean
+  /// mm, largest distance of a tip position from the window mean; samples with a measurement
+  /// variance may scatter further by what that noise explains: each within the 99.9 %
+  /// chi-square (3 dof) radius sqrt(16.27 variance / 3) of the mean variance of the window.
+  double max_spread = 1.0;
   double max_gap_ms = 200.0;  ///< a longer gap between samples restarts the window
   int min_samples = 10;
 };

@@ -221,6 +221,9 @@ void NavigationRun::digitise(const FrameResult& r, NavigationFrameReport& report
   nav::TipSample sample;
   sample.t_ms = r.t_ms;
   sample.tip = r.reference_to_camera.inverse() * (pointer->to_camera * pivot_->tip_in_marker);
+  sample.variance =
+      nav::tip_variance(pointer->to_camera, pointer->covariance, r.reference_to_camera,
+                        r.reference_covariance, pivot_->tip_in_marker);
   sample.status =
       pointer->status == TrackStatus::tracking && r.reference_status == TrackStatus::tracking
           ? TrackStatus::tracking

@@ -166,5 +166,48 @@ TEST(Acquisition, RedoAndSymphysisOrder) {
   EXPECT_LT((acq.landmarks().asis_left - Eigen::Vector3d(-110, 3, 0)).norm(), 0.2);
 }
 
+// A tip measured as pmd-224 measures it in the thr scene (about 2.2 mm 3D scatter per frame,
+// the filters' own figure), at 30 Hz: still on the landmark, or sliding 15 mm in a second.
+std::vector<TipSample> noisy_tip(double sigma_3d, double slide_mm_per_s, bool with_variance,
+                                 std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g(0, sigma_3d / std::sqrt(3.0));
+  const Eigen::Vector3d landmark(120, -40, 30);
+  std::vector<TipSample> out;
+  for (int i = 0; i < 60; ++i) {
+    TipSample s;
+    s.t_ms = i * 1000.0 / 30.0;
+    s.tip = landmark + Eigen::Vector3d(slide_mm_per_s * s.t_ms / 1000.0, 0, 0) +
+            Eigen::Vector3d(g(rng), g(rng), g(rng));
+    s.variance = with_variance ? sigma_3d * sigma_3d : 0.0;
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(StillCapture, NoisySensorStillTipIsCapturedOnItsOwnVariance) {
+  int captured = 0, captured_fixed = 0;
+  double error_sum = 0;
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    const auto with = find_still_period(noisy_tip(2.2, 0.0, true, seed));
+    const auto without = find_still_period(noisy_tip(2.2, 0.0, false, seed));
+    if (with) {
+      ++captured;
+      error_sum += (with->point - Eigen::Vector3d(120, -40, 30)).norm();
+    }
+    captured_fixed += static_cast<bool>(without);
+  }
+  EXPECT_EQ(captured, 20);
+  EXPECT_EQ(captured_fixed, 0) << "a fixed 1 mm spread refuses a still tip seen with 2 mm noise";
+  // The mean of >= 30 samples: about 2.2 / sqrt(30) = 0.4 mm from the landmark.
+  EXPECT_LT(error_sum / 20, 0.8);
+}
+
+TEST(StillCapture, SlidingTipIsNotStillDespiteTheNoise) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    EXPECT_FALSE(find_still_period(noisy_tip(2.2, 15.0, true, seed))) << seed;
+  }
+}
+
 }  // namespace
 }  // namespace tofnav::nav
