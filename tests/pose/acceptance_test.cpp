@@ -26,6 +26,7 @@
 #include "calib/calibrated_source.hpp"
 #include "calib/distance_calibration.hpp"
 #include "run_scene.hpp"
+#include "support/distance_calibration.hpp"
 
 namespace tofnav::pose {
 namespace {
@@ -83,45 +84,21 @@ TEST(PoseAcceptance, LabPmd224) {
 const calib::DistanceFit& distance_calibration(const std::string& preset) {
   static std::map<std::string, calib::DistanceFit> cache;
   if (auto it = cache.find(preset); it != cache.end()) return it->second;
-  std::vector<std::unique_ptr<sensor::FrameSource>> sweeps;
-  std::optional<calib::Board> board;
-  for (const auto& [distance, seed] : {std::pair{420.0, 11}, std::pair{800.0, 12}}) {
-    sim::SceneRequest request;
-    request.scene = "calibration";
-    request.preset = preset;
-    request.distance_mm = distance;
 #ifdef TOFNAV_SANITIZED
-    request.frames = 10;
+  const int frames = 10;
 #else
-    request.frames = 30;  // not TOFNAV_POSE_FRAMES: the calibration is the same in every run
+  const int frames = 30;  // not TOFNAV_POSE_FRAMES: the calibration is the same in every run
 #endif
-    request.seed = static_cast<std::uint64_t>(seed);
-    request.color = false;
-    if (!board) {
-      auto scene = sim::build_scene(request);
-      if (!scene.ok()) throw std::runtime_error(scene.error());
-      const auto meta = nlohmann::json::parse(scene->metadata_json);
-      auto b = calib::parse_board(meta.at("board").dump(), "calibration scene metadata");
-      if (!b.ok()) throw std::runtime_error(b.error());
-      board = *b;
-    }
-    sweeps.push_back(test::scene_source(request));
-  }
-  const camera::Rig rig = sweeps.front()->info().rig;
-  calib::DistanceTarget target;
-  target.board = &*board;
-  target.detect.upsample = 0;  // automatic: x2-4 for the low-resolution amplitude images
-  std::vector<sensor::FrameSource*> sources;
-  for (auto& s : sweeps) sources.push_back(s.get());
-  auto fit = calib::calibrate_distance(sources, target, rig.depth, rig.depth_unit_mm);
-  if (!fit.ok()) throw std::runtime_error(preset + ": " + fit.error());
+  // test::scene_source: TOFNAV_POSE_SYSTEMATIC=0 reaches the sweeps too.
+  calib::DistanceFit fit =
+      tofnav::test::simulated_distance_calibration(preset, frames, test::scene_source);
   std::printf(
       "[calib] %s: %d planes, %zu samples, %.0f..%.0f mm; per-plane mean error RMS %.3f -> "
       "%.3f mm, per-pixel RMS %.3f -> %.3f mm (in-sample)\n",
-      preset.c_str(), fit->planes, fit->samples, fit->correction.min_mm(), fit->correction.max_mm(),
-      fit->plane_mean_rms_before_mm, fit->plane_mean_rms_after_mm, fit->pixel_rms_before_mm,
-      fit->pixel_rms_after_mm);
-  return cache.emplace(preset, std::move(*fit)).first->second;
+      preset.c_str(), fit.planes, fit.samples, fit.correction.min_mm(), fit.correction.max_mm(),
+      fit.plane_mean_rms_before_mm, fit.plane_mean_rms_after_mm, fit.pixel_rms_before_mm,
+      fit.pixel_rms_after_mm);
+  return cache.emplace(preset, std::move(fit)).first->second;
 }
 
 // The lab scene of `request` through the preset's distance correction.

@@ -2,9 +2,10 @@
 // The ToF distance calibration of a simulated preset as a user makes it (docs/calibration.md):
 // two sweeps of the simulator's `calibration` scene (board at 0.6-1.5 x 420 mm and x 800 mm:
 // radial 270..1260 mm), the board found in the amplitude image, calib::calibrate_distance.
-// Link tofnav::calib, tofnav::sim and nlohmann_json. (tests/pose/acceptance_test.cpp has the
-// same sweeps with its own cache and printout.)
+// Link tofnav::calib, tofnav::sim and nlohmann_json. `make_source` renders a sweep (default:
+// sim::make_scene_source).
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -20,8 +21,12 @@
 
 namespace tofnav::test {
 
+using SweepSource =
+    std::function<std::unique_ptr<sensor::FrameSource>(const sim::SceneRequest& request)>;
+
 inline calib::DistanceFit simulated_distance_calibration(const std::string& preset,
-                                                         int frames_per_sweep = 30) {
+                                                         int frames_per_sweep = 30,
+                                                         const SweepSource& make_source = {}) {
   std::vector<std::unique_ptr<sensor::FrameSource>> sweeps;
   std::optional<calib::Board> board;
   for (const auto& [distance, seed] : {std::pair{420.0, 11}, std::pair{800.0, 12}}) {
@@ -39,6 +44,10 @@ inline calib::DistanceFit simulated_distance_calibration(const std::string& pres
       auto b = calib::parse_board(meta.at("board").dump(), "calibration scene metadata");
       if (!b.ok()) throw std::runtime_error(b.error());
       board = *b;
+    }
+    if (make_source) {
+      sweeps.push_back(make_source(request));
+      continue;
     }
     auto source = sim::make_scene_source(request);
     if (!source.ok()) throw std::runtime_error(source.error());
