@@ -9,6 +9,20 @@ if(TOFNAV_SANITIZE)
   target_compile_definitions(tofnav_flags INTERFACE TOFNAV_SANITIZED=1)
 endif()
 
+# Debug information of RelWithDebInfo (the default build): full -g costs a third of the compile
+# time and makes the app 300 MB; line tables (-g1) still give backtraces with file and line
+# (sanitizer reports, gdb `bt`) but no local variables. Debug builds keep full -g.
+set(TOFNAV_DEBUG_INFO "lines" CACHE STRING
+    "Debug information of RelWithDebInfo builds: lines (-g1), full (-g) or none (-g0)")
+set_property(CACHE TOFNAV_DEBUG_INFO PROPERTY STRINGS lines full none)
+if(TOFNAV_DEBUG_INFO STREQUAL "lines")
+  target_compile_options(tofnav_flags INTERFACE $<$<CONFIG:RelWithDebInfo>:-g1>)
+elseif(TOFNAV_DEBUG_INFO STREQUAL "none")
+  target_compile_options(tofnav_flags INTERFACE $<$<CONFIG:RelWithDebInfo>:-g0>)
+elseif(NOT TOFNAV_DEBUG_INFO STREQUAL "full")
+  message(FATAL_ERROR "TOFNAV_DEBUG_INFO must be lines, full or none, not '${TOFNAV_DEBUG_INFO}'")
+endif()
+
 # tofnav_add_module(NAME SOURCES a.cpp b.cpp DEPS tofnav::x Eigen3::Eigen ...)
 # A static library per module; headers beside the sources, included as "<module>/<file>.hpp".
 function(tofnav_add_module name)
