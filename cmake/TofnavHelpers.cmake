@@ -23,6 +23,38 @@ elseif(NOT TOFNAV_DEBUG_INFO STREQUAL "full")
   message(FATAL_ERROR "TOFNAV_DEBUG_INFO must be lines, full or none, not '${TOFNAV_DEBUG_INFO}'")
 endif()
 
+# Unity build of the libraries and the app: each target's sources compiled a few at a time as one
+# translation unit, so Eigen, OpenCV and JSON are parsed and their templates instantiated and
+# optimised once per batch instead of once per file (a fresh `make demo` builds in less than half
+# the CPU time). Turn it off for file-by-file rebuilds while editing a module.
+option(TOFNAV_UNITY_BUILD "Compile each library's and the app's sources in unity batches" ON)
+
+# tofnav_unity_build(TARGET): at least two batches per target (the two cores of `make -j2` each
+# get one), of at most 8 sources. Call it after marking the sources that must stay alone
+# (SKIP_UNITY_BUILD_INCLUSION).
+function(tofnav_unity_build target)
+  if(NOT TOFNAV_UNITY_BUILD)
+    return()
+  endif()
+  get_target_property(all_sources ${target} SOURCES)
+  set(count 0)
+  foreach(source IN LISTS all_sources)
+    get_source_file_property(skip "${source}" SKIP_UNITY_BUILD_INCLUSION)
+    if(source MATCHES "\\.cpp$" AND NOT skip)
+      math(EXPR count "${count} + 1")
+    endif()
+  endforeach()
+  math(EXPR batches "(${count} + 7) / 8")
+  if(batches LESS 2)
+    set(batches 2)
+  endif()
+  math(EXPR batch_size "(${count} + ${batches} - 1) / ${batches}")
+  set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch_size})
+  # A .cpp's own types may hold anonymous-namespace members; GCC flags that once the .cpp is
+  # #included into the batch file as if it were a header.
+  target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+endfunction()
+
 # tofnav_add_module(NAME SOURCES a.cpp b.cpp DEPS tofnav::x Eigen3::Eigen ...)
 # A static library per module; headers beside the sources, included as "<module>/<file>.hpp".
 function(tofnav_add_module name)
@@ -31,6 +63,7 @@ function(tofnav_add_module name)
     add_library(tofnav_${name} STATIC ${ARG_SOURCES})
     target_include_directories(tofnav_${name} PUBLIC "${PROJECT_SOURCE_DIR}/src")
     target_link_libraries(tofnav_${name} PUBLIC ${ARG_DEPS} PRIVATE tofnav_flags ${ARG_PRIVATE_DEPS})
+    tofnav_unity_build(tofnav_${name})
   else()
     add_library(tofnav_${name} INTERFACE)
     target_include_directories(tofnav_${name} INTERFACE "${PROJECT_SOURCE_DIR}/src")

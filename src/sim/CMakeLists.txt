@@ -51,6 +51,9 @@ endforeach()
 target_link_libraries(tofnav_sim_core PUBLIC ${tofnav_sim_deps}
   PRIVATE tofnav_flags embree TBB::tbb nlohmann_json::nlohmann_json)
 target_compile_definitions(tofnav_sim_core PRIVATE TOFNAV_DEFAULT_DATA_DIR="${TOFNAV_DATA_DIR}")
+# Each scene file keeps its own `registered` flag and helpers: no unity batches for them.
+set_source_files_properties(${TOFNAV_SIM_SCENES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+tofnav_unity_build(tofnav_sim_core)
 
 # Built-in scenes register themselves from their own files (scenes/*.cpp); nothing refers to
 # them by name, so the archive is linked whole or the linker would drop them.
