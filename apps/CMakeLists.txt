@@ -19,3 +19,5 @@ foreach(module IN LISTS TOFNAV_MODULES)
   endif()
 endforeach()
 target_link_libraries(tofnav PRIVATE ${TOFNAV_APP_LIBS} tofnav_flags)
+# The commands' own namespaces (command.hpp) let them share unity batches.
+tofnav_unity_build(tofnav)

@@ -1,14 +1,17 @@
 #pragma once
-// Subcommands register themselves from their own file:
+// Subcommands register themselves from their own file, inside a namespace of their own (the app
+// is compiled in unity batches: two commands' `Options`, `run` and `registered` must not meet):
 //
+//   namespace tofnav::app::match_command {
 //   namespace {
-//   const bool registered = tofnav::app::register_command(
+//   const bool registered = register_command(
 //       {"match", "Find a model in a scene cloud", 30, [](CLI::App& cmd) {
 //          auto opt = std::make_shared<Options>();
 //          cmd.add_option("MODEL", opt->model, "...")->required();
 //          return [opt] { return run(*opt); };
 //        }});
-//   }
+//   }  // namespace
+//   }  // namespace tofnav::app::match_command
 //
 // `setup` declares the options on the subcommand and returns what runs it (exit code).
 

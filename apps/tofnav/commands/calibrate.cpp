@@ -29,7 +29,7 @@
 #include "core/stats.hpp"
 #include "sensor/recording.hpp"
 
-namespace tofnav::app {
+namespace tofnav::app::calibrate_command {
 namespace {
 
 using nlohmann::ordered_json;
@@ -517,4 +517,4 @@ const bool registered = register_command(
      }});
 
 }  // namespace
-}  // namespace tofnav::app
+}  // namespace tofnav::app::calibrate_command

@@ -16,7 +16,7 @@
 #include "sim/record.hpp"
 #include "sim/simulator.hpp"
 
-namespace tofnav::app {
+namespace tofnav::app::demo_command {
 namespace {
 
 namespace fs = std::filesystem;
@@ -100,4 +100,4 @@ const bool registered = register_command(
      }});
 
 }  // namespace
-}  // namespace tofnav::app
+}  // namespace tofnav::app::demo_command

@@ -13,7 +13,7 @@
 #include "io/mesh_io.hpp"
 #include "io/mesh_summary.hpp"
 
-namespace tofnav::app {
+namespace tofnav::app::inspect_command {
 namespace {
 
 struct Options {
@@ -140,4 +140,4 @@ const bool registered = register_command(
      }});
 
 }  // namespace
-}  // namespace tofnav::app
+}  // namespace tofnav::app::inspect_command

@@ -17,7 +17,7 @@
 #include "io/mesh_io.hpp"
 #include "pose/cloud_match.hpp"
 
-namespace tofnav::app {
+namespace tofnav::app::match_command {
 namespace {
 
 struct Options {
@@ -198,4 +198,4 @@ const bool registered = register_command(
      }});
 
 }  // namespace
-}  // namespace tofnav::app
+}  // namespace tofnav::app::match_command

@@ -23,6 +23,7 @@
 #include "pipeline/pipeline.hpp"
 
 namespace tofnav::app {
+namespace navigate_command {
 namespace {
 
 namespace fs = std::filesystem;
@@ -137,8 +138,10 @@ void print_frame_text(const pipeline::NavigationFrameReport& f) {
 }
 
 }  // namespace
+}  // namespace navigate_command
 
 int run_navigate(const NavigateOptions& o) {
+  using namespace navigate_command;
   const fs::path dir = o.dir;
   const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration);
   const sensor::SourceInfo& info = source->info();
@@ -296,6 +299,7 @@ int run_navigate(const NavigateOptions& o) {
   return 0;
 }
 
+namespace navigate_command {
 namespace {
 
 const bool registered = register_command(
@@ -332,4 +336,5 @@ const bool registered = register_command(
      }});
 
 }  // namespace
+}  // namespace navigate_command
 }  // namespace tofnav::app

@@ -13,7 +13,7 @@
 #include "sim/record.hpp"
 #include "sim/simulator.hpp"
 
-namespace tofnav::app {
+namespace tofnav::app::simulate_command {
 namespace {
 
 struct Options {
@@ -118,4 +118,4 @@ const bool registered = register_command(
      }});
 
 }  // namespace
-}  // namespace tofnav::app
+}  // namespace tofnav::app::simulate_command

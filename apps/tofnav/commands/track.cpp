@@ -22,7 +22,7 @@
 #include "pose/evaluation.hpp"
 #include "pose/tracker.hpp"
 
-namespace tofnav::app {
+namespace tofnav::app::track_command {
 namespace {
 
 struct Options {
@@ -222,4 +222,4 @@ const bool registered = register_command(
      }});
 
 }  // namespace
-}  // namespace tofnav::app
+}  // namespace tofnav::app::track_command
