@@ -23,3 +23,5 @@ foreach(module IN LISTS TOFNAV_MODULES)
 endforeach()
 target_link_libraries(tofnav PRIVATE ${TOFNAV_APP_LIBS} tofnav_flags)
 add_dependencies(tofnav tofnav_version)
+# The commands' own namespaces (command.hpp) let them share unity batches.
+tofnav_unity_build(tofnav)
