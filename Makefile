@@ -12,12 +12,8 @@ all: build
 bootstrap:
 	@scripts/bootstrap
 
-# Ninja when present (scripts/bootstrap installs it): it starts a library's objects without
-# waiting for the libraries it links, which Make's generator does. An existing build folder
-# keeps the generator it was configured with.
 $(BUILD)/CMakeCache.txt: | bootstrap
-	cmake -S . -B $(BUILD) $$(command -v ninja >/dev/null && echo -G Ninja) \
-	  -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS)
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo $(CMAKE_FLAGS)
 
 configure: bootstrap $(BUILD)/CMakeCache.txt
 
