@@ -132,21 +132,27 @@ TEST(Denoise, ReducesNoiseAsPredictedAndKeepsADepthStepSharp) {
   EXPECT_LT(summarize(edge).rms, 1.5 * sigma);
 }
 
+/// Six `lab` frames of pmd-224 at `distance` with the simulator's random noise only (its
+/// systematic distance error is the distance calibration's job).
+Result<std::unique_ptr<sim::SimulatedSource>> pmd224_lab_source(double distance) {
+  sim::SceneRequest request;
+  request.preset = "pmd-224";
+  request.distance_mm = distance;
+  request.frames = 6;
+  request.color = false;
+  sim::RenderOptions options = sim::render_options(request);
+  options.systematic_error = false;
+  auto scene = sim::build_scene(request);
+  if (!scene.ok()) return fail(scene.error());
+  return sim::make_simulated_source(std::move(scene.value()), request.preset, options);
+}
+
 TEST(NoisyDepth, TrackerHoldsTheTruePoseOnPmd224Frames) {
   // Every frame tracked from the true pose as prediction (no detection): the pose stays on
   // the cup. Before the self-occlusion and centre-pixel association, ICP slid 10-12 mm
   // towards the camera on these frames.
   for (const double distance : {400.0, 1000.0}) {
-    sim::SceneRequest request;
-    request.preset = "pmd-224";
-    request.distance_mm = distance;
-    request.frames = 6;
-    request.color = false;
-    sim::RenderOptions options = sim::render_options(request);
-    options.systematic_error = false;
-    auto scene = sim::build_scene(request);
-    ASSERT_TRUE(scene.ok()) << scene.error();
-    auto source = sim::make_simulated_source(std::move(scene.value()), request.preset, options);
+    auto source = pmd224_lab_source(distance);
     ASSERT_TRUE(source.ok()) << source.error();
     const sensor::SourceInfo info = (*source)->info();
     const camera::RayTable rays(info.rig.depth);
@@ -188,16 +194,7 @@ TEST(NoisyDepth, AWrongEndIsNeverReported) {
   // turned 180 deg across the cup axis (about the cup centre) as the first frame's prediction.
   // The end-over-end check (TrackerParams::flip_check_every, every frame here) must never let it
   // be reported as tracking, and detection must find the right end on the frames after.
-  sim::SceneRequest request;
-  request.preset = "pmd-224";
-  request.distance_mm = 700;
-  request.frames = 6;
-  request.color = false;
-  sim::RenderOptions options = sim::render_options(request);
-  options.systematic_error = false;
-  auto scene = sim::build_scene(request);
-  ASSERT_TRUE(scene.ok()) << scene.error();
-  auto source = sim::make_simulated_source(std::move(scene.value()), request.preset, options);
+  auto source = pmd224_lab_source(700);
   ASSERT_TRUE(source.ok()) << source.error();
   const sensor::SourceInfo info = (*source)->info();
   const camera::RayTable rays(info.rig.depth);
