@@ -12,16 +12,10 @@ namespace tofnav::nav {
 
 namespace {
 
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d k;
-  k << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return k;
-}
-
 /// Variance (trace) of the point `x` (camera frame) moved by a left perturbation of `pose`.
 double point_variance(const Eigen::Vector3d& lever, const Eigen::Matrix<double, 6, 6>& cov) {
   Eigen::Matrix<double, 3, 6> j;
-  j << Eigen::Matrix3d::Identity(), -skew(lever);
+  j << Eigen::Matrix3d::Identity(), -geometry::skew(lever);
   return (j * cov * j.transpose()).trace();
 }
 

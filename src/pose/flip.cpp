@@ -11,53 +11,42 @@ double flip_evidence(const Verification& v) {
 std::optional<FlipCheck> check_flip(const Model& model, const Eigen::Isometry3d& model_to_camera,
                                     const camera::OrganizedCloud& cloud,
                                     const camera::PinholeCamera& camera, const VerifyParams& params,
-                                    const IcpParams* icp, double tolerance_scale) {
-  Refine refine;
-  if (icp != nullptr) {
-    refine = [&](const Eigen::Isometry3d& start) {
-      return refine_icp(model, start, cloud, camera, *icp);
-    };
-  }
-  return check_flip(model, model_to_camera, cloud, camera, params, refine, tolerance_scale);
-}
-
-std::optional<FlipCheck> check_flip(const Model& model, const Eigen::Isometry3d& model_to_camera,
-                                    const camera::OrganizedCloud& cloud,
-                                    const camera::PinholeCamera& camera, const VerifyParams& params,
-                                    const Refine& refine, double tolerance_scale) {
+                                    const Refine& refine, double tolerance_scale,
+                                    std::span<const Eigen::Isometry3d> alternatives) {
   FlipCheck out;
-  out.refined = static_cast<bool>(refine);
   out.own_verification = verify_pose(model, model.verify_points, model_to_camera, cloud, camera,
                                      params, tolerance_scale);
   out.own = flip_evidence(out.own_verification);
   if (out.own <= 0) return std::nullopt;
-  const Eigen::Vector3d axis = model.symmetry_axis.normalized();
   bool first = true;
+  auto consider = [&](const Eigen::Isometry3d& start) {
+    IcpResult alternative;
+    alternative.model_to_camera = start;
+    if (refine) alternative = refine(start);
+    const Verification v = verify_pose(model, model.verify_points, alternative.model_to_camera,
+                                       cloud, camera, params, tolerance_scale);
+    if (const double e = flip_evidence(v); first || e > out.flipped) {
+      out.flipped = e;
+      out.best = alternative;
+      out.best_verification = v;
+      first = false;
+    }
+  };
   // Turned about the bounding-box centre and about the model origin (the cup centre of the
   // impactor), each about two axes across the symmetry axis: x -> c + R (x - c).
+  const Eigen::Vector3d axis = model.symmetry_axis.normalized();
   for (const Eigen::Vector3d& pivot : {model.centre, Eigen::Vector3d::Zero().eval()}) {
     Eigen::Vector3d across = axis.unitOrthogonal();
     for (int k = 0; k < 2; ++k) {
-      const Eigen::Matrix3d turn = Eigen::AngleAxisd(std::numbers::pi, across).toRotationMatrix();
-      Eigen::Isometry3d flip = Eigen::Isometry3d::Identity();
-      flip.linear() = turn;
-      flip.translation() = pivot - turn * pivot;
-      IcpResult turned;
-      turned.model_to_camera = model_to_camera * flip;
-      if (refine) turned = refine(turned.model_to_camera);
-      const Verification v = verify_pose(model, model.verify_points, turned.model_to_camera, cloud,
-                                         camera, params, tolerance_scale);
-      const double e = flip_evidence(v);
-      if (first || e > out.flipped) {
-        out.flipped = e;
-        out.best = turned;
-        out.best_verification = v;
-        first = false;
-      }
+      Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
+      turn.linear() = Eigen::AngleAxisd(std::numbers::pi, across).toRotationMatrix();
+      turn.translation() = pivot - turn.linear() * pivot;
+      consider(model_to_camera * turn);
       across = axis.cross(across).normalized();
     }
     if (model.centre.norm() < 1e-9) break;  // both pivots are the same
   }
+  for (const Eigen::Isometry3d& alternative : alternatives) consider(alternative);
   return out;
 }
 

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <stdexcept>
 
 namespace tofnav::pose {
@@ -299,25 +300,16 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       (out.redetected || ++tracked_since_flip_check_ >= params_.flip_check_every)) {
     tracked_since_flip_check_ = 0;
     const auto [vp, scale] = verify_setup(out.model_to_camera, out.inlier_rms_mm);
-    std::optional<FlipCheck> flip =
-        check_flip(*model_, out.model_to_camera, cloud, depth_camera, vp, refine, scale);
-    if (flip && out.redetected) {
-      for (std::size_t k = 0; k < std::min<std::size_t>(opposite.size(), 4); ++k) {
-        const IcpResult other = refine(opposite[k]);
-        const Verification v = verify_pose(*model_, model_->verify_points, other.model_to_camera,
-                                           cloud, depth_camera, vp, scale);
-        if (const double e = flip_evidence(v); e > flip->flipped) {
-          flip->flipped = e;
-          flip->best = other;
-          flip->best_verification = v;
-        }
-      }
-    }
+    // After a detection, its candidates with the other end are alternatives too.
+    const std::span<const Eigen::Isometry3d> alternatives(
+        opposite.data(), out.redetected ? std::min<std::size_t>(opposite.size(), 4) : 0);
+    const std::optional<FlipCheck> flip = check_flip(*model_, out.model_to_camera, cloud,
+                                                     depth_camera, vp, refine, scale, alternatives);
     if (flip) out.flip_ratio = flip->ratio();
     if (!flip) {
       tracked = false;  // no depth evidence of its own
     } else if (out.redetected) {
-      if (flip->ratio() >= params_.switch_flip_ratio && flip->refined) {
+      if (flip->ratio() >= params_.switch_flip_ratio) {
         // The other end explains the depth clearly better: the detection took the wrong end.
         const IcpResult& turned = flip->best;
         if (const Verification v = verify(turned, cloud, depth_camera); accept(turned, v)) {

@@ -114,8 +114,12 @@ TEST(InstrumentChecks, AFullViewTellsTheEndsApart) {
   const Eigen::Isometry3d pose = lying_pose();
   const auto cloud = cast(cam, lollipop_hits(pose));
   for (const bool icp : {false, true}) {
-    const pose::IcpParams params;
-    const auto flip = pose::check_flip(model, pose, cloud, cam, {}, icp ? &params : nullptr);
+    pose::Refine refine;
+    if (icp)
+      refine = [&](const Eigen::Isometry3d& start) {
+        return pose::refine_icp(model, start, cloud, cam);
+      };
+    const auto flip = pose::check_flip(model, pose, cloud, cam, {}, refine);
     ASSERT_TRUE(flip);
     EXPECT_LT(flip->ratio(), 0.5) << "the ball end must make the flipped pose clearly worse (icp "
                                   << icp << ")";
