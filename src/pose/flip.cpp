@@ -4,6 +4,12 @@
 #include <numbers>
 
 namespace tofnav::pose {
+namespace {
+/// Share of the smaller silhouette two poses must cover together to be rival accounts of the
+/// same pixels.
+constexpr double kMinOverlap = 0.1;
+}  // namespace
+
 double flip_evidence(const Verification& v) {
   return v.supported - 2.0 * v.violated - v.misaligned;
 }
@@ -16,17 +22,37 @@ std::optional<FlipCheck> check_flip(const Model& model, const Eigen::Isometry3d&
   FlipCheck out;
   out.own_verification = verify_pose(model, model.verify_points, model_to_camera, cloud, camera,
                                      params, tolerance_scale);
-  out.own = flip_evidence(out.own_verification);
-  if (out.own <= 0) return std::nullopt;
+  if (flip_evidence(out.own_verification) <= 0) return std::nullopt;
+  ModelDepth own_depth, depth;
+  render_model_depth(model, model_to_camera, camera, own_depth);
   bool first = true;
   auto consider = [&](const Eigen::Isometry3d& start) {
     IcpResult alternative;
     alternative.model_to_camera = start;
     if (refine) alternative = refine(start);
+    render_model_depth(model, alternative.model_to_camera, camera, depth);
+    const PixelComparison c =
+        compare_explanations(own_depth, depth, cloud, camera, params, tolerance_scale);
     const Verification v = verify_pose(model, model.verify_points, alternative.model_to_camera,
                                        cloud, camera, params, tolerance_scale);
-    if (const double e = flip_evidence(v); first || e > out.flipped) {
-      out.flipped = e;
+    FlipCheck candidate;
+    // Rivals for the same pixels, when the pose's rendering agrees with the depth at all (a
+    // pose whose rendering the measurement contradicts wholesale, e.g. a handle nearer than
+    // the sensor's range, is compared by its points).
+    candidate.shared_pixels =
+        c.overlap >= kMinOverlap * std::min(c.a.silhouette, c.b.silhouette) && c.a.evidence() > 0;
+    if (candidate.shared_pixels) {
+      candidate.own = c.a.evidence();
+      candidate.flipped = c.b.evidence();
+    } else {
+      candidate.own = flip_evidence(out.own_verification);
+      candidate.flipped = flip_evidence(v);
+    }
+    if (first || candidate.ratio() > out.ratio()) {
+      out.own = candidate.own;
+      out.flipped = candidate.flipped;
+      out.shared_pixels = candidate.shared_pixels;
+      out.pixels = c;
       out.best = alternative;
       out.best_verification = v;
       first = false;

@@ -3,6 +3,7 @@
 // hidden, the pose turned 180 deg across its symmetry axis can explain the depth about as well
 // (a flipped cup reads as 180 - inclination, -anteversion). check_flip measures how well.
 
+#include <algorithm>
 #include <functional>
 #include <optional>
 #include <span>
@@ -13,6 +14,7 @@
 #include "camera/pinhole.hpp"
 #include "pose/icp.hpp"
 #include "pose/model.hpp"
+#include "pose/render.hpp"
 #include "pose/verify.hpp"
 
 namespace tofnav::pose {
@@ -22,25 +24,39 @@ namespace tofnav::pose {
 double flip_evidence(const Verification& v);
 
 struct FlipCheck {
-  double own = 0;      ///< depth evidence of the pose (see check_flip)
-  double flipped = 0;  ///< the best evidence among the alternatives
-  IcpResult best;      ///< that alternative (`best.model_to_camera`), refined when asked
+  /// Evidence of the pose and of the best alternative: with `shared_pixels`, the pixels each
+  /// explains over the union of their silhouettes (PixelComparison::evidence); else (the
+  /// alternative lies on other pixels, another object) of their verification points
+  /// (flip_evidence).
+  double own = 0;
+  double flipped = 0;
+  bool shared_pixels = false;
+  IcpResult best;  ///< that alternative (`best.model_to_camera`), refined when asked
   Verification own_verification, best_verification;  ///< of the pose and of `best`
-  /// flipped / own: below 1 the pose explains the depth better than any alternative.
-  double ratio() const { return flipped / own; }
+  PixelComparison pixels;                            ///< a: the pose, b: `best`
+  /// flipped / own (own taken as at least 1 pixel): below 1 the pose explains the measured
+  /// pixels better than any alternative.
+  double ratio() const { return flipped / std::max(own, 1.0); }
 };
 
 /// Refines an alternative pose (e.g. ICP, on other data than the verification's).
 using Refine = std::function<IcpResult(const Eigen::Isometry3d&)>;
 
-/// Depth evidence (supported - 2 violated - misaligned verification points; unlike
-/// Verification::rank it leaves out the silhouette terms, which a cup seated in the acetabulum
-/// fails for either end) of the pose and of its alternatives: the pose turned end over end and
-/// `alternatives` (e.g. a detection's candidates with the other end). nullopt when the pose
-/// itself has none. The turns are 180 deg about two axes across the symmetry axis, through the
-/// bounding-box centre and through the model origin (the impactor's cup centre). With `refine`
-/// every alternative is refined first. The best of them counts. `tolerance_scale` as in
-/// verify_pose.
+/// The pose against its alternatives, the pose turned end over end and `alternatives` (e.g. a
+/// detection's candidates with the other end). Rivals for the same pixels (silhouettes sharing
+/// at least a tenth of the smaller one) are compared by the measured pixels each explains over
+/// the union of both silhouettes (compare_explanations: a wrong end leaves the true
+/// instrument's pixels unexplained, or its silhouette sees through where the instrument is
+/// not; the outline, which a cup seated in the acetabulum fails for either end, is left out
+/// with the depth steps). A candidate on other pixels (another object), or any when the pose's
+/// own pixel evidence is not positive (its rendering contradicts the depth wholesale), is
+/// compared by the
+/// depth evidence of the verification points, supported - 2 violated - misaligned (unlike
+/// Verification::rank without the silhouette terms). nullopt when the pose has no such
+/// evidence of its own. The turns are 180 deg about two axes across the symmetry axis, through
+/// the bounding-box centre and through the model origin (the impactor's cup centre). With
+/// `refine` every alternative is refined first. The alternative with the highest ratio
+/// counts. `tolerance_scale` as in verify_pose.
 std::optional<FlipCheck> check_flip(const Model& model, const Eigen::Isometry3d& model_to_camera,
                                     const camera::OrganizedCloud& cloud,
                                     const camera::PinholeCamera& camera, const VerifyParams& params,

@@ -5,43 +5,14 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "pose/measured_normal.hpp"
 #include "pose/projector.hpp"
 #include "pose/self_occlusion.hpp"
 
 namespace tofnav::pose {
-namespace {
 
-/// The measured normal at (x, y) by central differences `r` pixels apart.
-enum class MeasuredNormal { ok, none, step };
-MeasuredNormal measured_normal(const camera::OrganizedCloud& cloud, int x, int y, int r, float gap,
-                               float bend, Eigen::Vector3f& n) {
-  if (x - r < 0 || y - r < 0 || x + r >= cloud.width || y + r >= cloud.height) {
-    return MeasuredNormal::none;
-  }
-  const Eigen::Vector3f& c = cloud.at(x, y);
-  const Eigen::Vector3f& a = cloud.at(x + r, y);
-  const Eigen::Vector3f& b = cloud.at(x - r, y);
-  const Eigen::Vector3f& e = cloud.at(x, y + r);
-  const Eigen::Vector3f& f = cloud.at(x, y - r);
-  for (const Eigen::Vector3f* p : {&a, &b, &e, &f}) {
-    if (!camera::OrganizedCloud::valid(*p) || std::abs(p->z() - c.z()) > gap) {
-      return MeasuredNormal::none;
-    }
-  }
-  // A smooth surface passes through the midpoints; across a step (a thin part in front of
-  // another surface) the centre lies on one side (bend > 0 to test it).
-  if (bend > 0 && (std::abs(c.z() - 0.5f * (a.z() + b.z())) > bend ||
-                   std::abs(c.z() - 0.5f * (e.z() + f.z())) > bend)) {
-    return MeasuredNormal::step;
-  }
-  n = (a - b).cross(e - f);
-  const float len = n.norm();
-  if (!(len > 0)) return MeasuredNormal::none;
-  n /= len;
-  return MeasuredNormal::ok;
-}
-
-}  // namespace
+using detail::measured_normal;
+using detail::MeasuredNormal;
 
 Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& indices,
                          const Eigen::Isometry3d& model_to_camera,
