@@ -74,7 +74,7 @@ std::vector<MarkerCenter> locate_markers(const std::vector<Blob>& blobs,
     }
     if (mc.rim_points < params.min_rim_points) {
       const double z = median(ring_z);
-      t = z / d.z() - params.fallback_offset;
+      t = z / d.z() - params.fallback_offset.value_or(0.0);
       sigma_t = params.fallback_sigma;
       mc.rim_points = 0;
     }

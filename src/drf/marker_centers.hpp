@@ -14,6 +14,7 @@
 // Sphere-likeness: the blob's equivalent radius must be within [min_size_ratio, max_size_ratio]
 // of the projected sphere radius f r / z at the found depth (for blobs large enough to tell).
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,9 @@ struct CenterParams {
   int min_rim_points = 2;  ///< fewer: fall back on the ring depth
   /// Fallback: the centre lies this far in front of the median ring depth (mm); the plate
   /// behind a sphere on a short post. The fallback sigma along the ray is `fallback_sigma`.
-  double fallback_offset = 0.0;
+  /// Unset: 0 here; DrfTracker takes its reference tool's MarkerGeometry::plate_offset (the
+  /// ring around a sphere is mostly its plate).
+  std::optional<double> fallback_offset;
   double fallback_sigma = 6.0;
   double min_size_ratio = 0.4;  ///< blob radius / expected radius
   double max_size_ratio = 2.5;

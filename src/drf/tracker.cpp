@@ -15,6 +15,10 @@ DrfTracker::DrfTracker(std::vector<MarkerGeometry> tools, std::string reference,
   for (std::size_t k = 0; k < tools_.size(); ++k)
     if (tools_[k].name == reference) reference_ = static_cast<int>(k);
   if (reference_ < 0) throw std::invalid_argument("DrfTracker: no tool named '" + reference + "'");
+  const MarkerGeometry& ref = tools_[static_cast<std::size_t>(reference_)];
+  if (!params_.centers.fallback_offset && ref.plate_offset) {
+    params_.centers.fallback_offset = *ref.plate_offset;
+  }
   filters_.assign(tools_.size(), PoseFilter(params_.filter));
   filters_[static_cast<std::size_t>(reference_)] = PoseFilter(params_.reference_filter);
   reference_association_ = PoseFilter(params_.filter);

@@ -71,6 +71,37 @@ TEST(MarkerCenters, SphereCentresFromTheRimDepth) {
   }
 }
 
+// A coarse sensor sees no depth on a sphere at all (saturated, 2-3 px wide): its centre comes
+// from the ring around the blob, which is mostly the tool's plate. With the default parameters
+// the tracker puts such centres its reference's plate offset in front of that ring, not on the
+// plate itself (9.75 mm too far for these tools).
+TEST(MarkerCenters, TrackerPlacesRingFallbackCentresAboveThePlate) {
+  std::mt19937_64 rng(23);
+  const auto cam = camera::PinholeCamera::from_fov(224, 172, 62.0, 45.0);  // pmd-224 class
+  const std::vector<MarkerGeometry> tools = {test::repo_geometry("pelvic-drf")};
+  ASSERT_TRUE(tools[0].plate_offset);
+  test::RenderParams rp;
+  rp.saturation_cos = 0.0;  // the whole sphere saturates: no rim depth
+  for (double z : {500.0, 700.0}) {
+    const test::SceneTool tool{
+        &tools[0], test::random_facing_pose(rng, z, z + 1, 20.0), {}, *tools[0].plate_offset};
+    const auto img = test::render(cam, {tool}, {}, rng, rp);
+    const auto cloud = camera::backproject(img.depth_mm, camera::RayTable(cam));
+    DrfTracker tracker(tools, "pelvic-drf", cam);
+    const DrfFrameResult r = tracker.process(img.amplitude, cloud, 0.0);
+    ASSERT_EQ(r.centers.size(), 4u) << z;
+    for (const auto& c : r.centers) {
+      ASSERT_TRUE(c.ok) << c.reason;
+      EXPECT_EQ(c.rim_points, 0);
+      double best = 1e9;
+      for (const auto& m : tools[0].markers)
+        best = std::min(best, (tool.to_camera * m - c.marker.position).norm());
+      std::cout << "z " << z << " mm: ring-fallback centre error " << best << " mm\n";
+      EXPECT_LT(best, 3.0);
+    }
+  }
+}
+
 struct SequenceStats {
   std::vector<double> rot_raw, trans_raw, rot_filt, trans_filt;
   int frames_3plus = 0, identified = 0, wrong = 0, poorly_conditioned = 0;

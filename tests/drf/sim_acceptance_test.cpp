@@ -93,7 +93,6 @@ Figures run(const std::string& scene, const std::string& preset, double distance
                                              test::repo_geometry("pointer")};
   const std::vector<std::string> truth_names = {"drf", "femoral_drf", "pointer"};
   TrackerParams params;
-  params.centers.fallback_offset = *tools[0].plate_offset;  // sphere centre above its plate
   // The depth calibration. The preset declares its systematic distance error (wiggling, offset,
   // trend); correcting it is the calibration module's job on a real sensor, and here the
   // preset's own model stands in for that calibration (an exact one: what remains is the

@@ -66,11 +66,8 @@ int run(const Options& o) {
   pipeline::PipelineConfig config;
   config.tools = load_tools(o.tools, {"pelvic-drf", "femoral-drf", "pointer"});
   config.reference = o.reference;
-  for (const drf::MarkerGeometry& g : config.tools) {
-    // Without rim depth a centre lies its plate offset in front of the ring around its blob.
-    if (g.name == o.reference && g.plate_offset)
-      config.drf.centers.fallback_offset = *g.plate_offset;
-  }
+  // Without rim depth a centre lies its plate offset in front of the ring around its blob: the
+  // tracker takes the reference's plate offset (CenterParams::fallback_offset).
   config.instrument = load_impactor_model(o.model, info);
   auto pipe = pipeline::Pipeline::create(info, std::move(config));
   if (!pipe) throw CommandError{pipe.error()};
