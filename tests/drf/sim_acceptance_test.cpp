@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <random>
+#include <tuple>
 #include <utility>
 
 #include <gtest/gtest.h>
@@ -231,6 +232,84 @@ TEST(DrfSimAcceptance, HandheldPmd224) {
         "translation rms %.3f mm\n",
         d, pooled.frames, summarize(pooled.rot).rms, summarize(pooled.trans).rms);
     expect_accuracy(pooled, 0.8, 2.0);
+  }
+}
+
+// The pointer through the thr workflow at pmd-224 (224 x 172 px, 5-10 mm depth noise; the
+// preset's own distance model stands in for the calibration, as in run()): every sphere is a
+// saturated blob of 2-3 px radius without rim depth, so the centres come from the ring around
+// each blob (MarkerCenters.TrackerPlacesRingFallbackCentresAboveThePlate). Frames `count_from`
+// to `last`, the tracker started at `first`; the pointer counted where the truth shows at least
+// three of its spheres inside the image.
+struct PointerFigures {
+  int frames_3plus = 0, tracked = 0;
+  std::vector<double> tip_error;  ///< tracked frames: filtered tip vs the true tip, camera, mm
+  Eigen::Vector3d tip_error_sum = Eigen::Vector3d::Zero();
+};
+
+PointerFigures run_pointer(int first, int count_from, int last) {
+  PointerFigures fig;
+  sim::SceneRequest request;
+  request.scene = "thr";
+  request.preset = "pmd-224";
+  request.frames = 560;
+  request.seed = 39;
+  request.color = false;
+  auto source = sim::make_simulated_source(request);
+  EXPECT_TRUE(source.ok()) << source.error();
+  if (!source.ok()) return fig;
+  const sensor::SourceInfo& info = (*source)->info();
+  const std::vector<MarkerGeometry> tools = {test::repo_geometry("pelvic-drf"),
+                                             test::repo_geometry("pointer")};
+  TrackerParams params;
+  const sim::ToFModel model(*sim::preset("pmd-224"));
+  params.distance_error = [model](double d) { return model.systematic_error_mm(d); };
+  DrfTracker tracker(tools, "pelvic-drf", info.rig.depth, params);
+  const camera::RayTable rays(info.rig.depth);
+  const Eigen::Vector3d tip = *tools[1].tip;
+  for (int index = first; index <= last; ++index) {
+    const sensor::Frame frame = render_frame(**source, index);
+    const auto cloud = camera::backproject(frame.depth, rays, info.rig.depth_unit_mm);
+    const DrfFrameResult r = tracker.process(frame.amplitude, cloud, frame.t_ms);
+    if (index < count_from || !frame.truth) continue;
+    const auto truth = frame.truth->objects.find("pointer");
+    if (truth == frame.truth->objects.end()) continue;
+    if (visible_markers(tools[1], frame, info, "pointer") < 3) continue;
+    ++fig.frames_3plus;
+    const ToolResult& p = r.tools[1];
+    if (p.status != TrackStatus::tracking) continue;
+    ++fig.tracked;
+    const Eigen::Vector3d e = p.tool_to_camera * tip - truth->second.to_camera * tip;
+    fig.tip_error.push_back(e.norm());
+    fig.tip_error_sum += e;
+  }
+  const auto t = summarize(fig.tip_error);
+  std::printf(
+      "thr pmd-224 pointer, frames %d-%d: tracked in %d / %d frames with >= 3 spheres in view; "
+      "tip error rms %.2f max %.2f mm, mean error vector %.2f mm\n",
+      count_from, last, fig.tracked, fig.frames_3plus, t.rms, t.max,
+      fig.tip_error.empty() ? 0.0 : fig.tip_error_sum.norm() / fig.tip_error.size());
+  return fig;
+}
+
+// The pivot (frames 27-84; two spheres leave the top of the image for half a second of it, and
+// three spheres without a prior are not acquired) and the hold on the left pubic tubercle
+// (frames 303-348), where one sphere is cut by the image's top edge and the pointer is tracked
+// on three, from the prior of its last four-sphere pose: the tracker runs from the hold on the
+// right pubic tubercle (frame 237) as in the workflow. Measured: pivot 32 / 44 frames, tip RMS
+// 1.68 mm, mean error 0.47 mm; left tubercle 45 / 46, 2.30 mm, 1.37 mm (with the centres on
+// the plate instead of above it: 30 / 44 and 0 / 46).
+TEST(DrfSimAcceptance, ThrPointerPmd224) {
+#ifdef TOFNAV_SANITIZED
+  GTEST_SKIP() << "176 rendered frames: measured in the normal build";
+#endif
+  for (const auto& [first, count_from, last, share] :
+       {std::tuple{20, 27, 84, 0.65}, std::tuple{237, 303, 348, 0.9}}) {
+    const PointerFigures f = run_pointer(first, count_from, last);
+    EXPECT_GE(f.tracked, share * f.frames_3plus);
+    EXPECT_LE(summarize(f.tip_error).rms, 3.0);
+    ASSERT_FALSE(f.tip_error.empty());
+    EXPECT_LE(f.tip_error_sum.norm() / static_cast<double>(f.tip_error.size()), 2.0);
   }
 }
 
