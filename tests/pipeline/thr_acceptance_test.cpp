@@ -9,6 +9,7 @@
 #include <filesystem>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "calib/calibrated_source.hpp"
 #include "drf/marker_geometry_io.hpp"
@@ -35,7 +36,34 @@ drf::MarkerGeometry tool(const std::string& name) {
 struct Figures {
   NavigationSummary summary;
   double final_ri_error = 0, final_ra_error = 0;
+  /// Distance of each registered landmark from the scene's truth (DRF frame), mm.
+  std::vector<double> landmark_errors_mm;
+  /// Distance of the pivot-calibrated tip from the pointer's true tip (its geometry's), mm.
+  std::optional<double> tip_error_mm;
 };
+
+// The registered landmarks against the scene's own (metadata "landmarks_drf_mm"), mm; empty
+// without a registration.
+std::vector<double> landmark_errors(const NavigationRun& run, const sim::SceneRequest& req) {
+  std::vector<double> out;
+  const auto& reg = run.session().workflow().registration();
+  if (!reg) return out;
+  auto scene = sim::build_scene(req);
+  EXPECT_TRUE(scene) << scene.error();
+  if (!scene) return out;
+  const auto truth = nlohmann::json::parse(scene->metadata_json).at("landmarks_drf_mm");
+  for (const auto& [name, v] : truth.items()) {
+    const auto landmark = nav::landmark_from_name(name);
+    const auto measured = landmark ? reg->landmarks.get(*landmark) : std::nullopt;
+    EXPECT_TRUE(measured) << name << " not registered";
+    if (!measured) continue;
+    const Eigen::Vector3d t(v.at(0).get<double>(), v.at(1).get<double>(), v.at(2).get<double>());
+    out.push_back((*measured - t).norm());
+    std::printf("[ thr %s ] landmark %s: %.2f mm from the truth\n", req.preset.c_str(),
+                name.c_str(), out.back());
+  }
+  return out;
+}
 
 std::optional<Figures> run_thr(const std::string& preset, bool distance_corrected = false) {
   sim::SceneRequest req;
@@ -81,11 +109,22 @@ std::optional<Figures> run_thr(const std::string& preset, bool distance_correcte
     }
     run->consume(pipe->process(frame->value()));
   }
+  const std::vector<double> landmark_errors_mm = landmark_errors(*run, req);
+  std::optional<double> tip_error_mm;
+  if (const auto& check = run->session().workflow().tool_check(); check && check->pivot) {
+    tip_error_mm = (check->pivot->tip_in_marker - *tool("pointer").tip).norm();
+    std::printf(
+        "[ thr %s ] pivot: tip %.2f mm from the truth (residual %.2f mm, tip sigma %.2f "
+        "mm)\n",
+        preset.c_str(), *tip_error_mm, check->pivot->rms, check->pivot->tip_sigma);
+  }
   auto summary = run->finish();
   EXPECT_TRUE(summary) << summary.error();
   if (!summary) return std::nullopt;
   Figures f;
   f.summary = *summary;
+  f.landmark_errors_mm = landmark_errors_mm;
+  f.tip_error_mm = tip_error_mm;
   EXPECT_TRUE(summary->final_truth);
   EXPECT_TRUE(summary->navigation_errors);
   if (!summary->final_truth || !summary->navigation_errors) return std::nullopt;
@@ -120,6 +159,11 @@ TEST(ThrAcceptance, AzureNfov) {
   EXPECT_LE(e.anteversion.max, 3.0);
   EXPECT_GT(f->summary.current_frames, 60) << "at least 2 s of current readings";
   EXPECT_EQ(f->summary.false_current_frames, 0) << "no reading shown while the cup is hidden";
+  // Measured: tip 1.53 mm from the truth (its fit claims 0.19 mm), landmarks 1.1-5.3 mm.
+  ASSERT_TRUE(f->tip_error_mm);
+  EXPECT_LE(*f->tip_error_mm, 2.5);
+  EXPECT_EQ(f->landmark_errors_mm.size(), 4u);
+  for (double err : f->landmark_errors_mm) EXPECT_LE(err, 6.5);
 }
 
 TEST(ThrAcceptance, Pmd224) {
@@ -131,6 +175,11 @@ TEST(ThrAcceptance, Pmd224) {
   const AngleErrors& e = *f->summary.navigation_errors;
   EXPECT_LE(e.inclination.rms, 2.5);
   EXPECT_LE(e.anteversion.rms, 2.5);
+  // Measured: tip 3.98 mm from the truth (tip sigma 2.06 mm), landmarks 4.0-6.6 mm.
+  ASSERT_TRUE(f->tip_error_mm);
+  EXPECT_LE(*f->tip_error_mm, 6.0);
+  EXPECT_EQ(f->landmark_errors_mm.size(), 4u);
+  for (double err : f->landmark_errors_mm) EXPECT_LE(err, 8.0);
 }
 
 }  // namespace
