@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "core/result.hpp"
@@ -23,5 +24,14 @@ struct RecordOptions {
 /// Renders every frame of `source` into the recording folder `dir`.
 Status record_simulation(SimulatedSource& source, const std::filesystem::path& dir,
                          const RecordOptions& options = {});
+
+/// A frame source that records as it goes: each frame of the simulation is written to `dir`
+/// as it passes to the caller, and the recording is finished (simulation.json) after the last
+/// one. The same bytes as record_simulation; for running a consumer (the demo's navigation)
+/// while the frames are rendered instead of after. info().models name the recorded meshes.
+/// A write error ends the stream with that error.
+Result<std::unique_ptr<sensor::FrameSource>> make_recording_source(
+    std::unique_ptr<SimulatedSource> source, const std::filesystem::path& dir,
+    const RecordOptions& options = {});
 
 }  // namespace tofnav::sim

@@ -82,5 +82,55 @@ TEST(Record, SameSeedSameBytesAndTheReaderAgrees) {
   EXPECT_NE(all_bytes(c), bytes);
 }
 
+TEST(Record, ARecordingSourceForwardsEveryFrameAndWritesTheSameBytes) {
+  const auto whole = tofnav::test::scratch_dir("whole"), tee = tofnav::test::scratch_dir("tee");
+  {
+    auto src = make_simulated_source(small());
+    ASSERT_TRUE(src) << src.error();
+    RecordOptions o;
+    o.overwrite = true;
+    ASSERT_TRUE(record_simulation(**src, whole, o));
+  }
+  auto src = make_simulated_source(small());
+  ASSERT_TRUE(src) << src.error();
+  RecordOptions o;
+  o.overwrite = true;
+  auto recorded = make_recording_source(std::move(*src), tee, o);
+  ASSERT_TRUE(recorded) << recorded.error();
+  EXPECT_EQ((*recorded)->info().models.count("impactor"), 1u);
+  EXPECT_TRUE(std::filesystem::exists((*recorded)->info().models.at("impactor")));
+  auto reference = make_simulated_source(small());
+  ASSERT_TRUE(reference);
+  int frames = 0;
+  while (auto frame = (*recorded)->next()) {
+    ASSERT_TRUE(*frame) << frame->error();
+    auto want = (*reference)->next();
+    ASSERT_TRUE(want && *want);
+    EXPECT_EQ(frame->value().index, want->value().index);
+    EXPECT_TRUE(frame->value().depth == want->value().depth);
+    ++frames;
+  }
+  EXPECT_EQ(frames, 3);
+  EXPECT_FALSE((*recorded)->next()) << "the stream stays ended";
+  // Finished at the end of the stream: the same recording as in one go.
+  EXPECT_EQ(all_bytes(tee), all_bytes(whole));
+}
+
+TEST(Record, ARecordingSourceRefusesAnOccupiedFolder) {
+  const auto dir = tofnav::test::scratch_dir("occupied");
+  {
+    auto src = make_simulated_source(small());
+    ASSERT_TRUE(src);
+    RecordOptions o;
+    o.overwrite = true;
+    ASSERT_TRUE(record_simulation(**src, dir, o));
+  }
+  auto src = make_simulated_source(small());
+  ASSERT_TRUE(src);
+  auto recorded = make_recording_source(std::move(*src), dir);  // overwrite = false
+  ASSERT_FALSE(recorded);
+  EXPECT_NE(recorded.error().find(dir.string()), std::string::npos) << recorded.error();
+}
+
 }  // namespace
 }  // namespace tofnav::sim::test

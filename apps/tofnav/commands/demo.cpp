@@ -1,8 +1,9 @@
 // tofnav demo [--out DIR] [--preset P] [--seed S]
 // The main job on its built-in default: simulate the `thr` scene (pointer pivot and landmark
-// digitisation, then the impactor brought to the planned cup orientation), then run the whole
-// navigation workflow on it exactly as `tofnav navigate` does, and print the final cup angles
-// against the simulator's truth and where the session and report were written.
+// digitisation, then the impactor brought to the planned cup orientation) into a recording and
+// run the whole navigation workflow on it exactly as `tofnav navigate` does, frame by frame as
+// it is rendered, and print the final cup angles against the simulator's truth and where the
+// recording, session and report were written.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -48,31 +49,29 @@ int run(const Options& o) {
   req.supersampling = o.supersampling;
   auto source = sim::make_simulated_source(req);
   if (!source) throw CommandError{source.error()};
-  std::fprintf(stderr, "demo: 1/2 simulating %s (%d frames, %s, %dx%d supersampling%s) into %s\n",
+  // The frames are recorded as they are rendered and navigated as they come (the pipeline's
+  // acquisition thread renders while its processing thread tracks): one pass, both cores.
+  const std::string metadata = (*source)->metadata_json();
+  std::fprintf(stderr,
+               "demo: simulating %s (%d frames, %s, %dx%d supersampling%s) into %s and "
+               "navigating it (tool check, pivot, landmarks, cup)\n",
                req.scene.c_str(), req.frames, req.preset.c_str(), req.supersampling,
                req.supersampling, req.color ? ", colour" : "", recording.string().c_str());
   sim::RecordOptions ro;
   ro.overwrite = true;
-  ro.progress = [start](int done, int total) {
-    if (done % 20 != 0 && done != total) return;
-    const double s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "\rsimulate %d/%d frames, %.1f s   ", done, total, s);
-    if (done == total) std::fprintf(stderr, "\n");
-  };
-  if (auto s = sim::record_simulation(**source, recording, ro); !s) throw CommandError{s.error()};
-
+  ro.generator = "tofnav demo";
+  auto recorded = sim::make_recording_source(std::move(*source), recording, ro);
+  if (!recorded) throw CommandError{recorded.error()};
   // A fresh session each time: the demo owns its output folder.
   const fs::path session = out / "session.db";
   for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(session.string() + suffix, ec);
-  std::fprintf(stderr, "demo: 2/2 navigating (tool check, pivot, landmarks, cup)\n");
   NavigateOptions nav;
   nav.dir = recording.string();
   nav.session = session.string();
   nav.report = (out / "report").string();
   nav.json = o.json;
   nav.quiet = true;
-  const int rc = run_navigate(nav);
+  const int rc = run_navigate(nav, **recorded, metadata);
   std::fprintf(stderr, "demo: done in %.0f s\n",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return rc;

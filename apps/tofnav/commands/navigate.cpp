@@ -141,11 +141,20 @@ void print_frame_text(const pipeline::NavigationFrameReport& f) {
 }  // namespace navigate_command
 
 int run_navigate(const NavigateOptions& o) {
+  const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration);
+  return run_navigate(o, *source,
+                      navigate_command::simulation_metadata(std::filesystem::path(o.dir)).dump());
+}
+
+int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
+                 const std::string& metadata) {
   using namespace navigate_command;
   const fs::path dir = o.dir;
-  const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration);
-  const sensor::SourceInfo& info = source->info();
-  const json meta = simulation_metadata(dir);
+  const sensor::SourceInfo& info = source.info();
+  json meta = metadata.empty() ? json::object() : json::parse(metadata, nullptr, false);
+  if (meta.is_discarded() || !meta.is_object()) {
+    throw CommandError{"navigate: the scene metadata is not a JSON object"};
+  }
 
   const fs::path session =
       o.session.empty() ? dir / "navigation" / "session.db" : fs::path(o.session);
@@ -208,7 +217,7 @@ int run_navigate(const NavigateOptions& o) {
   const int total = info.frame_count.value_or(0);
   pipeline::LoopOptions loop;  // a replay: every frame, in order
   pipeline::run_frame_loop(
-      *source,
+      source,
       [&](sensor::Frame&& frame, int) {
         {
           std::lock_guard lock(errors_mutex);

@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+namespace tofnav::sensor {
+class FrameSource;
+}
+
 namespace tofnav::app {
 
 struct NavigateOptions {
@@ -28,5 +32,12 @@ struct NavigateOptions {
 /// Runs the workflow; prints per-frame lines and the final summary (JSON last line with
 /// `json`). Returns the exit code; throws CommandError for failures the user must read.
 int run_navigate(const NavigateOptions& options);
+
+/// The same on a source already open (`tofnav demo`: the simulation, recorded into
+/// `options.dir` as it is navigated; `options.calibration` is not applied). `metadata` is
+/// what a simulated recording's simulation.json holds under "metadata" (side, target; JSON
+/// object text, "" for none).
+int run_navigate(const NavigateOptions& options, sensor::FrameSource& source,
+                 const std::string& metadata);
 
 }  // namespace tofnav::app
