@@ -36,11 +36,8 @@ std::optional<FlipCheck> check_flip(const Model& model, const Eigen::Isometry3d&
     const Verification v = verify_pose(model, model.verify_points, alternative.model_to_camera,
                                        cloud, camera, params, tolerance_scale);
     FlipCheck candidate;
-    // Rivals for the same pixels, when the pose's rendering agrees with the depth at all (a
-    // pose whose rendering the measurement contradicts wholesale, e.g. a handle nearer than
-    // the sensor's range, is compared by its points).
-    candidate.shared_pixels =
-        c.overlap >= kMinOverlap * std::min(c.a.silhouette, c.b.silhouette) && c.a.evidence() > 0;
+    // Rivals for the same pixels by the pixels; a candidate on other pixels by its points.
+    candidate.shared_pixels = c.overlap >= kMinOverlap * std::min(c.a.silhouette, c.b.silhouette);
     if (candidate.shared_pixels) {
       candidate.own = c.a.evidence();
       candidate.flipped = c.b.evidence();

@@ -48,9 +48,7 @@ using Refine = std::function<IcpResult(const Eigen::Isometry3d&)>;
 /// the union of both silhouettes (compare_explanations: a wrong end leaves the true
 /// instrument's pixels unexplained, or its silhouette sees through where the instrument is
 /// not; the outline, which a cup seated in the acetabulum fails for either end, is left out
-/// with the depth steps). A candidate on other pixels (another object), or any when the pose's
-/// own pixel evidence is not positive (its rendering contradicts the depth wholesale), is
-/// compared by the
+/// with the depth steps). A candidate on other pixels (another object) is compared by the
 /// depth evidence of the verification points, supported - 2 violated - misaligned (unlike
 /// Verification::rank without the silhouette terms). nullopt when the pose has no such
 /// evidence of its own. The turns are 180 deg about two axes across the symmetry axis, through

@@ -15,13 +15,14 @@ void render_model_depth(const Model& model, const Eigen::Isometry3d& model_to_ca
   const Eigen::Matrix3f r = model_to_camera.linear().cast<float>();
   const Eigen::Vector3f t = model_to_camera.translation().cast<float>();
   const float spacing = float(model.sample_step_mm);
-  // Each sample covers the pixel centres within `reach` x spacing of its projection (the
-  // voxel-thinned samples lie up to about 1.5 steps apart); samples facing away are left out
-  // (the surface in front of them covers them, and a gap in it would show the back side).
+  // Each sample is a disc on its tangent plane, `reach` x spacing in radius (the voxel-thinned
+  // samples lie up to about 1.5 steps apart); samples facing away are left out (the surface in
+  // front of them covers them, and a gap in it would show the back side).
   constexpr float reach = 0.8f;
   struct Splat {
     float u0, u1, v0, v1;
     Eigen::Vector3f point, normal;
+    float radius;  ///< of the sample's disc on its tangent plane, mm
   };
   std::vector<Splat> splats;
   splats.reserve(model.points.size());
@@ -38,9 +39,11 @@ void render_model_depth(const Model& model, const Eigen::Isometry3d& model_to_ca
       const Eigen::Vector2d uv = camera.project(p.cast<double>());
       u = float(uv.x()), v = float(uv.y());
     }
-    const float ru = std::max(0.5f, reach * spacing * float(camera.fx) / p.z());
-    const float rv = std::max(0.5f, reach * spacing * float(camera.fy) / p.z());
-    Splat s{u - ru, u + ru, v - rv, v + rv, p, normal};
+    // The disc: `reach` spacings, at least half a pixel's diagonal (far samples denser than
+    // the pixels still cover every pixel's ray); the square of pixels around it.
+    const float radius = std::max(reach * spacing, 0.71f * p.z() / float(camera.fx));
+    const float ru = radius * float(camera.fx) / p.z(), rv = radius * float(camera.fy) / p.z();
+    Splat s{u - ru, u + ru, v - rv, v + rv, p, normal, radius};
     if (!(s.u1 > -0.5f && s.v1 > -0.5f && s.u0 < camera.width - 0.5f &&
           s.v0 < camera.height - 0.5f)) {
       continue;
@@ -57,9 +60,9 @@ void render_model_depth(const Model& model, const Eigen::Isometry3d& model_to_ca
   out.x0 = x0, out.y0 = y0, out.width = x1 - x0 + 1, out.height = y1 - y0 + 1;
   out.z.assign(static_cast<std::size_t>(out.width) * out.height, ModelDepth::kEmpty);
   out.normal.assign(out.z.size(), Eigen::Vector3f::Zero());
-  // Each splat is a patch of the sample's tangent plane: its depth along each pixel's ray
-  // (a slanted face stays flat instead of stepping towards the camera by its slope x the
-  // splat's size), within two spacings of the sample's own. Where splats overlap, one nearer
+  // A pixel whose ray meets a sample's disc gets the depth of that point (a slanted face stays
+  // flat instead of stepping towards the camera by its slope x the splat's size; a grazing
+  // disc at the outline does not widen the silhouette). Where splats overlap, one nearer
   // by more than a spacing hides the others (another surface in front); among those within a
   // spacing of each other (the same surface, or two faces meeting at an edge) the sample
   // nearest the pixel in the image wins, so a face's plane does not overhang its edge.
@@ -75,9 +78,14 @@ void render_model_depth(const Model& model, const Eigen::Isometry3d& model_to_ca
       const std::size_t row = static_cast<std::size_t>(v - y0) * out.width;
       const float ry = (float(v) - cy) / fy;
       for (int u = u0; u <= u1; ++u) {
-        const float nr = s.normal.x() * (float(u) - cx) / fx + s.normal.y() * ry + s.normal.z();
-        float z = nr < 0 ? np / nr : s.point.z();
-        z = std::clamp(z, s.point.z() - 2 * spacing, s.point.z() + 2 * spacing);
+        const float rx = (float(u) - cx) / fx;
+        const float nr = s.normal.x() * rx + s.normal.y() * ry + s.normal.z();
+        if (!(nr < 0)) continue;  // the ray runs along or behind the sample's plane
+        const float z = np / nr;
+        // Within the sample's disc (radius `radius` on its tangent plane): a grazing sample at
+        // the outline covers the pixels its disc covers, not a square around it.
+        const Eigen::Vector3f hit(rx * z, ry * z, z);
+        if ((hit - s.point).squaredNorm() > s.radius * s.radius) continue;
         const std::size_t k = row + (u - x0);
         const float d2 = (float(u) - su) * (float(u) - su) + (float(v) - sv) * (float(v) - sv);
         const float current = out.z[k];

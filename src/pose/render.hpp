@@ -31,9 +31,9 @@ struct ModelDepth {
   static constexpr float kEmpty = std::numeric_limits<float>::infinity();
 };
 
-/// Splats the camera-facing Model::points at `model_to_camera` into `out`, each over the pixel
-/// centres within 0.8 sampling steps of its projection (at least half a pixel), the nearest
-/// depth kept.
+/// Splats the camera-facing Model::points at `model_to_camera` into `out`: each a disc on its
+/// tangent plane, 0.8 sampling steps in radius (at least half a pixel's diagonal), covering the
+/// pixels whose ray meets it; the nearest surface kept.
 void render_model_depth(const Model& model, const Eigen::Isometry3d& model_to_camera,
                         const camera::PinholeCamera& camera, ModelDepth& out);
 

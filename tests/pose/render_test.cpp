@@ -68,11 +68,11 @@ TEST(RenderModelDepth, MatchesTheExactCastOfTheSolid) {
       "interior depth within 0.1 mm %.1f %%, max error %.2f mm (step %.1f mm)\n",
       both, only_render, only_truth, iou, 100 * exact, errors.back(), model.sample_step_mm);
   EXPECT_GT(both, 400);
-  EXPECT_GE(iou, 0.9);
-  // Flat faces render flat (tangent-plane splats); next to an edge the nearest sample may lie
-  // on the other face, its plane up to a few mm off.
-  EXPECT_GE(exact, 0.85);
-  EXPECT_LE(errors.back(), 3 * model.sample_step_mm);
+  EXPECT_GE(iou, 0.95);  // measured 0.970 (a square splat around each sample: 0.939)
+  // Flat faces render flat (tangent-plane discs); next to an edge the nearest sample may lie
+  // on the other face, its plane up to a step off. Measured 99.1 %, max 2.05 mm.
+  EXPECT_GE(exact, 0.97);
+  EXPECT_LE(errors.back(), 1.5 * model.sample_step_mm);
 }
 
 TEST(CompareExplanations, TheTruePoseExplainsMoreThanAShiftedOne) {
