@@ -123,6 +123,29 @@ void BM_TrackedFrame(benchmark::State& state) {
 }
 BENCHMARK(BM_TrackedFrame)->Unit(benchmark::kMillisecond);
 
+/// The same frame with the end-over-end check (every 5th tracked frame runs it: four turns
+/// refined by ICP, rendered and compared by pixels).
+void BM_TrackedFrameWithFlipCheck(benchmark::State& state) {
+  const Data& d = data();
+  pose::TrackerParams params;
+  params.flip_check_every = 1;
+  pose::InstrumentTracker tracker(d.model, params);
+  const BenchFrame& a = d.frames[0];
+  const BenchFrame& b = d.frames[1];
+  std::size_t checked = 0, runs = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    tracker.reset();
+    tracker.process(a.cloud, d.camera, a.t_ms);
+    state.ResumeTiming();
+    const pose::PoseResult r = tracker.process(b.cloud, d.camera, b.t_ms);
+    checked += r.flip_ratio.has_value() && !r.redetected;
+    ++runs;
+  }
+  state.counters["checked_share"] = runs > 0 ? double(checked) / double(runs) : 0.0;
+}
+BENCHMARK(BM_TrackedFrameWithFlipCheck)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -33,17 +33,22 @@ std::optional<FlipCheck> check_flip(const Model& model, const Eigen::Isometry3d&
     render_model_depth(model, alternative.model_to_camera, camera, depth);
     const PixelComparison c =
         compare_explanations(own_depth, depth, cloud, camera, params, tolerance_scale);
-    const Verification v = verify_pose(model, model.verify_points, alternative.model_to_camera,
-                                       cloud, camera, params, tolerance_scale);
+    auto verification = [&] {
+      return verify_pose(model, model.verify_points, alternative.model_to_camera, cloud, camera,
+                         params, tolerance_scale);
+    };
     FlipCheck candidate;
-    // Rivals for the same pixels by the pixels; a candidate on other pixels by its points.
+    // Rivals for the same pixels by the pixels; a candidate on other pixels by its points
+    // (verified only when needed: the pixels' rival only when it is the best).
     candidate.shared_pixels = c.overlap >= kMinOverlap * std::min(c.a.silhouette, c.b.silhouette);
+    std::optional<Verification> v;
     if (candidate.shared_pixels) {
       candidate.own = c.a.evidence();
       candidate.flipped = c.b.evidence();
     } else {
+      v = verification();
       candidate.own = flip_evidence(out.own_verification);
-      candidate.flipped = flip_evidence(v);
+      candidate.flipped = flip_evidence(*v);
     }
     if (first || candidate.ratio() > out.ratio()) {
       out.own = candidate.own;
@@ -51,7 +56,7 @@ std::optional<FlipCheck> check_flip(const Model& model, const Eigen::Isometry3d&
       out.shared_pixels = candidate.shared_pixels;
       out.pixels = c;
       out.best = alternative;
-      out.best_verification = v;
+      out.best_verification = v ? *v : verification();
       first = false;
     }
   };
