@@ -103,46 +103,40 @@ void BM_DetectFromScratch(benchmark::State& state) {
 }
 BENCHMARK(BM_DetectFromScratch)->Unit(benchmark::kMillisecond);
 
-/// A tracked frame: the tracker holds the pose of frame 2k and processes frame 2k + 1.
-void BM_TrackedFrame(benchmark::State& state) {
+/// A tracked frame: the tracker holds the pose of frame 0 and processes frame 1. Counts the
+/// frames tracked without re-detection, and of those the ones the end-over-end check ran on.
+void tracked_frame(benchmark::State& state, const pose::TrackerParams& params) {
   const Data& d = data();
-  pose::InstrumentTracker tracker(d.model);
+  pose::InstrumentTracker tracker(d.model, params);
   const BenchFrame& a = d.frames[0];
   const BenchFrame& b = d.frames[1];
-  std::size_t tracked = 0, runs = 0;
+  std::size_t tracked = 0, checked = 0, runs = 0;
   for (auto _ : state) {
     state.PauseTiming();
     tracker.reset();
     tracker.process(a.cloud, d.camera, a.t_ms);
     state.ResumeTiming();
     const pose::PoseResult r = tracker.process(b.cloud, d.camera, b.t_ms);
-    tracked += r.status == TrackStatus::tracking && !r.redetected;
+    const bool held = r.status == TrackStatus::tracking && !r.redetected;
+    tracked += held;
+    checked += held && r.flip_ratio.has_value();
     ++runs;
   }
   state.counters["tracked_share"] = runs > 0 ? double(tracked) / double(runs) : 0.0;
+  state.counters["checked_share"] = runs > 0 ? double(checked) / double(runs) : 0.0;
+}
+
+void BM_TrackedFrame(benchmark::State& state) {
+  tracked_frame(state, {});
 }
 BENCHMARK(BM_TrackedFrame)->Unit(benchmark::kMillisecond);
 
 /// The same frame with the end-over-end check (every 5th tracked frame runs it: four turns
 /// refined by ICP, rendered and compared by pixels).
 void BM_TrackedFrameWithFlipCheck(benchmark::State& state) {
-  const Data& d = data();
   pose::TrackerParams params;
   params.flip_check_every = 1;
-  pose::InstrumentTracker tracker(d.model, params);
-  const BenchFrame& a = d.frames[0];
-  const BenchFrame& b = d.frames[1];
-  std::size_t checked = 0, runs = 0;
-  for (auto _ : state) {
-    state.PauseTiming();
-    tracker.reset();
-    tracker.process(a.cloud, d.camera, a.t_ms);
-    state.ResumeTiming();
-    const pose::PoseResult r = tracker.process(b.cloud, d.camera, b.t_ms);
-    checked += r.flip_ratio.has_value() && !r.redetected;
-    ++runs;
-  }
-  state.counters["checked_share"] = runs > 0 ? double(checked) / double(runs) : 0.0;
+  tracked_frame(state, params);
 }
 BENCHMARK(BM_TrackedFrameWithFlipCheck)->Unit(benchmark::kMillisecond);
 
