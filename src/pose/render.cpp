@@ -76,9 +76,14 @@ void render_model_depth(const Model& model, const Eigen::Isometry3d& model_to_ca
     const float su = 0.5f * (s.u0 + s.u1), sv = 0.5f * (s.v0 + s.v1);
     for (int v = v0; v <= v1; ++v) {
       const std::size_t row = static_cast<std::size_t>(v - y0) * out.width;
-      const float ry = (float(v) - cy) / fy;
+      const float pinhole_ry = (float(v) - cy) / fy;
       for (int u = u0; u <= u1; ++u) {
-        const float rx = (float(u) - cx) / fx;
+        // The pixel's unit-z ray (the lens model inverted when the camera has distortion).
+        float rx = (float(u) - cx) / fx, ry = pinhole_ry;
+        if (!plain) {
+          const Eigen::Vector3d ray = camera.ray(Eigen::Vector2d(u, v));
+          rx = float(ray.x()), ry = float(ray.y());
+        }
         const float nr = s.normal.x() * rx + s.normal.y() * ry + s.normal.z();
         if (!(nr < 0)) continue;  // the ray runs along or behind the sample's plane
         const float z = np / nr;

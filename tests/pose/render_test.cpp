@@ -32,10 +32,9 @@ Model box_model() {
   return std::move(*model);
 }
 
-TEST(RenderModelDepth, MatchesTheExactCastOfTheSolid) {
+void expect_render_matches_cast(const camera::PinholeCamera& cam, const Eigen::Isometry3d& pose,
+                                const char* name) {
   const Model model = box_model();
-  const auto cam = test::test_camera();
-  const Eigen::Isometry3d pose = box_pose();
   const auto truth =
       test::cast(cam, [&](const Eigen::Vector3d& r) { return test::box_hit(r, pose, kHalf); });
   ModelDepth depth;
@@ -64,15 +63,30 @@ TEST(RenderModelDepth, MatchesTheExactCastOfTheSolid) {
   const double exact =
       double(std::lower_bound(errors.begin(), errors.end(), 0.1) - errors.begin()) / errors.size();
   std::printf(
-      "[render] box: %d pixels in both, %d only rendered, %d only cast, IoU %.3f; "
+      "[render] %s: %d pixels in both, %d only rendered, %d only cast, IoU %.3f; "
       "interior depth within 0.1 mm %.1f %%, max error %.2f mm (step %.1f mm)\n",
-      both, only_render, only_truth, iou, 100 * exact, errors.back(), model.sample_step_mm);
+      name, both, only_render, only_truth, iou, 100 * exact, errors.back(), model.sample_step_mm);
   EXPECT_GT(both, 400);
   EXPECT_GE(iou, 0.95);  // measured 0.970 (a square splat around each sample: 0.939)
   // Flat faces render flat (tangent-plane discs); next to an edge the nearest sample may lie
   // on the other face, its plane up to a step off. Measured 99.1 %, max 2.05 mm.
   EXPECT_GE(exact, 0.97);
   EXPECT_LE(errors.back(), 1.5 * model.sample_step_mm);
+}
+
+TEST(RenderModelDepth, MatchesTheExactCastOfTheSolid) {
+  expect_render_matches_cast(test::test_camera(), box_pose(), "box");
+}
+
+TEST(RenderModelDepth, FollowsTheLensModelOfADistortedCamera) {
+  // Off the image centre, where a distorted ray and the pinhole's differ by pixels.
+  camera::PinholeCamera cam = test::test_camera();
+  cam.distortion.k1 = -0.25;
+  cam.distortion.k2 = 0.08;
+  Eigen::Isometry3d pose = box_pose();
+  pose.translation().x() += 150;
+  pose.translation().y() += 90;
+  expect_render_matches_cast(cam, pose, "box, distorted, off centre");
 }
 
 TEST(CompareExplanations, TheTruePoseExplainsMoreThanAShiftedOne) {
