@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "pose/render.hpp"
+
 namespace tofnav::pose {
 namespace {
 /// Share of the smaller silhouette two poses must cover together to be rival accounts of the
@@ -40,9 +42,9 @@ std::optional<FlipCheck> check_flip(const Model& model, const Eigen::Isometry3d&
     FlipCheck candidate;
     // Rivals for the same pixels by the pixels; a candidate on other pixels by its points
     // (verified only when needed: the pixels' rival only when it is the best).
-    candidate.shared_pixels = c.overlap >= kMinOverlap * std::min(c.a.silhouette, c.b.silhouette);
+    const bool shared = c.overlap >= kMinOverlap * std::min(c.a.silhouette, c.b.silhouette);
     std::optional<Verification> v;
-    if (candidate.shared_pixels) {
+    if (shared) {
       candidate.own = c.a.evidence();
       candidate.flipped = c.b.evidence();
     } else {
@@ -53,8 +55,6 @@ std::optional<FlipCheck> check_flip(const Model& model, const Eigen::Isometry3d&
     if (first || candidate.ratio() > out.ratio()) {
       out.own = candidate.own;
       out.flipped = candidate.flipped;
-      out.shared_pixels = candidate.shared_pixels;
-      out.pixels = c;
       out.best = alternative;
       out.best_verification = v ? *v : verification();
       first = false;

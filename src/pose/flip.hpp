@@ -14,7 +14,6 @@
 #include "camera/pinhole.hpp"
 #include "pose/icp.hpp"
 #include "pose/model.hpp"
-#include "pose/render.hpp"
 #include "pose/verify.hpp"
 
 namespace tofnav::pose {
@@ -24,16 +23,14 @@ namespace tofnav::pose {
 double flip_evidence(const Verification& v);
 
 struct FlipCheck {
-  /// Evidence of the pose and of the best alternative: with `shared_pixels`, the pixels each
-  /// explains over the union of their silhouettes (PixelComparison::evidence); else (the
+  /// Evidence of the pose and of the best alternative: the pixels each explains over the
+  /// union of their silhouettes (PixelComparison::evidence) when they share pixels, else (the
   /// alternative lies on other pixels, another object) of their verification points
   /// (flip_evidence).
   double own = 0;
   double flipped = 0;
-  bool shared_pixels = false;
   IcpResult best;  ///< that alternative (`best.model_to_camera`), refined when asked
   Verification own_verification, best_verification;  ///< of the pose and of `best`
-  PixelComparison pixels;                            ///< a: the pose, b: `best`
   /// flipped / own (own taken as at least 1 pixel): below 1 the pose explains the measured
   /// pixels better than any alternative.
   double ratio() const { return flipped / std::max(own, 1.0); }

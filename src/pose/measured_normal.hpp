@@ -1,6 +1,6 @@
 #pragma once
-// Internal: the measured surface normal of an organised cloud at a pixel (verify_pose,
-// compare_explanations).
+// Internal: local measurements of an organised cloud at a pixel (verify_pose,
+// compare_explanations): the surface normal, and whether the pixel sits on a depth step.
 
 #include <cmath>
 
@@ -38,6 +38,19 @@ inline MeasuredNormal measured_normal(const camera::OrganizedCloud& cloud, int x
   if (!(len > 0)) return MeasuredNormal::none;
   n /= len;
   return MeasuredNormal::ok;
+}
+
+/// A measurement at (x, y) of depth `z` on a depth discontinuity: a 4-neighbour in the image
+/// is invalid or further than `gap` in depth (a mixed pixel, part object, part background).
+inline bool on_depth_step(const camera::OrganizedCloud& cloud, int x, int y, float z, float gap) {
+  constexpr int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+  for (int k = 0; k < 4; ++k) {
+    const int u = x + dx[k], v = y + dy[k];
+    if (u < 0 || v < 0 || u >= cloud.width || v >= cloud.height) continue;
+    const Eigen::Vector3f& q = cloud.at(u, v);
+    if (!camera::OrganizedCloud::valid(q) || std::abs(q.z() - z) > gap) return true;
+  }
+  return false;
 }
 
 }  // namespace tofnav::pose::detail

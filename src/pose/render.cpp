@@ -66,8 +66,20 @@ void render_model_depth(const Model& model, const Eigen::Isometry3d& model_to_ca
   // by more than a spacing hides the others (another surface in front); among those within a
   // spacing of each other (the same surface, or two faces meeting at an edge) the sample
   // nearest the pixel in the image wins, so a face's plane does not overhang its edge.
-  const float fx = float(camera.fx), fy = float(camera.fy);
-  const float cx = float(camera.cx), cy = float(camera.cy);
+  // The unit-z ray (x/z, y/z) of every pixel of the box, the lens model inverted once per
+  // pixel when the camera has distortion.
+  std::vector<Eigen::Vector2f> rays(out.z.size());
+  for (int v = y0; v <= y1; ++v) {
+    for (int u = x0; u <= x1; ++u) {
+      Eigen::Vector2f& ray = rays[static_cast<std::size_t>(v - y0) * out.width + (u - x0)];
+      if (plain) {
+        ray = {(float(u) - float(camera.cx)) / float(camera.fx),
+               (float(v) - float(camera.cy)) / float(camera.fy)};
+      } else {
+        ray = camera.ray(Eigen::Vector2d(u, v)).head<2>().cast<float>();
+      }
+    }
+  }
   std::vector<float> nearest(out.z.size(), 0.0f);  // squared image distance of the winner
   for (const Splat& s : splats) {
     const int u0 = std::max(x0, int(std::ceil(s.u0))), u1 = std::min(x1, int(std::floor(s.u1)));
@@ -76,14 +88,9 @@ void render_model_depth(const Model& model, const Eigen::Isometry3d& model_to_ca
     const float su = 0.5f * (s.u0 + s.u1), sv = 0.5f * (s.v0 + s.v1);
     for (int v = v0; v <= v1; ++v) {
       const std::size_t row = static_cast<std::size_t>(v - y0) * out.width;
-      const float pinhole_ry = (float(v) - cy) / fy;
       for (int u = u0; u <= u1; ++u) {
-        // The pixel's unit-z ray (the lens model inverted when the camera has distortion).
-        float rx = (float(u) - cx) / fx, ry = pinhole_ry;
-        if (!plain) {
-          const Eigen::Vector3d ray = camera.ray(Eigen::Vector2d(u, v));
-          rx = float(ray.x()), ry = float(ray.y());
-        }
+        const std::size_t k = row + (u - x0);
+        const float rx = rays[k].x(), ry = rays[k].y();
         const float nr = s.normal.x() * rx + s.normal.y() * ry + s.normal.z();
         if (!(nr < 0)) continue;  // the ray runs along or behind the sample's plane
         const float z = np / nr;
@@ -91,7 +98,6 @@ void render_model_depth(const Model& model, const Eigen::Isometry3d& model_to_ca
         // the outline covers the pixels its disc covers, not a square around it.
         const Eigen::Vector3f hit(rx * z, ry * z, z);
         if ((hit - s.point).squaredNorm() > s.radius * s.radius) continue;
-        const std::size_t k = row + (u - x0);
         const float d2 = (float(u) - su) * (float(u) - su) + (float(v) - sv) * (float(v) - sv);
         const float current = out.z[k];
         const bool wins = current == ModelDepth::kEmpty || z < current - spacing ||
@@ -151,11 +157,6 @@ PixelComparison compare_explanations(const ModelDepth& a, const ModelDepth& b,
   int x0 = cloud.width, y0 = cloud.height, x1 = -1, y1 = -1;
   box_of(a, x0, y0, x1, y1);
   box_of(b, x0, y0, x1, y1);
-  auto depth = [&](int x, int y, float& z) {
-    const Eigen::Vector3f& p = cloud.at(x, y);
-    z = p.z();
-    return camera::OrganizedCloud::valid(p);
-  };
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const float za = a.at(x, y), zb = b.at(x, y);
@@ -163,25 +164,19 @@ PixelComparison compare_explanations(const ModelDepth& a, const ModelDepth& b,
       const float z_model = std::min(za, zb);
       const float tolerance =
           float((params.tolerance_mm + params.tolerance_rel * z_model) * tolerance_scale);
-      float z = 0;
-      const bool measured = depth(x, y, z);
-      if (measured) {
-        // A depth step next to the pixel: mixed, left out.
-        bool step = false;
-        const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
-        for (int k = 0; k < 4 && !step; ++k) {
-          const int u = x + dx[k], v = y + dy[k];
-          if (u < 0 || v < 0 || u >= cloud.width || v >= cloud.height) continue;
-          float zn = 0;
-          step = !depth(u, v, zn) || std::abs(zn - z) > 2 * tolerance;
-        }
-        if (step) continue;
-      }
+      const Eigen::Vector3f& m = cloud.at(x, y);
+      const bool measured = camera::OrganizedCloud::valid(m);
+      const float z = m.z();
+      // A depth step next to the pixel: mixed, left out.
+      if (measured && detail::on_depth_step(cloud, x, y, z, 2 * tolerance)) continue;
       ++out.region;
       out.overlap += za != ModelDepth::kEmpty && zb != ModelDepth::kEmpty;
+      // The measured normal decides only where a model's depth agrees.
+      const bool agrees =
+          measured && (std::abs(z - za) <= tolerance || std::abs(z - zb) <= tolerance);
       Eigen::Vector3f n;
       const Eigen::Vector3f* measured_n = nullptr;
-      if (measured && params.min_normal_agreement > -1) {
+      if (agrees && params.min_normal_agreement > -1) {
         const int r = std::max(
             1, static_cast<int>(std::lround(0.5 * params.normal_baseline_mm * camera.fx / z)));
         if (detail::measured_normal(cloud, x, y, r, 4.0f * tolerance + float(2 * r * z / camera.fx),

@@ -68,15 +68,7 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
       // A mixed pixel on a depth discontinuity (part object, part background: ToF reports a
       // depth in between) says nothing about free space.
       if (!near_surface && params.discontinuity_neutral) {
-        for (const auto& [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}}) {
-          const int u = x + dx, w = y + dy;
-          if (u < 0 || w < 0 || u >= cloud.width || w >= cloud.height) continue;
-          const Eigen::Vector3f& q = cloud.at(u, w);
-          if (!camera::OrganizedCloud::valid(q) || std::abs(q.z() - m.z()) > 2 * tol) {
-            near_surface = true;
-            break;
-          }
-        }
+        near_surface = detail::on_depth_step(cloud, x, y, m.z(), 2 * tol);
       }
       if (near_surface) {
         ++v.occluded;  // neutral
