@@ -11,6 +11,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "commands/navigate.hpp"
@@ -51,7 +52,9 @@ int run(const Options& o) {
   if (!source) throw CommandError{source.error()};
   // The frames are recorded as they are rendered and navigated as they come (the pipeline's
   // acquisition thread renders while its processing thread tracks): one pass, both cores.
-  const std::string metadata = (*source)->metadata_json();
+  const std::string& text = (*source)->metadata_json();
+  const nlohmann::json metadata =
+      text.empty() ? nlohmann::json::object() : nlohmann::json::parse(text);
   std::fprintf(stderr,
                "demo: simulating %s (%d frames, %s, %dx%d supersampling%s) into %s and "
                "navigating it (tool check, pivot, landmarks, cup)\n",

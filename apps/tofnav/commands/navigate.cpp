@@ -143,18 +143,14 @@ void print_frame_text(const pipeline::NavigationFrameReport& f) {
 int run_navigate(const NavigateOptions& o) {
   const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration);
   return run_navigate(o, *source,
-                      navigate_command::simulation_metadata(std::filesystem::path(o.dir)).dump());
+                      navigate_command::simulation_metadata(std::filesystem::path(o.dir)));
 }
 
 int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
-                 const std::string& metadata) {
+                 const nlohmann::json& meta) {
   using namespace navigate_command;
   const fs::path dir = o.dir;
   const sensor::SourceInfo& info = source.info();
-  json meta = metadata.empty() ? json::object() : json::parse(metadata, nullptr, false);
-  if (meta.is_discarded() || !meta.is_object()) {
-    throw CommandError{"navigate: the scene metadata is not a JSON object"};
-  }
 
   const fs::path session =
       o.session.empty() ? dir / "navigation" / "session.db" : fs::path(o.session);

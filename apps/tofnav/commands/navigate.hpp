@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 namespace tofnav::sensor {
 class FrameSource;
 }
@@ -35,9 +37,9 @@ int run_navigate(const NavigateOptions& options);
 
 /// The same on a source already open (`tofnav demo`: the simulation, recorded into
 /// `options.dir` as it is navigated; `options.calibration` is not applied). `metadata` is
-/// what a simulated recording's simulation.json holds under "metadata" (side, target; JSON
-/// object text, "" for none).
+/// what a simulated recording's simulation.json holds under "metadata" (side, target; an
+/// empty object for none).
 int run_navigate(const NavigateOptions& options, sensor::FrameSource& source,
-                 const std::string& metadata);
+                 const nlohmann::json& metadata);
 
 }  // namespace tofnav::app
