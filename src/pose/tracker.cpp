@@ -7,6 +7,8 @@
 #include <span>
 #include <stdexcept>
 
+#include "pose/render.hpp"
+
 namespace tofnav::pose {
 namespace {
 
@@ -97,23 +99,42 @@ InstrumentTracker::InstrumentTracker(std::shared_ptr<const Model> model,
 }
 
 void InstrumentTracker::reset() {
+  tentative_.clear();
   last_.reset();
   previous_.reset();
 }
 
-bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) const {
+bool InstrumentTracker::shape_ok(const IcpResult& icp, const Verification& v) const {
   return v.in_view >=
              params_.min_facing_share * static_cast<double>(model_->verify_points.size()) &&
-         icp.inliers >= params_.icp.min_inliers &&
-         v.score >= (denoised_ ? params_.min_score_smoothed : params_.min_score) &&
-         v.support_share >= params_.min_support_share &&
+         icp.inliers >= params_.icp.min_inliers && v.support_share >= params_.min_support_share &&
          v.violation_share <= params_.max_violation_share &&
          v.contour_share >= params_.min_contour_share &&
          v.contour >= params_.min_contour_points * v.facing &&
          v.normal_spread >= params_.min_normal_spread &&
          (icp.model_to_camera * model_->centre).z() <= params_.max_depth_mm &&
-         icp.rms_mm <= params_.max_rms_mm && v.misaligned_share <= params_.max_misaligned_share &&
-         anchor_ok(v);
+         icp.rms_mm <= params_.max_rms_mm && v.misaligned_share <= params_.max_misaligned_share;
+}
+
+bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) const {
+  return shape_ok(icp, v) &&
+         v.score >= (denoised_ ? params_.min_score_smoothed : params_.min_score) && anchor_ok(v);
+}
+
+bool InstrumentTracker::tentative(const IcpResult& icp, const Verification& v) const {
+  const double n = model_->anchor_verify_points;
+  const bool anchor =
+      anchor_ok(v) || (v.anchor_in_view >= params_.min_anchor_facing * n &&
+                       v.anchor_score >= params_.confirm_min_anchor_score &&
+                       v.anchor_supported >= params_.confirm_min_anchor_support * n);
+  return shape_ok(icp, v) && v.score >= params_.confirm_min_score && anchor;
+}
+
+bool InstrumentTracker::same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const {
+  const Eigen::Vector3d axis = model_->symmetry_axis.normalized();
+  const double c = std::clamp((a.linear() * axis).dot(b.linear() * axis), -1.0, 1.0);
+  return (a * model_->centre - b * model_->centre).norm() <= params_.confirm_mm &&
+         std::acos(c) * 180.0 / std::numbers::pi <= params_.confirm_deg;
 }
 
 bool InstrumentTracker::anchor_ok(const Verification& v) const {
@@ -251,6 +272,10 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
 
   // 2. Re-detect (restricted to the foreground when there is one, then without it).
   std::vector<Eigen::Isometry3d> opposite;
+  // Detected candidates short of verification, for the confirmation over frames.
+  const bool confirming = denoised_ && params_.confirm_frames > 0;
+  std::vector<IcpResult> near;
+  std::vector<Tentative> chained;
   if (!tracked && hints.allow_detection) {
     out.redetected = true;
     bool have_pose = false;
@@ -263,7 +288,10 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       detector.max_depth_mm = std::min(detector.max_depth_mm, params_.max_depth_mm);
       detector.seed += static_cast<std::uint64_t>(attempt) * 7919u + ++detections_;
       detector.accept = [&](const IcpResult& icp) {
-        return accept(icp, verify(icp, cloud, depth_camera));
+        const Verification v = verify(icp, cloud, depth_camera);
+        if (accept(icp, v)) return true;
+        if (confirming && tentative(icp, v)) near.push_back(icp);
+        return false;
       };
       Detection d = detect(*model_, cloud, depth_camera, detector, params_.normals, params_.icp,
                            params_.verify, mask);
@@ -295,6 +323,76 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     }
   }
 
+  // 2b. Confirmation over frames: a tentative candidate that earlier frames had too.
+  if (!tracked && !near.empty()) {
+    for (const IcpResult& candidate : near) {
+      int frames = 1;
+      for (const Tentative& t : tentative_) {
+        if (same_pose(t.pose, candidate.model_to_camera)) frames = std::max(frames, t.frames + 1);
+      }
+      auto same = std::find_if(chained.begin(), chained.end(), [&](const Tentative& t) {
+        return same_pose(t.pose, candidate.model_to_camera);
+      });
+      if (same == chained.end()) {
+        chained.push_back({candidate.model_to_camera, frames});
+      } else if (frames > same->frames) {
+        *same = {candidate.model_to_camera, frames};
+      }
+    }
+    const auto best = std::max_element(
+        chained.begin(), chained.end(),
+        [](const Tentative& a, const Tentative& b) { return a.frames < b.frames; });
+    if (best->frames >= params_.confirm_frames) {
+      const IcpResult full = refine(best->pose);
+      const Verification checked = verify(full, cloud, depth_camera);
+      if (same_pose(full.model_to_camera, best->pose) && tentative(full, checked)) {
+        finish(full, checked, TrackStatus::tracking);
+        out.confirmed = tracked = true;
+        opposite.clear();
+      }
+    }
+  }
+
+  // 2c. On a noisy sensor, a detection's other end is searched for around it: the detection
+  // stops at the first candidate that verifies, and an end-on view's wrong end often is one,
+  // while the true end, 15-25 deg and 30 mm away, is beyond ICP's reach from the plain turn.
+  if (tracked && out.redetected && denoised_ && params_.focused_flip_search) {
+    ModelDepth silhouette;
+    render_model_depth(*model_, out.model_to_camera, depth_camera, silhouette);
+    if (silhouette.width > 0 && silhouette.height > 0) {
+      std::vector<std::uint8_t> around(cloud.points.size(), 0);
+      const int mx = silhouette.width / 2 + 2, my = silhouette.height / 2 + 2;
+      for (int y = std::max(0, silhouette.y0 - my);
+           y < std::min(cloud.height, silhouette.y0 + silhouette.height + my); ++y) {
+        for (int x = std::max(0, silhouette.x0 - mx);
+             x < std::min(cloud.width, silhouette.x0 + silhouette.width + mx); ++x) {
+          around[static_cast<std::size_t>(y) * cloud.width + x] = 1;
+        }
+      }
+      const Eigen::Vector3d found_axis = out.axis_camera;
+      DetectorParams detector = params_.detector;
+      detector.max_depth_mm = std::min(detector.max_depth_mm, params_.max_depth_mm);
+      detector.seed += 104729u + ++detections_;
+      detector.accept = [&](const IcpResult& icp) {
+        return (icp.model_to_camera.linear() * model_->symmetry_axis).dot(found_axis) < 0 &&
+               accept(icp, verify(icp, cloud, depth_camera));
+      };
+      const Detection other = detect(*model_, cloud, depth_camera, detector, params_.normals,
+                                     params_.icp, params_.verify, &around);
+      std::vector<const CandidatePose*> turned;
+      for (const CandidatePose& c : other.candidates) {
+        if ((c.refined.linear() * model_->symmetry_axis).dot(found_axis) < 0) turned.push_back(&c);
+      }
+      std::sort(turned.begin(), turned.end(),
+                [](const CandidatePose* a, const CandidatePose* b) { return a->rank > b->rank; });
+      std::vector<Eigen::Isometry3d> focused;
+      for (std::size_t k = 0; k < std::min<std::size_t>(turned.size(), 3); ++k) {
+        focused.push_back(turned[k]->refined);
+      }
+      opposite.insert(opposite.begin(), focused.begin(), focused.end());
+    }
+  }
+
   // 3. The end-over-end check: on every detection, and now and then while tracking.
   if (tracked && params_.flip_check_every > 0 &&
       (out.redetected || ++tracked_since_flip_check_ >= params_.flip_check_every)) {
@@ -302,7 +400,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     const auto [vp, scale] = verify_setup(out.model_to_camera, out.inlier_rms_mm);
     // After a detection, its candidates with the other end are alternatives too.
     const std::span<const Eigen::Isometry3d> alternatives(
-        opposite.data(), out.redetected ? std::min<std::size_t>(opposite.size(), 4) : 0);
+        opposite.data(), out.redetected ? std::min<std::size_t>(opposite.size(), 7) : 0);
     const std::optional<FlipCheck> flip = check_flip(*model_, out.model_to_camera, cloud,
                                                      depth_camera, vp, refine, scale, alternatives);
     if (flip) out.flip_ratio = flip->ratio();
@@ -334,6 +432,13 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     if (!tracked) out.status = TrackStatus::unverified;
   }
 
+  // The confirmation's memory: this frame's verified pose, else its tentative ones.
+  tentative_.clear();
+  if (tracked) {
+    tentative_.push_back({out.model_to_camera, std::max(1, params_.confirm_frames)});
+  } else if (confirming) {
+    tentative_ = std::move(chained);
+  }
   if (tracked) {
     if (out.redetected) {
       previous_.reset();

@@ -53,7 +53,9 @@ struct PoseResult {
   /// depth evidence of the pose turned end over end / that of the pose (see check_flip).
   std::optional<double> flip_ratio;
   bool flipped = false;  ///< the detected pose was replaced by its end-over-end turn
-  double ms = 0;         ///< time spent in process()
+  /// The pose was taken by confirmation over frames (TrackerParams::confirm_frames).
+  bool confirmed = false;
+  double ms = 0;  ///< time spent in process()
 };
 
 struct TrackerParams {
@@ -132,6 +134,23 @@ struct TrackerParams {
   double max_flip_ratio = 0.8;
   double switch_flip_ratio = 1.25;
   double max_tracked_flip_ratio = 1.05;
+  /// Confirmation over frames, on smoothed frames (a noisy, low-resolution sensor): one frame's
+  /// verification of a cup a few noisy pixels wide is a small sample (at the true pose on
+  /// pmd-224 at 1000 mm: score 0.80-0.88, anchor score 0.3-0.8 on 5-12 supported points), but
+  /// detection from scratch (new random samples, new noise) landing on the same pose frame
+  /// after frame is evidence that adds up. A detected candidate that passes every test but
+  /// the score and the anchor's, and those at `confirm_min_score` and `confirm_min_anchor_score`
+  /// (anchor support x the anchor's verification points), is tentative; it is taken when
+  /// tentative or verified poses within `confirm_mm` / `confirm_deg` of it came out of each of
+  /// the `confirm_frames` - 1 frames before (0 = no confirmation).
+  int confirm_frames = 3;
+  double confirm_min_score = 0.8;
+  double confirm_min_anchor_score = 0.3;
+  double confirm_min_anchor_support = 0.03;
+  double confirm_mm = 10, confirm_deg = 5;
+  /// On smoothed frames a detection's other end is also searched for by a detection around
+  /// its silhouette (its best candidates with the other end join the end-over-end check).
+  bool focused_flip_search = true;
 };
 
 class InstrumentTracker {
@@ -143,8 +162,14 @@ class InstrumentTracker {
   void reset();
 
  private:
+  /// Every test of accept() but the score's and the anchor's.
+  bool shape_ok(const IcpResult& icp, const Verification& v) const;
   bool accept(const IcpResult& icp, const Verification& v) const;
   bool anchor_ok(const Verification& v) const;
+  /// shape_ok(), and the score and the anchor at the confirmation's figures
+  /// (TrackerParams::confirm_frames).
+  bool tentative(const IcpResult& icp, const Verification& v) const;
+  bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
   Verification verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
                       const camera::PinholeCamera& camera) const;
   /// The verification parameters and tolerance scale for a pose with ICP RMS `rms_mm`.
@@ -162,6 +187,13 @@ class InstrumentTracker {
   bool denoised_ = false;  ///< this frame was smoothed (a noisy, low-resolution sensor)
   int tracked_since_flip_check_ = 0;
   bool tracking_path_ = false;  ///< accept() judges a pose tracked from a prediction
+  /// Poses out of the last frame for the confirmation over frames, each with the number of
+  /// consecutive frames that had it (a verified pose counts as confirmed).
+  struct Tentative {
+    Eigen::Isometry3d pose;
+    int frames = 0;
+  };
+  std::vector<Tentative> tentative_;
 };
 
 }  // namespace tofnav::pose

@@ -232,5 +232,49 @@ TEST(NoisyDepth, AWrongEndIsNeverReported) {
   EXPECT_GE(checked, right);
 }
 
+TEST(NoisyDepth, ConfirmationTakesAPoseSeenInConsecutiveFrames) {
+  // Single-frame verification made impossible (score and anchor thresholds above 1): a pose can
+  // then only be taken by confirmation over frames, never before the third frame, and every
+  // confirmed pose must be the true one. Without confirmation nothing is tracked.
+  for (const int confirm_frames : {3, 0}) {
+    auto source = pmd224_lab_source(700);
+    ASSERT_TRUE(source.ok()) << source.error();
+    const sensor::SourceInfo info = (*source)->info();
+    const camera::RayTable rays(info.rig.depth);
+    TrackerParams params;
+    params.min_score_smoothed = params.min_score = 1.01;
+    params.min_anchor_score = params.min_anchor_score_smoothed = 1.01;
+    params.confirm_frames = confirm_frames;
+    InstrumentTracker tracker(test::impactor_model(), params);
+    int index = 0, confirmed = 0;
+    while (auto next = (*source)->next()) {
+      ASSERT_TRUE(next->ok()) << next->error();
+      const sensor::Frame& frame = next->value();
+      const Eigen::Isometry3d truth = frame.truth->objects.at("impactor").to_camera;
+      const PoseResult r =
+          tracker.process(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm),
+                          info.rig.depth, frame.t_ms);
+      const PoseError e = pose_error(r.model_to_camera, truth);
+      std::printf("confirm %d, frame %d: %s%s, axis %.1f deg, centre %.1f mm\n", confirm_frames,
+                  index, std::string(to_string(r.status)).c_str(),
+                  r.confirmed ? " (confirmed)" : "", e.axis_deg, e.centre_mm);
+      if (r.status == TrackStatus::tracking) {
+        EXPECT_TRUE(r.confirmed) << "frame " << index;
+        EXPECT_GE(index, confirm_frames - 1) << "frame " << index;
+        EXPECT_LT(e.axis_deg, 5.0) << "frame " << index;
+        EXPECT_LT(e.centre_mm, 10.0) << "frame " << index;
+        ++confirmed;
+      }
+      ++index;
+    }
+    EXPECT_EQ(index, 6);
+    if (confirm_frames == 0) {
+      EXPECT_EQ(confirmed, 0);
+    } else {
+      EXPECT_GE(confirmed, 3) << "frames 2-5: the candidate re-found frame after frame";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace tofnav::pose
