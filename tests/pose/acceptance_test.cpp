@@ -13,7 +13,9 @@
 // the correction to lower the axis error (issue 7's last item) and issue 4's pmd-224 figures.
 // Under the sanitizers a tenth of the frames. TOFNAV_POSE_FRAMES overrides the frame count,
 // TOFNAV_POSE_DISTANCE picks one distance, TOFNAV_POSE_VERBOSE prints every frame,
-// TOFNAV_POSE_SYSTEMATIC=0 renders without the ToF systematic distance error (diagnostic).
+// TOFNAV_POSE_SYSTEMATIC=0 renders without the ToF systematic distance error (diagnostic),
+// TOFNAV_POSE_SEED sets the detector's seed (see run_scene.hpp), TOFNAV_POSE_CORRECTED_ONLY
+// skips LabPmd224Corrected's uncorrected run.
 #include <cstdlib>
 #include <map>
 #include <optional>
@@ -130,11 +132,14 @@ TEST(PoseAcceptance, LabPmd224Corrected) {
   request.preset = "pmd-224";
   request.distance_mm = distance;
   request.frames = frames_for(100);
-  const EvaluationReport raw = test::run_scene(request);
   const EvaluationReport corrected = run_corrected(request);
   const std::string name = "lab pmd-224 " + std::to_string(int(distance));
-  test::print_report(name, raw);
   test::print_report(name + " corrected", corrected);
+  EXPECT_GE(corrected.recognition_rate, 0.97);
+  EXPECT_LE(corrected.axis_error_deg.rms, distance > 850 ? 2.5 : 1.5);
+  if (std::getenv("TOFNAV_POSE_CORRECTED_ONLY") != nullptr) return;  // diagnostic runs
+  const EvaluationReport raw = test::run_scene(request);
+  test::print_report(name, raw);
   if (raw.verified == 0 || corrected.verified == 0) {
     ADD_FAILURE() << name << ": verified poses without correction " << raw.verified << ", with "
                   << corrected.verified << " of " << raw.frames
@@ -143,8 +148,6 @@ TEST(PoseAcceptance, LabPmd224Corrected) {
     EXPECT_LT(corrected.axis_error_deg.rms, raw.axis_error_deg.rms)
         << "issue 7: the correction lowers the axis error";
   }
-  EXPECT_GE(corrected.recognition_rate, 0.97);
-  EXPECT_LE(corrected.axis_error_deg.rms, distance > 850 ? 2.5 : 1.5);
 }
 
 TEST(PoseAcceptance, Occlusion30) {

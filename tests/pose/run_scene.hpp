@@ -9,6 +9,7 @@
 
 #include "camera/cloud.hpp"
 #include "pose/evaluation.hpp"
+#include "pose/render.hpp"
 #include "pose/tracker.hpp"
 #include "sim/impactor.hpp"
 #include "sim/simulator.hpp"
@@ -44,7 +45,20 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
 }
 
 /// Runs the tracker over every frame of `source` and scores it against the frames' truth.
-inline EvaluationReport run_source(sensor::FrameSource& source, const TrackerParams& params = {}) {
+/// Diagnostic switches: TOFNAV_POSE_SEED sets the detector's random seed (the figures of a
+/// noisy sensor vary with it: measure more than one), TOFNAV_POSE_CONFIRM the confirmation
+/// over frames (TrackerParams::confirm_frames), TOFNAV_POSE_FOCUSED=0 turns the focused
+/// search for the other end off (TrackerParams::focused_flip_search); with TOFNAV_POSE_VERBOSE,
+/// TOFNAV_POSE_PIXELS prints the pixel comparison (compare_explanations) of the estimate and
+/// the truth at three tolerance scales.
+inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
+  if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
+    params.detector.seed = std::strtoull(env, nullptr, 10);
+  }
+  if (const char* env = std::getenv("TOFNAV_POSE_CONFIRM")) params.confirm_frames = std::atoi(env);
+  if (const char* env = std::getenv("TOFNAV_POSE_FOCUSED")) {
+    params.focused_flip_search = std::atoi(env) != 0;
+  }
   const sensor::SourceInfo& info = source.info();
   const camera::RayTable rays(info.rig.depth);
   InstrumentTracker tracker(impactor_model(), params);
@@ -83,6 +97,20 @@ inline EvaluationReport run_source(sensor::FrameSource& source, const TrackerPar
             "%d/%d spread %.2f\n",
             v.facing, v.supported, v.violated, v.misaligned, v.occluded, v.missing,
             v.contour_supported, v.contour, v.normal_spread);
+      }
+      if (std::getenv("TOFNAV_POSE_PIXELS") != nullptr) {
+        ModelDepth a, b;
+        render_model_depth(*impactor_model(), r.model_to_camera, info.rig.depth, a);
+        render_model_depth(*impactor_model(), truth->to_camera, info.rig.depth, b);
+        for (double scale : {1.0, 3.0, 6.0}) {
+          const PixelComparison c =
+              compare_explanations(a, b, cloud, info.rig.depth, params.verify, scale);
+          std::printf(
+              "   pixels x%.0f: est %.0f (expl %d viol %d mis %d) truth %.0f (expl %d viol %d mis "
+              "%d) region %d overlap %d\n",
+              scale, c.a.evidence(), c.a.explained, c.a.violated, c.a.misaligned, c.b.evidence(),
+              c.b.explained, c.b.violated, c.b.misaligned, c.region, c.overlap);
+        }
       }
     }
   }
