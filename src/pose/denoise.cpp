@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace tofnav::pose {
@@ -30,8 +31,12 @@ double denoised_noise_factor(const DenoiseParams& params) {
 
 camera::OrganizedCloud denoise_depth(const camera::OrganizedCloud& cloud,
                                      const std::function<double(double)>& noise_at,
-                                     const DenoiseParams& params) {
+                                     const DenoiseParams& params,
+                                     std::span<const std::uint8_t> only) {
   camera::OrganizedCloud out = cloud;
+  if (!only.empty() && only.size() != cloud.points.size()) {
+    throw std::invalid_argument("denoise_depth: pixel selection size differs from the cloud");
+  }
   const int r = std::max(0, params.radius_px);
   if (r == 0 || cloud.points.empty()) return out;
   const int side = 2 * r + 1;
@@ -53,6 +58,7 @@ camera::OrganizedCloud denoise_depth(const camera::OrganizedCloud& cloud,
     for (int x = 0; x < w; ++x) {
       const Eigen::Vector3f& c = cloud.at(x, y);
       if (!camera::OrganizedCloud::valid(c)) continue;
+      if (!only.empty() && only[static_cast<std::size_t>(y) * w + x] == 0) continue;
       const float z = c.z();
       const float inv =
           inv_two_var[std::min(inv_two_var.size() - 1, static_cast<std::size_t>(z / kBinMm))];

@@ -7,7 +7,9 @@
 // instrument in front of the drapes) stay sharp. Points move along their rays; invalid pixels stay
 // invalid.
 
+#include <cstdint>
 #include <functional>
+#include <span>
 
 #include "camera/cloud.hpp"
 
@@ -19,10 +21,13 @@ struct DenoiseParams {
   double range_factor = 2.5;      ///< depth-difference Gaussian, x the noise at that depth
 };
 
-/// Smooths `cloud`; `noise_at(z)` is the 1-sigma depth noise (mm) at depth z (mm).
+/// Smooths `cloud`; `noise_at(z)` is the 1-sigma depth noise (mm) at depth z (mm). With
+/// `only` (one flag per pixel), only the flagged pixels are smoothed (their windows still
+/// read every valid pixel); the others are copied.
 camera::OrganizedCloud denoise_depth(const camera::OrganizedCloud& cloud,
                                      const std::function<double(double)>& noise_at,
-                                     const DenoiseParams& params = {});
+                                     const DenoiseParams& params = {},
+                                     std::span<const std::uint8_t> only = {});
 
 /// The noise left after smoothing a flat, uniformly noisy surface, x the noise before:
 /// sqrt(sum w^2) / sum w of the spatial kernel (white noise).

@@ -132,6 +132,31 @@ TEST(Denoise, ReducesNoiseAsPredictedAndKeepsADepthStepSharp) {
   EXPECT_LT(summarize(edge).rms, 1.5 * sigma);
 }
 
+TEST(Denoise, SmoothsOnlyTheSelectedPixels) {
+  const camera::PinholeCamera cam = test::test_camera();
+  camera::OrganizedCloud noisy =
+      test::cast(cam, [](const Eigen::Vector3d&) { return std::optional<double>(700.0); });
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 6.0);
+  for (auto& p : noisy.points) p *= float((p.z() + noise(rng)) / p.z());
+  // The left half selected: smoothed as the whole frame would be there; the right half copied.
+  std::vector<std::uint8_t> only(noisy.points.size(), 0);
+  for (int y = 0; y < cam.height; ++y)
+    for (int x = 0; x < cam.width / 2; ++x) only[static_cast<std::size_t>(y) * cam.width + x] = 1;
+  const auto sigma = [](double) { return 6.0; };
+  const camera::OrganizedCloud all = denoise_depth(noisy, sigma);
+  const camera::OrganizedCloud part = denoise_depth(noisy, sigma, {}, only);
+  int smoothed = 0;
+  for (std::size_t i = 0; i < noisy.points.size(); ++i) {
+    const Eigen::Vector3f& expected = only[i] ? all.points[i] : noisy.points[i];
+    ASSERT_EQ(part.points[i], expected) << "pixel " << i;
+    smoothed += only[i] && part.points[i] != noisy.points[i];
+  }
+  EXPECT_GT(smoothed, 0.9 * noisy.points.size() / 2);
+  EXPECT_THROW(denoise_depth(noisy, sigma, {}, std::span<const std::uint8_t>(only.data(), 3)),
+               std::invalid_argument);
+}
+
 /// Six `lab` frames of pmd-224 at `distance` with the simulator's random noise only (its
 /// systematic distance error is the distance calibration's job).
 Result<std::unique_ptr<sim::SimulatedSource>> pmd224_lab_source(double distance) {
