@@ -92,13 +92,14 @@ class NoiseProfile {
 
 InstrumentTracker::InstrumentTracker(std::shared_ptr<const Model> model,
                                      const TrackerParams& params)
-    : model_(std::move(model)), params_(params) {
+    : model_(std::move(model)), params_(params), temporal_(params.temporal) {
   if (!model_ || model_->points.empty()) {
     throw std::invalid_argument("InstrumentTracker: empty model");
   }
 }
 
 void InstrumentTracker::reset() {
+  temporal_.reset();
   tentative_.clear();
   last_.reset();
   previous_.reset();
@@ -200,14 +201,39 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   const NoiseProfile profile(raw_cloud);
   double noise = profile.within(params_.max_depth_mm);
   const double raw_noise = noise;
-  camera::OrganizedCloud smoothed;
+  camera::OrganizedCloud smoothed, averaged;
   double noise_scale = 1.0;
   if (params_.denoise_above_mm > 0 && noise > params_.denoise_above_mm) {
-    smoothed = denoise_depth(
-        raw_cloud, [&profile](double z) { return profile.at(z); }, params_.denoise);
+    const auto noise_at = [&profile](double z) { return profile.at(z); };
+    if (params_.temporal.frames > 1) averaged = temporal_.apply(raw_cloud, t_ms, noise_at);
     noise_scale = denoised_noise_factor(params_.denoise);
+    if (averaged.points.empty()) {
+      smoothed = denoise_depth(raw_cloud, noise_at, params_.denoise);
+    } else {
+      // Pixels averaged over the whole window are smoothed less (less noise left to smooth,
+      // the detail of a cup a few pixels wide kept). The tolerances follow the larger noise
+      // left: of one frame smoothed, or of the window's mean smoothed less.
+      const std::span<const std::uint8_t> counts = temporal_.counts();
+      std::vector<std::uint8_t> full(counts.size()), partial(counts.size());
+      for (std::size_t i = 0; i < counts.size(); ++i) {
+        full[i] = counts[i] >= std::min(params_.temporal.frames, 255);
+        partial[i] = !full[i];
+      }
+      smoothed = denoise_depth(averaged, noise_at, params_.denoise, partial);
+      const camera::OrganizedCloud fine =
+          denoise_depth(averaged, noise_at, params_.denoise_averaged, full);
+      for (std::size_t i = 0; i < counts.size(); ++i) {
+        if (full[i]) smoothed.points[i] = fine.points[i];
+      }
+      noise_scale = std::max(noise_scale, denoised_noise_factor(params_.denoise_averaged) /
+                                              std::sqrt(std::min(params_.temporal.frames, 255)));
+    }
     noise *= noise_scale;
+  } else {
+    temporal_.reset();
   }
+  const camera::OrganizedCloud& fit_cloud =
+      averaged.points.empty() || !params_.icp_on_averaged ? raw_cloud : averaged;
   const camera::OrganizedCloud& cloud = smoothed.points.empty() ? raw_cloud : smoothed;
   noise_ = [&profile, noise_scale](double z) { return noise_scale * profile.at(z); };
   out.denoised = denoised_ = !smoothed.points.empty();
@@ -229,7 +255,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     if (!denoised_ || !params_.icp_on_raw) {
       return refine_icp(*model_, from, cloud, depth_camera, params_.icp);
     }
-    IcpResult r = refine_icp(*model_, from, raw_cloud, depth_camera, raw_icp);
+    IcpResult r = refine_icp(*model_, from, fit_cloud, depth_camera, raw_icp);
     r.rms_mm *= noise_scale;
     return r;
   };
@@ -324,7 +350,9 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   }
 
   // 2b. Confirmation over frames: a tentative candidate that earlier frames had too.
-  if (!tracked && !near.empty()) {
+  // The chains are kept on a verified frame too: a wrong end verified once must not break
+  // the true pose's chain.
+  if (!near.empty()) {
     for (const IcpResult& candidate : near) {
       int frames = 1;
       for (const Tentative& t : tentative_) {
@@ -342,7 +370,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     const auto best = std::max_element(
         chained.begin(), chained.end(),
         [](const Tentative& a, const Tentative& b) { return a.frames < b.frames; });
-    if (best->frames >= params_.confirm_frames) {
+    if (!tracked && best->frames >= params_.confirm_frames) {
       const IcpResult full = refine(best->pose);
       const Verification checked = verify(full, cloud, depth_camera);
       if (same_pose(full.model_to_camera, best->pose) && tentative(full, checked)) {
@@ -434,11 +462,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
 
   // The confirmation's memory: this frame's verified pose, else its tentative ones.
   tentative_.clear();
-  if (tracked) {
-    tentative_.push_back({out.model_to_camera, std::max(1, params_.confirm_frames)});
-  } else if (confirming) {
-    tentative_ = std::move(chained);
-  }
+  if (confirming) tentative_ = std::move(chained);
+  if (tracked) tentative_.push_back({out.model_to_camera, std::max(1, params_.confirm_frames)});
   if (tracked) {
     if (out.redetected) {
       previous_.reset();

@@ -23,6 +23,7 @@
 #include "pose/icp.hpp"
 #include "pose/model.hpp"
 #include "pose/normals.hpp"
+#include "pose/temporal.hpp"
 #include "pose/verify.hpp"
 
 namespace tofnav::pose {
@@ -124,6 +125,25 @@ struct TrackerParams {
   /// smaller than its window: ICP on it slid 6-12 mm along the axis of a cup seen from its
   /// opening on pmd-224 at 700 mm (raw: 1-2.5 mm).
   bool icp_on_raw = true;
+  /// Noisy frames are averaged over time before the smoothing, per pixel while it holds
+  /// still (see TemporalDepthFilter; frames <= 1: off). A ToF pixel's noise is temporal: the
+  /// mean of 4 still frames has half of it, which the spatial smoothing cannot give without
+  /// flattening a cup a few pixels wide. Pixels averaged over the whole window are smoothed
+  /// with `denoise_averaged` (lighter), the others with `denoise`. The tolerances follow the
+  /// larger noise left of the two (one frame's under `denoise`, for the defaults), so a moving
+  /// instrument's pixels, which start over, are judged as before. With the tolerances at the
+  /// lighter smoothing's factor on one frame's noise instead (twice the noise an averaged
+  /// pixel has), lab pmd-224 at 1000 mm recognised 89 % as well but with 5-6 false poses
+  /// instead of 1, and pmd-224 handheld 40 % instead of 56.
+  /// Lab pmd-224 corrected, 1000 mm, seed 7 (those wider tolerances): 61 % before, 70 % with
+  /// the averaging alone or the lighter smoothing alone, 94 % with both.
+  TemporalParams temporal;
+  /// ICP on a smoothed frame fits the averaged depth rather than the raw (icp_on_raw); on the
+  /// raw depth lab pmd-224 at 1000 mm recognised 71-73 % instead of 89. (A surface moving
+  /// slowly along the line of sight lags in the average, by less than the gate.)
+  bool icp_on_averaged = true;
+  /// The smoothing of pixels averaged over the whole window (`denoise` for the others).
+  DenoiseParams denoise_averaged{1, 1.0, 2.5};
   /// The end-over-end check (see check_flip): on every detection and on every
   /// `flip_check_every`-th tracked frame (0 = never). A detected pose whose turn explains the
   /// depth at least `max_flip_ratio` as well as it does is ambiguous and stays `unverified`,
@@ -194,6 +214,7 @@ class InstrumentTracker {
     int frames = 0;
   };
   std::vector<Tentative> tentative_;
+  TemporalDepthFilter temporal_;
 };
 
 }  // namespace tofnav::pose

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <map>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -212,6 +213,53 @@ TEST(NoisyDepth, TrackerHoldsTheTruePoseOnPmd224Frames) {
     EXPECT_LT(c.max, 10.0) << distance;
     EXPECT_LT(a.rms, 1.5) << distance;
   }
+}
+
+TEST(NoisyDepth, AveragingStillFramesCutsTheTruePosesResidual) {
+  // Six still pmd-224 frames at 1000 mm, each tracked from the true pose by one tracker, with
+  // and without temporal averaging (TrackerParams::temporal) and otherwise the same smoothing
+  // and tolerances: once the window has filled, ICP's residual at the truth (noise-dominated)
+  // falls towards what 1 / sqrt(4) would give (measured 3.26 -> 1.91 mm), the pose verified.
+  std::map<int, std::vector<double>> scores, rms;
+  for (const int frames : {1, 4}) {
+    auto source = pmd224_lab_source(1000);
+    ASSERT_TRUE(source.ok()) << source.error();
+    const sensor::SourceInfo info = (*source)->info();
+    const camera::RayTable rays(info.rig.depth);
+    TrackerParams params;
+    params.temporal.frames = frames;
+    params.denoise = params.denoise_averaged;  // the same smoothing and tolerance: only the
+    params.confirm_frames = 0;                 // averaging differs
+    InstrumentTracker tracker(test::impactor_model(), params);
+    int index = 0;
+    while (auto next = (*source)->next()) {
+      ASSERT_TRUE(next->ok()) << next->error();
+      const sensor::Frame& frame = next->value();
+      FrameHints hints;
+      hints.predicted_model_to_camera = frame.truth->objects.at("impactor").to_camera;
+      hints.allow_detection = false;
+      const PoseResult r =
+          tracker.process(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm),
+                          info.rig.depth, frame.t_ms, hints);
+      std::printf("temporal %d, frame %d: %s score %.3f rms %.2f\n", frames, index,
+                  std::string(to_string(r.status)).c_str(), r.score, r.inlier_rms_mm);
+      if (index++ >= 3) {
+        scores[frames].push_back(r.score);
+        rms[frames].push_back(r.inlier_rms_mm);
+      }
+    }
+  }
+  const auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
+  };
+  ASSERT_EQ(scores[4].size(), 3u);
+  std::printf("frames 3-5: score %.3f -> %.3f, ICP rms %.2f -> %.2f mm\n", mean(scores[1]),
+              mean(scores[4]), mean(rms[1]), mean(rms[4]));
+  EXPECT_LT(mean(rms[4]), 0.7 * mean(rms[1]));
+  EXPECT_GT(mean(rms[4]), 0.4 * mean(rms[1])) << "more than averaging can give: something else";
+  for (double s : scores[4]) EXPECT_GE(s, 0.88);
 }
 
 TEST(NoisyDepth, AWrongEndIsNeverReported) {

@@ -56,6 +56,17 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
     params.detector.seed = std::strtoull(env, nullptr, 10);
   }
   if (const char* env = std::getenv("TOFNAV_POSE_CONFIRM")) params.confirm_frames = std::atoi(env);
+  if (const char* env = std::getenv("TOFNAV_POSE_TEMPORAL"))
+    params.temporal.frames = std::atoi(env);
+  if (const char* env = std::getenv("TOFNAV_POSE_DENOISE_RADIUS")) {
+    params.denoise_averaged.radius_px = std::atoi(env);
+  }
+  if (const char* env = std::getenv("TOFNAV_POSE_DENOISE_SIGMA")) {
+    params.denoise_averaged.spatial_sigma_px = std::atof(env);
+  }
+  if (const char* env = std::getenv("TOFNAV_POSE_ICP_AVERAGED")) {
+    params.icp_on_averaged = std::atoi(env) != 0;
+  }
   if (const char* env = std::getenv("TOFNAV_POSE_FOCUSED")) {
     params.focused_flip_search = std::atoi(env) != 0;
   }
