@@ -48,7 +48,10 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
 /// Diagnostic switches: TOFNAV_POSE_SEED sets the detector's random seed (the figures of a
 /// noisy sensor vary with it: measure more than one), TOFNAV_POSE_CONFIRM the confirmation
 /// over frames (TrackerParams::confirm_frames), TOFNAV_POSE_FOCUSED=0 turns the focused
-/// search for the other end off (TrackerParams::focused_flip_search); with TOFNAV_POSE_VERBOSE,
+/// search for the other end off (TrackerParams::focused_flip_search), TOFNAV_POSE_TEMPORAL the
+/// temporal averaging's window (TrackerParams::temporal, 1 = off), TOFNAV_POSE_ICP_AVERAGED=0
+/// fits ICP to the raw depth, TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing
+/// of averaged pixels (TrackerParams::denoise_averaged); with TOFNAV_POSE_VERBOSE,
 /// TOFNAV_POSE_PIXELS prints the pixel comparison (compare_explanations) of the estimate and
 /// the truth at three tolerance scales.
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
