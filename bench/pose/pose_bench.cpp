@@ -1,6 +1,7 @@
 // Instrument pose stages on simulated lab frames (azure-nfov, 640 x 576, 700 mm, noise on):
 // normals over the whole cloud, model building, ICP from a perturbed truth, detection from
-// scratch (the tracker reset before every frame) and a whole tracked frame.
+// scratch (the tracker reset before every frame) and a whole tracked frame; and a tracked
+// pmd-224 frame at 1000 mm with and without the temporal averaging.
 
 #include <memory>
 #include <stdexcept>
@@ -139,6 +140,76 @@ void BM_TrackedFrameWithFlipCheck(benchmark::State& state) {
   tracked_frame(state, params);
 }
 BENCHMARK(BM_TrackedFrameWithFlipCheck)->Unit(benchmark::kMillisecond);
+
+/// pmd-224 lab frames at 1000 mm (224 x 172, 10-20 mm of noise: smoothed, averaged over
+/// time): the first six frames of one still orientation.
+const std::vector<BenchFrame>& pmd224_frames(camera::PinholeCamera& camera) {
+  static camera::PinholeCamera cam;
+  static const std::vector<BenchFrame> frames = [] {
+    sim::SceneRequest request;
+    request.preset = "pmd-224";
+    request.distance_mm = 1000;
+    request.frames = 6;
+    request.color = false;
+    auto source = sim::make_simulated_source(request);
+    if (!source.ok()) throw std::runtime_error(source.error());
+    const sensor::SourceInfo& info = (*source)->info();
+    cam = info.rig.depth;
+    const camera::RayTable rays(info.rig.depth);
+    std::vector<BenchFrame> out;
+    for (int index = 0; index < 6; ++index) {
+      const sim::RenderedFrame r = (*source)->render(index);
+      BenchFrame f;
+      f.cloud = camera::backproject(r.tof.depth_mm, rays);
+      f.truth = r.truth.objects.at("impactor").to_camera;
+      f.t_ms = (*source)->scene().t_ms(index);
+      out.push_back(std::move(f));
+    }
+    return out;
+  }();
+  camera = cam;
+  return frames;
+}
+
+/// A tracked pmd-224 frame: the tracker has seen frames 0-4 (held from the true pose, so the
+/// averaging window is full) and processes frame 5 from its own prediction. With
+/// TrackerParams::temporal.frames 1 (no averaging, no lighter smoothing) the same frame is
+/// compared: `tracked_share` says whether it was held (measured: with averaging 1, 10.8 ms;
+/// without 0, the pose failed verification and the frame went to re-detection, 272 ms).
+void tracked_pmd224_frame(benchmark::State& state, int temporal_frames) {
+  camera::PinholeCamera camera;
+  const std::vector<BenchFrame>& frames = pmd224_frames(camera);
+  pose::TrackerParams params;
+  params.temporal.frames = temporal_frames;
+  pose::InstrumentTracker tracker(data().model, params);
+  pose::FrameHints hold;
+  hold.allow_detection = false;
+  std::size_t tracked = 0, runs = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    tracker.reset();
+    for (int k = 0; k < 5; ++k) {
+      hold.predicted_model_to_camera = frames[static_cast<std::size_t>(k)].truth;
+      tracker.process(frames[static_cast<std::size_t>(k)].cloud, camera,
+                      frames[static_cast<std::size_t>(k)].t_ms, hold);
+    }
+    state.ResumeTiming();
+    const pose::PoseResult r = tracker.process(frames[5].cloud, camera, frames[5].t_ms);
+    tracked += r.status == TrackStatus::tracking && !r.redetected;
+    ++runs;
+  }
+  state.counters["tracked_share"] = runs > 0 ? double(tracked) / double(runs) : 0.0;
+}
+
+void BM_TrackedFramePmd224(benchmark::State& state) {
+  tracked_pmd224_frame(state, pose::TemporalParams{}.frames);
+}
+BENCHMARK(BM_TrackedFramePmd224)->Unit(benchmark::kMillisecond);
+
+void BM_TrackedFramePmd224NoAveraging(benchmark::State& state) {
+  tracked_pmd224_frame(state, 1);
+}
+BENCHMARK(BM_TrackedFramePmd224NoAveraging)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
