@@ -306,7 +306,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     out.redetected = true;
     bool have_pose = false;
     const int masks = hints.foreground != nullptr && !hints.foreground_only ? 2 : 1;
-    const int rounds = std::max(1, params_.detection_rounds);
+    const int rounds =
+        std::max(1, denoised_ ? params_.detection_rounds_smoothed : params_.detection_rounds);
     for (int attempt = 0; attempt < masks * rounds && !tracked; ++attempt) {
       // With a foreground: first the foreground alone, then the whole cloud.
       const auto* mask = attempt < rounds || hints.foreground_only ? hints.foreground : nullptr;

@@ -112,6 +112,10 @@ struct TrackerParams {
   double max_track_step_mm = 60, max_track_step_deg = 25;
   /// Detection rounds (new random seed each) before a frame is given up.
   int detection_rounds = 2;
+  /// The same on a smoothed frame: a few noisy pixels per cup make a round's samples land on it
+  /// less often (lab pmd-224 corrected 700 mm, seeds 22/33: 94 / 95 % with 2 rounds, 97 / 97
+  /// with 4; the detection frames' p95 at 1000 mm 520-620 -> 960-1240 ms).
+  int detection_rounds_smoothed = 4;
   /// Frames whose depth noise in the working volume exceeds this (mm, 1 sigma, measured on
   /// the frame) are smoothed edge-preservingly before detection, tracking and verification
   /// (0 = never). Azure-class sensors measure about 2 mm, pmd-class 10-20 mm.

@@ -61,6 +61,9 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   if (const char* env = std::getenv("TOFNAV_POSE_CONFIRM")) params.confirm_frames = std::atoi(env);
   if (const char* env = std::getenv("TOFNAV_POSE_TEMPORAL"))
     params.temporal.frames = std::atoi(env);
+  if (const char* env = std::getenv("TOFNAV_POSE_ROUNDS")) {
+    params.detection_rounds_smoothed = std::atoi(env);
+  }
   if (const char* env = std::getenv("TOFNAV_POSE_DENOISE_RADIUS")) {
     params.denoise_averaged.radius_px = std::atoi(env);
   }
