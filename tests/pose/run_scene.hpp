@@ -51,7 +51,8 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
 /// search for the other end off (TrackerParams::focused_flip_search), TOFNAV_POSE_TEMPORAL the
 /// temporal averaging's window (TrackerParams::temporal, 1 = off), TOFNAV_POSE_ICP_AVERAGED=0
 /// fits ICP to the raw depth, TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing
-/// of averaged pixels (TrackerParams::denoise_averaged); with TOFNAV_POSE_VERBOSE,
+/// of averaged pixels (TrackerParams::denoise_averaged), TOFNAV_POSE_ROUNDS the detection
+/// rounds on smoothed frames (TrackerParams::detection_rounds_smoothed); with TOFNAV_POSE_VERBOSE,
 /// TOFNAV_POSE_PIXELS prints the pixel comparison (compare_explanations) of the estimate and
 /// the truth at three tolerance scales.
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
