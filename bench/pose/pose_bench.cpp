@@ -3,6 +3,7 @@
 // scratch (the tracker reset before every frame) and a whole tracked frame; and a tracked
 // pmd-224 frame at 1000 mm with and without the temporal averaging.
 
+#include <initializer_list>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -30,29 +31,34 @@ struct Data {
   std::shared_ptr<const pose::Model> model;
 };
 
+/// Frames `indices` of a simulated `request` (no colour), and the impactor model.
+Data load(sim::SceneRequest request, std::initializer_list<int> indices) {
+  Data out;
+  request.color = false;
+  auto source = sim::make_simulated_source(request);
+  if (!source.ok()) throw std::runtime_error(source.error());
+  const sensor::SourceInfo& info = (*source)->info();
+  out.camera = info.rig.depth;
+  const camera::RayTable rays(info.rig.depth);
+  for (int index : indices) {
+    const sim::RenderedFrame r = (*source)->render(index);
+    BenchFrame f;
+    f.cloud = camera::backproject(r.tof.depth_mm, rays);
+    f.truth = r.truth.objects.at("impactor").to_camera;
+    f.t_ms = (*source)->scene().t_ms(index);
+    out.frames.push_back(std::move(f));
+  }
+  auto model = pose::build_model(sim::impactor_mesh());
+  if (!model.ok()) throw std::runtime_error(model.error());
+  out.model = std::make_shared<const pose::Model>(std::move(model.value()));
+  return out;
+}
+
 const Data& data() {
   static const Data d = [] {
-    Data out;
     sim::SceneRequest request;  // lab, azure-nfov, 700 mm
     request.frames = 42;
-    request.color = false;
-    auto source = sim::make_simulated_source(request);
-    if (!source.ok()) throw std::runtime_error(source.error());
-    const sensor::SourceInfo& info = (*source)->info();
-    out.camera = info.rig.depth;
-    const camera::RayTable rays(info.rig.depth);
-    for (int index : {0, 1, 10, 11, 20, 21, 30, 31, 40, 41}) {
-      const sim::RenderedFrame r = (*source)->render(index);
-      BenchFrame f;
-      f.cloud = camera::backproject(r.tof.depth_mm, rays);
-      f.truth = r.truth.objects.at("impactor").to_camera;
-      f.t_ms = (*source)->scene().t_ms(index);
-      out.frames.push_back(std::move(f));
-    }
-    auto model = pose::build_model(sim::impactor_mesh());
-    if (!model.ok()) throw std::runtime_error(model.error());
-    out.model = std::make_shared<const pose::Model>(std::move(model.value()));
-    return out;
+    return load(request, {0, 1, 10, 11, 20, 21, 30, 31, 40, 41});
   }();
   return d;
 }
@@ -143,58 +149,40 @@ BENCHMARK(BM_TrackedFrameWithFlipCheck)->Unit(benchmark::kMillisecond);
 
 /// pmd-224 lab frames at 1000 mm (224 x 172, 10-20 mm of noise: smoothed, averaged over
 /// time): the first six frames of one still orientation.
-const std::vector<BenchFrame>& pmd224_frames(camera::PinholeCamera& camera) {
-  static camera::PinholeCamera cam;
-  static const std::vector<BenchFrame> frames = [] {
+const Data& pmd224_data() {
+  static const Data d = [] {
     sim::SceneRequest request;
     request.preset = "pmd-224";
     request.distance_mm = 1000;
     request.frames = 6;
-    request.color = false;
-    auto source = sim::make_simulated_source(request);
-    if (!source.ok()) throw std::runtime_error(source.error());
-    const sensor::SourceInfo& info = (*source)->info();
-    cam = info.rig.depth;
-    const camera::RayTable rays(info.rig.depth);
-    std::vector<BenchFrame> out;
-    for (int index = 0; index < 6; ++index) {
-      const sim::RenderedFrame r = (*source)->render(index);
-      BenchFrame f;
-      f.cloud = camera::backproject(r.tof.depth_mm, rays);
-      f.truth = r.truth.objects.at("impactor").to_camera;
-      f.t_ms = (*source)->scene().t_ms(index);
-      out.push_back(std::move(f));
-    }
-    return out;
+    return load(request, {0, 1, 2, 3, 4, 5});
   }();
-  camera = cam;
-  return frames;
+  return d;
 }
 
 /// A tracked pmd-224 frame: the tracker has seen frames 0-4 (held from the true pose, so the
 /// averaging window is full) and processes frame 5 from its own prediction. With
 /// TrackerParams::temporal.frames 1 (no averaging, no lighter smoothing) the same frame is
 /// compared: `tracked_share` says whether it was held (measured: with averaging 1, 10.8 ms;
-/// without 0, the pose failed verification and the frame went to re-detection, 272 ms).
+/// without 0, the pose failed verification and the frame went to re-detection: 602 ms with
+/// the 4 detection rounds of a smoothed frame, 272 ms with 2).
 void tracked_pmd224_frame(benchmark::State& state, int temporal_frames) {
-  camera::PinholeCamera camera;
-  const std::vector<BenchFrame>& frames = pmd224_frames(camera);
+  const Data& d = pmd224_data();
   pose::TrackerParams params;
   params.temporal.frames = temporal_frames;
-  pose::InstrumentTracker tracker(data().model, params);
+  pose::InstrumentTracker tracker(d.model, params);
   pose::FrameHints hold;
   hold.allow_detection = false;
   std::size_t tracked = 0, runs = 0;
   for (auto _ : state) {
     state.PauseTiming();
     tracker.reset();
-    for (int k = 0; k < 5; ++k) {
-      hold.predicted_model_to_camera = frames[static_cast<std::size_t>(k)].truth;
-      tracker.process(frames[static_cast<std::size_t>(k)].cloud, camera,
-                      frames[static_cast<std::size_t>(k)].t_ms, hold);
+    for (std::size_t k = 0; k < 5; ++k) {
+      hold.predicted_model_to_camera = d.frames[k].truth;
+      tracker.process(d.frames[k].cloud, d.camera, d.frames[k].t_ms, hold);
     }
     state.ResumeTiming();
-    const pose::PoseResult r = tracker.process(frames[5].cloud, camera, frames[5].t_ms);
+    const pose::PoseResult r = tracker.process(d.frames[5].cloud, d.camera, d.frames[5].t_ms);
     tracked += r.status == TrackStatus::tracking && !r.redetected;
     ++runs;
   }

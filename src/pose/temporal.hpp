@@ -34,6 +34,8 @@ class TemporalDepthFilter {
   camera::OrganizedCloud apply(const camera::OrganizedCloud& cloud, double t_ms,
                                const std::function<double(double)>& noise_at);
   void reset();
+  /// Samples averaged at most (TemporalParams::frames, clamped to 1-255).
+  int window() const { return params_.frames; }
   /// Samples averaged per pixel in the last output (0 = invalid).
   std::span<const std::uint8_t> counts() const { return count_; }
   /// The noise left over the valid pixels of the last output, x the noise of one frame:

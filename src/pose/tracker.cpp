@@ -7,6 +7,7 @@
 #include <span>
 #include <stdexcept>
 
+#include "pose/evaluation.hpp"
 #include "pose/render.hpp"
 
 namespace tofnav::pose {
@@ -132,10 +133,15 @@ bool InstrumentTracker::tentative(const IcpResult& icp, const Verification& v) c
 }
 
 bool InstrumentTracker::same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const {
-  const Eigen::Vector3d axis = model_->symmetry_axis.normalized();
-  const double c = std::clamp((a.linear() * axis).dot(b.linear() * axis), -1.0, 1.0);
-  return (a * model_->centre - b * model_->centre).norm() <= params_.confirm_mm &&
-         std::acos(c) * 180.0 / std::numbers::pi <= params_.confirm_deg;
+  // The evaluation's criterion, about the model's reference point.
+  const Eigen::Translation3d centre(model_->centre);
+  const PoseError e = pose_error(a * centre, b * centre, model_->symmetry_axis);
+  return e.centre_mm <= params_.confirm_mm && e.axis_deg <= params_.confirm_deg;
+}
+
+bool InstrumentTracker::other_end(const Eigen::Isometry3d& pose,
+                                  const Eigen::Vector3d& axis_camera) const {
+  return (pose.linear() * model_->symmetry_axis).dot(axis_camera) < 0;
 }
 
 bool InstrumentTracker::anchor_ok(const Verification& v) const {
@@ -216,7 +222,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       const std::span<const std::uint8_t> counts = temporal_.counts();
       std::vector<std::uint8_t> full(counts.size()), partial(counts.size());
       for (std::size_t i = 0; i < counts.size(); ++i) {
-        full[i] = counts[i] >= std::min(params_.temporal.frames, 255);
+        full[i] = counts[i] >= temporal_.window();
         partial[i] = !full[i];
       }
       smoothed = denoise_depth(averaged, noise_at, params_.denoise, partial);
@@ -226,7 +232,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
         if (full[i]) smoothed.points[i] = fine.points[i];
       }
       noise_scale = std::max(noise_scale, denoised_noise_factor(params_.denoise_averaged) /
-                                              std::sqrt(std::min(params_.temporal.frames, 255)));
+                                              std::sqrt(temporal_.window()));
     }
     noise *= noise_scale;
   } else {
@@ -329,9 +335,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       const Eigen::Vector3d found_axis = d.model_to_camera.linear() * model_->symmetry_axis;
       opposite.clear();
       for (const CandidatePose& c : d.candidates) {
-        if ((c.refined.linear() * model_->symmetry_axis).dot(found_axis) < 0) {
-          opposite.push_back(c.refined);
-        }
+        if (other_end(c.refined, found_axis)) opposite.push_back(c.refined);
       }
       // The detector polishes its candidates briefly; the pose it keeps gets a full ICP (a
       // first acquisition of a moving cup was 10+ deg off after the short polish).
@@ -403,22 +407,21 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       detector.max_depth_mm = std::min(detector.max_depth_mm, params_.max_depth_mm);
       detector.seed += 104729u + ++detections_;
       detector.accept = [&](const IcpResult& icp) {
-        return (icp.model_to_camera.linear() * model_->symmetry_axis).dot(found_axis) < 0 &&
+        return other_end(icp.model_to_camera, found_axis) &&
                accept(icp, verify(icp, cloud, depth_camera));
       };
       const Detection other = detect(*model_, cloud, depth_camera, detector, params_.normals,
                                      params_.icp, params_.verify, &around);
       std::vector<const CandidatePose*> turned;
       for (const CandidatePose& c : other.candidates) {
-        if ((c.refined.linear() * model_->symmetry_axis).dot(found_axis) < 0) turned.push_back(&c);
+        if (other_end(c.refined, found_axis)) turned.push_back(&c);
       }
       std::sort(turned.begin(), turned.end(),
                 [](const CandidatePose* a, const CandidatePose* b) { return a->rank > b->rank; });
-      std::vector<Eigen::Isometry3d> focused;
-      for (std::size_t k = 0; k < std::min<std::size_t>(turned.size(), 3); ++k) {
-        focused.push_back(turned[k]->refined);
+      // The three best first, in rank order.
+      for (std::size_t k = std::min<std::size_t>(turned.size(), 3); k-- > 0;) {
+        opposite.insert(opposite.begin(), turned[k]->refined);
       }
-      opposite.insert(opposite.begin(), focused.begin(), focused.end());
     }
   }
 
@@ -461,7 +464,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     if (!tracked) out.status = TrackStatus::unverified;
   }
 
-  // The confirmation's memory: this frame's verified pose, else its tentative ones.
+  // The confirmation's memory: this frame's tentative poses, and its verified one.
   tentative_.clear();
   if (confirming) tentative_ = std::move(chained);
   if (tracked) tentative_.push_back({out.model_to_camera, std::max(1, params_.confirm_frames)});

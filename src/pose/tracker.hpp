@@ -193,7 +193,10 @@ class InstrumentTracker {
   /// shape_ok(), and the score and the anchor at the confirmation's figures
   /// (TrackerParams::confirm_frames).
   bool tentative(const IcpResult& icp, const Verification& v) const;
+  /// Within confirm_mm / confirm_deg of each other.
   bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
+  /// `pose`'s symmetry axis points against `axis_camera` (the model's other end).
+  bool other_end(const Eigen::Isometry3d& pose, const Eigen::Vector3d& axis_camera) const;
   Verification verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
                       const camera::PinholeCamera& camera) const;
   /// The verification parameters and tolerance scale for a pose with ICP RMS `rms_mm`.

@@ -173,6 +173,34 @@ Result<std::unique_ptr<sim::SimulatedSource>> pmd224_lab_source(double distance)
   return sim::make_simulated_source(std::move(scene.value()), request.preset, options);
 }
 
+/// Runs `tracker` over the six pmd-224 lab frames at `distance`: `hints(index, truth)` gives
+/// each frame's hints, `check(index, truth, result)` sees its result. Returns the frames run.
+template <class Hints, class Check>
+int track_pmd224(double distance, InstrumentTracker& tracker, Hints hints, Check check) {
+  auto source = pmd224_lab_source(distance);
+  if (!source.ok()) {
+    ADD_FAILURE() << source.error();
+    return 0;
+  }
+  const sensor::SourceInfo info = (*source)->info();
+  const camera::RayTable rays(info.rig.depth);
+  int index = 0;
+  while (auto next = (*source)->next()) {
+    if (!next->ok()) {
+      ADD_FAILURE() << next->error();
+      break;
+    }
+    const sensor::Frame& frame = next->value();
+    const Eigen::Isometry3d truth = frame.truth->objects.at("impactor").to_camera;
+    const PoseResult r =
+        tracker.process(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm),
+                        info.rig.depth, frame.t_ms, hints(index, truth));
+    check(index, truth, r);
+    ++index;
+  }
+  return index;
+}
+
 TEST(NoisyDepth, TrackerHoldsTheTruePoseOnPmd224Frames) {
   // Every frame tracked from the true pose as prediction (no detection): the pose stays on
   // the cup. Before the self-occlusion and centre-pixel association, ICP slid 10-12 mm
@@ -222,38 +250,28 @@ TEST(NoisyDepth, AveragingStillFramesCutsTheTruePosesResidual) {
   // falls towards what 1 / sqrt(4) would give (measured 3.26 -> 1.91 mm), the pose verified.
   std::map<int, std::vector<double>> scores, rms;
   for (const int frames : {1, 4}) {
-    auto source = pmd224_lab_source(1000);
-    ASSERT_TRUE(source.ok()) << source.error();
-    const sensor::SourceInfo info = (*source)->info();
-    const camera::RayTable rays(info.rig.depth);
     TrackerParams params;
     params.temporal.frames = frames;
     params.denoise = params.denoise_averaged;  // the same smoothing and tolerance: only the
     params.confirm_frames = 0;                 // averaging differs
     InstrumentTracker tracker(test::impactor_model(), params);
-    int index = 0;
-    while (auto next = (*source)->next()) {
-      ASSERT_TRUE(next->ok()) << next->error();
-      const sensor::Frame& frame = next->value();
+    const auto held = [](int, const Eigen::Isometry3d& truth) {
       FrameHints hints;
-      hints.predicted_model_to_camera = frame.truth->objects.at("impactor").to_camera;
+      hints.predicted_model_to_camera = truth;
       hints.allow_detection = false;
-      const PoseResult r =
-          tracker.process(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm),
-                          info.rig.depth, frame.t_ms, hints);
-      std::printf("temporal %d, frame %d: %s score %.3f rms %.2f\n", frames, index,
-                  std::string(to_string(r.status)).c_str(), r.score, r.inlier_rms_mm);
-      if (index++ >= 3) {
-        scores[frames].push_back(r.score);
-        rms[frames].push_back(r.inlier_rms_mm);
-      }
-    }
+      return hints;
+    };
+    track_pmd224(1000, tracker, held,
+                 [&](int index, const Eigen::Isometry3d&, const PoseResult& r) {
+                   std::printf("temporal %d, frame %d: %s score %.3f rms %.2f\n", frames, index,
+                               std::string(to_string(r.status)).c_str(), r.score, r.inlier_rms_mm);
+                   if (index >= 3) {
+                     scores[frames].push_back(r.score);
+                     rms[frames].push_back(r.inlier_rms_mm);
+                   }
+                 });
   }
-  const auto mean = [](const std::vector<double>& v) {
-    double s = 0;
-    for (double x : v) s += x;
-    return v.empty() ? 0.0 : s / static_cast<double>(v.size());
-  };
+  const auto mean = [](const std::vector<double>& v) { return summarize(v).mean; };
   ASSERT_EQ(scores[4].size(), 3u);
   std::printf("frames 3-5: score %.3f -> %.3f, ICP rms %.2f -> %.2f mm\n", mean(scores[1]),
               mean(scores[4]), mean(rms[1]), mean(rms[4]));
@@ -267,40 +285,34 @@ TEST(NoisyDepth, AWrongEndIsNeverReported) {
   // turned 180 deg across the cup axis (about the cup centre) as the first frame's prediction.
   // The end-over-end check (TrackerParams::flip_check_every, every frame here) must never let it
   // be reported as tracking, and detection must find the right end on the frames after.
-  auto source = pmd224_lab_source(700);
-  ASSERT_TRUE(source.ok()) << source.error();
-  const sensor::SourceInfo info = (*source)->info();
-  const camera::RayTable rays(info.rig.depth);
   TrackerParams params;
   params.flip_check_every = 1;
   InstrumentTracker tracker(test::impactor_model(), params);
-  int index = 0, right = 0, checked = 0;
-  while (auto next = (*source)->next()) {
-    ASSERT_TRUE(next->ok()) << next->error();
-    const sensor::Frame& frame = next->value();
-    const Eigen::Isometry3d truth = frame.truth->objects.at("impactor").to_camera;
+  int right = 0, checked = 0;
+  const auto turned_first = [](int index, const Eigen::Isometry3d& truth) {
     FrameHints hints;
     if (index == 0) {
       Eigen::Isometry3d turn = Eigen::Isometry3d::Identity();
       turn.linear() = Eigen::AngleAxisd(180 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix();
       hints.predicted_model_to_camera = truth * turn;
     }
-    const PoseResult r =
-        tracker.process(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm),
-                        info.rig.depth, frame.t_ms, hints);
-    const PoseError e = pose_error(r.model_to_camera, truth);
-    std::printf("frame %d: %s, flip ratio %.2f%s, axis %.1f deg, centre %.1f mm\n", index,
-                std::string(to_string(r.status)).c_str(), r.flip_ratio.value_or(-1),
-                r.flipped ? " (turned)" : "", e.axis_deg, e.centre_mm);
-    checked += r.flip_ratio.has_value();
-    if (r.status == TrackStatus::tracking) {
-      EXPECT_LT(e.axis_deg, 5.0) << "frame " << index;
-      EXPECT_LT(e.centre_mm, 10.0) << "frame " << index;
-      ++right;
-    }
-    ++index;
-  }
-  EXPECT_EQ(index, 6);
+    return hints;
+  };
+  const int frames = track_pmd224(
+      700, tracker, turned_first,
+      [&](int index, const Eigen::Isometry3d& truth, const PoseResult& r) {
+        const PoseError e = pose_error(r.model_to_camera, truth);
+        std::printf("frame %d: %s, flip ratio %.2f%s, axis %.1f deg, centre %.1f mm\n", index,
+                    std::string(to_string(r.status)).c_str(), r.flip_ratio.value_or(-1),
+                    r.flipped ? " (turned)" : "", e.axis_deg, e.centre_mm);
+        checked += r.flip_ratio.has_value();
+        if (r.status == TrackStatus::tracking) {
+          EXPECT_LT(e.axis_deg, 5.0) << "frame " << index;
+          EXPECT_LT(e.centre_mm, 10.0) << "frame " << index;
+          ++right;
+        }
+      });
+  EXPECT_EQ(frames, 6);
   EXPECT_GE(right, 4);
   EXPECT_GE(checked, right);
 }
@@ -310,37 +322,28 @@ TEST(NoisyDepth, ConfirmationTakesAPoseSeenInConsecutiveFrames) {
   // then only be taken by confirmation over frames, never before the third frame, and every
   // confirmed pose must be the true one. Without confirmation nothing is tracked.
   for (const int confirm_frames : {3, 0}) {
-    auto source = pmd224_lab_source(700);
-    ASSERT_TRUE(source.ok()) << source.error();
-    const sensor::SourceInfo info = (*source)->info();
-    const camera::RayTable rays(info.rig.depth);
     TrackerParams params;
     params.min_score_smoothed = params.min_score = 1.01;
     params.min_anchor_score = params.min_anchor_score_smoothed = 1.01;
     params.confirm_frames = confirm_frames;
     InstrumentTracker tracker(test::impactor_model(), params);
-    int index = 0, confirmed = 0;
-    while (auto next = (*source)->next()) {
-      ASSERT_TRUE(next->ok()) << next->error();
-      const sensor::Frame& frame = next->value();
-      const Eigen::Isometry3d truth = frame.truth->objects.at("impactor").to_camera;
-      const PoseResult r =
-          tracker.process(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm),
-                          info.rig.depth, frame.t_ms);
-      const PoseError e = pose_error(r.model_to_camera, truth);
-      std::printf("confirm %d, frame %d: %s%s, axis %.1f deg, centre %.1f mm\n", confirm_frames,
-                  index, std::string(to_string(r.status)).c_str(),
-                  r.confirmed ? " (confirmed)" : "", e.axis_deg, e.centre_mm);
-      if (r.status == TrackStatus::tracking) {
-        EXPECT_TRUE(r.confirmed) << "frame " << index;
-        EXPECT_GE(index, confirm_frames - 1) << "frame " << index;
-        EXPECT_LT(e.axis_deg, 5.0) << "frame " << index;
-        EXPECT_LT(e.centre_mm, 10.0) << "frame " << index;
-        ++confirmed;
-      }
-      ++index;
-    }
-    EXPECT_EQ(index, 6);
+    int confirmed = 0;
+    const int frames = track_pmd224(
+        700, tracker, [](int, const Eigen::Isometry3d&) { return FrameHints{}; },
+        [&](int index, const Eigen::Isometry3d& truth, const PoseResult& r) {
+          const PoseError e = pose_error(r.model_to_camera, truth);
+          std::printf("confirm %d, frame %d: %s%s, axis %.1f deg, centre %.1f mm\n", confirm_frames,
+                      index, std::string(to_string(r.status)).c_str(),
+                      r.confirmed ? " (confirmed)" : "", e.axis_deg, e.centre_mm);
+          if (r.status == TrackStatus::tracking) {
+            EXPECT_TRUE(r.confirmed) << "frame " << index;
+            EXPECT_GE(index, confirm_frames - 1) << "frame " << index;
+            EXPECT_LT(e.axis_deg, 5.0) << "frame " << index;
+            EXPECT_LT(e.centre_mm, 10.0) << "frame " << index;
+            ++confirmed;
+          }
+        });
+    EXPECT_EQ(frames, 6);
     if (confirm_frames == 0) {
       EXPECT_EQ(confirmed, 0);
     } else {
