@@ -119,6 +119,11 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
       const Eigen::Vector3d axis = result.model_to_camera.linear() * model.symmetry_axis;
       h.topLeftCorner<3, 3>().noalias() += trace * axis * axis.transpose();
     }
+    // The lock must hold against a gradient (the spin has none): stiffer.
+    if (const double n = params.locked_direction.norm(); n > 0) {
+      const Eigen::Vector3d u = params.locked_direction / n;
+      h.bottomRightCorner<3, 3>().noalias() += 1e4 * trace * u * u.transpose();
+    }
     const Vector6d xi = h.ldlt().solve(g);
     if (!xi.allFinite()) {
       result.converged = false;

@@ -26,6 +26,10 @@ struct IcpParams {
   /// Model points hidden behind the model's own surface (the inside of the cup behind its
   /// rim) take no part (see SelfOcclusion).
   bool self_occlusion = true;
+  /// The translation along this camera-frame direction is pinned (a fit of the other
+  /// degrees of freedom at a position along it chosen elsewhere, see
+  /// TrackerParams::slide_search); zero = none.
+  Eigen::Vector3d locked_direction = Eigen::Vector3d::Zero();
 };
 
 struct IcpResult {

@@ -106,21 +106,36 @@ void InstrumentTracker::reset() {
   previous_.reset();
 }
 
+std::string_view InstrumentTracker::shape_rejection(const IcpResult& icp,
+                                                   const Verification& v) const {
+  if (v.in_view < params_.min_facing_share * static_cast<double>(model_->verify_points.size()))
+    return "in view";
+  if (icp.inliers < params_.icp.min_inliers) return "inliers";
+  if (v.support_share < params_.min_support_share) return "support";
+  if (v.violation_share > params_.max_violation_share) return "violation";
+  if (v.contour_share < params_.min_contour_share) return "contour";
+  if (v.contour < params_.min_contour_points * v.facing) return "contour points";
+  if (v.normal_spread < (denoised_ ? params_.min_normal_spread_smoothed : params_.min_normal_spread))
+    return "normal spread";
+  if ((icp.model_to_camera * model_->centre).z() > params_.max_depth_mm) return "depth";
+  if (icp.rms_mm > params_.max_rms_mm) return "rms";
+  if (v.misaligned_share > params_.max_misaligned_share) return "misaligned";
+  return {};
+}
+
 bool InstrumentTracker::shape_ok(const IcpResult& icp, const Verification& v) const {
-  return v.in_view >=
-             params_.min_facing_share * static_cast<double>(model_->verify_points.size()) &&
-         icp.inliers >= params_.icp.min_inliers && v.support_share >= params_.min_support_share &&
-         v.violation_share <= params_.max_violation_share &&
-         v.contour_share >= params_.min_contour_share &&
-         v.contour >= params_.min_contour_points * v.facing &&
-         v.normal_spread >= params_.min_normal_spread &&
-         (icp.model_to_camera * model_->centre).z() <= params_.max_depth_mm &&
-         icp.rms_mm <= params_.max_rms_mm && v.misaligned_share <= params_.max_misaligned_share;
+  return shape_rejection(icp, v).empty();
+}
+
+std::string_view InstrumentTracker::rejection(const IcpResult& icp, const Verification& v) const {
+  if (const std::string_view shape = shape_rejection(icp, v); !shape.empty()) return shape;
+  if (v.score < (denoised_ ? params_.min_score_smoothed : params_.min_score)) return "score";
+  if (!anchor_ok(v)) return "anchor";
+  return {};
 }
 
 bool InstrumentTracker::accept(const IcpResult& icp, const Verification& v) const {
-  return shape_ok(icp, v) &&
-         v.score >= (denoised_ ? params_.min_score_smoothed : params_.min_score) && anchor_ok(v);
+  return rejection(icp, v).empty();
 }
 
 bool InstrumentTracker::tentative(const IcpResult& icp, const Verification& v) const {
@@ -190,6 +205,48 @@ Verification InstrumentTracker::verify(const IcpResult& icp, const camera::Organ
   return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp, scale);
 }
 
+IcpResult InstrumentTracker::slide(const IcpResult& icp, const camera::OrganizedCloud& cloud,
+                                   const camera::PinholeCamera& camera,
+                                   const Slide& refine_locked) const {
+  if (!model_->symmetric || params_.slide_step_mm <= 0 || icp.inliers < params_.icp.min_inliers) {
+    return icp;
+  }
+  // Along the image-plane part of the axis: the depth is ICP's to measure (an end-on view's
+  // axis is nearly the line of sight, and a search along it moved the pose in depth by the
+  // noise of the evidence).
+  const Eigen::Vector3d centre = icp.model_to_camera * model_->centre;
+  const Eigen::Vector3d sight = centre.normalized();
+  const Eigen::Vector3d axis = (icp.model_to_camera.linear() * model_->symmetry_axis).normalized();
+  const Eigen::Vector3d across = axis - axis.dot(sight) * sight;
+  const double sine = across.norm();
+  const int steps = static_cast<int>(params_.slide_range_mm * sine / params_.slide_step_mm);
+  if (steps < 1) return icp;
+  const Eigen::Vector3d u = across / sine;
+  const auto shifted = [&](double d) {
+    Eigen::Isometry3d p = icp.model_to_camera;
+    p.pretranslate(d * u);
+    return p;
+  };
+  const auto [vp, scale] = verify_setup(icp.model_to_camera, icp.rms_mm);
+  const double own = verify(icp, cloud, camera).rank();
+  double best = own, best_d = 0;
+  for (int k = -steps; k <= steps; ++k) {
+    if (k == 0) continue;
+    const double d = k * params_.slide_step_mm;
+    const double r =
+        verify_pose(*model_, model_->verify_points, shifted(d), cloud, camera, vp, scale).rank();
+    if (r > best) best = r, best_d = d;
+  }
+  if (best < own + params_.slide_min_gain) return icp;
+  const IcpResult locked = refine_locked(shifted(best_d), u);
+  if (locked.inliers < params_.icp.min_inliers) return icp;
+  // The axial position is the anchor's to decide: it must be seen there, not hidden.
+  const Verification v = verify(locked, cloud, camera);
+  const bool anchor_seen = v.anchor_facing > 0 &&
+                           v.anchor_occluded < params_.min_anchor_occluded * v.anchor_facing;
+  return anchor_seen && v.rank() >= own + params_.slide_min_gain ? locked : icp;
+}
+
 PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
                                       const camera::PinholeCamera& depth_camera, double t_ms,
                                       const FrameHints& hints) {
@@ -257,14 +314,23 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   IcpParams raw_icp = params_.icp;
   raw_icp.min_gate_mm = std::max(saved.icp.min_gate_mm, 3.0 * raw_noise);
   raw_icp.initial_gate_mm = std::max(saved.icp.initial_gate_mm, 6.0 * raw_noise);
-  const Refine refine = [&](const Eigen::Isometry3d& from) {
+  const auto refine_with = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked) {
     if (!denoised_ || !params_.icp_on_raw) {
-      return refine_icp(*model_, from, cloud, depth_camera, params_.icp);
+      IcpParams p = params_.icp;
+      p.locked_direction = locked;
+      return refine_icp(*model_, from, cloud, depth_camera, p);
     }
-    IcpResult r = refine_icp(*model_, from, fit_cloud, depth_camera, raw_icp);
+    IcpParams p = raw_icp;
+    p.locked_direction = locked;
+    IcpResult r = refine_icp(*model_, from, fit_cloud, depth_camera, p);
     r.rms_mm *= noise_scale;
     return r;
   };
+  const Refine refine = [&](const Eigen::Isometry3d& from) {
+    return refine_with(from, Eigen::Vector3d::Zero());
+  };
+  const Slide refine_locked = refine_with;
+  const bool sliding = denoised_ && params_.slide_search;
   auto finish = [&](const IcpResult& icp, const Verification& v, TrackStatus status) {
     out.status = status;
     out.model_to_camera = icp.model_to_camera;
@@ -272,6 +338,9 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     out.score = v.score;
     out.inlier_rms_mm = icp.rms_mm;
     out.inliers = icp.inliers;
+    out.verification = v;
+    out.slid = false;
+    out.rejected = status == TrackStatus::tracking ? std::string_view{} : rejection(icp, v);
   };
 
   // 1. Track: ICP from the predictions, the first verified one wins.
@@ -284,19 +353,38 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   if (last_) predictions.push_back(*last_);
   bool tracked = false;
   tracking_path_ = true;
-  for (const Eigen::Isometry3d& prediction : predictions) {
-    const IcpResult icp = refine(prediction);
-    const Eigen::Vector3d moved =
-        icp.model_to_camera * model_->centre - prediction * model_->centre;
-    if (moved.norm() > params_.max_track_step_mm ||
-        angle_deg(icp.model_to_camera.linear(), prediction.linear()) > params_.max_track_step_deg) {
-      continue;
+  for (std::size_t k = 0; k < predictions.size(); ++k) {
+    const Eigen::Isometry3d& prediction = predictions[k];
+    IcpResult icp = refine(prediction);
+    const auto jumped_from_prediction = [&] {
+      const Eigen::Vector3d moved =
+          icp.model_to_camera * model_->centre - prediction * model_->centre;
+      return moved.norm() > params_.max_track_step_mm ||
+             angle_deg(icp.model_to_camera.linear(), prediction.linear()) >
+                 params_.max_track_step_deg;
+    };
+    bool jumped = jumped_from_prediction();
+    Verification v = jumped ? Verification{} : verify(icp, cloud, depth_camera);
+    bool slid = false;
+    if (sliding && params_.slide_search_tracked && !jumped && !accept(icp, v)) {
+      // A tracked pose that fails: slid along its axis?
+      const Eigen::Vector3d before = icp.model_to_camera.translation();
+      icp = slide(icp, cloud, depth_camera, refine_locked);
+      slid = icp.model_to_camera.translation() != before;
+      if (slid) {
+        jumped = jumped_from_prediction();
+        v = jumped ? Verification{} : verify(icp, cloud, depth_camera);
+      }
     }
-    const Verification v = verify(icp, cloud, depth_camera);
-    if (accept(icp, v)) {
+    if (!jumped && accept(icp, v)) {
       finish(icp, v, TrackStatus::tracking);
+      out.slid = slid;
       tracked = true;
       break;
+    }
+    if (hints.report_prediction && k == 0) {
+      finish(icp, v, TrackStatus::unverified);
+      if (jumped) out.rejected = "track step";
     }
   }
 
@@ -343,12 +431,20 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
           full.inliers >= params_.icp.min_inliers) {
         d.icp = full;
       }
+      bool slid = false;
+      if (sliding) {
+        const Eigen::Vector3d before = d.icp.model_to_camera.translation();
+        d.icp = slide(d.icp, cloud, depth_camera, refine_locked);
+        slid = d.icp.model_to_camera.translation() != before;
+      }
       const Verification v = verify(d.icp, cloud, depth_camera);
       if (accept(d.icp, v)) {
         finish(d.icp, v, TrackStatus::tracking);
+        out.slid = slid;
         tracked = true;
       } else if (!have_pose) {
         finish(d.icp, v, TrackStatus::unverified);
+        out.slid = slid;
         have_pose = true;
       }
     }
@@ -461,7 +557,10 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       tracked = false;  // tracking followed the wrong end: re-detect
       last_.reset();
     }
-    if (!tracked) out.status = TrackStatus::unverified;
+    if (!tracked) {
+      out.status = TrackStatus::unverified;
+      out.rejected = flip ? "flip" : "no flip evidence";
+    }
   }
 
   // The confirmation's memory: this frame's tentative poses, and its verified one.

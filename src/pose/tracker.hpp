@@ -9,6 +9,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -39,6 +40,9 @@ struct FrameHints {
   /// False: only track from the predictions this frame, no detection from scratch (the caller
   /// paces re-detection while the instrument is away).
   bool allow_detection = true;
+  /// Diagnostics: when no prediction verifies, the first one's refinement is reported
+  /// (`unverified`, with its rejection) unless detection reports a pose.
+  bool report_prediction = false;
 };
 
 struct PoseResult {
@@ -56,6 +60,13 @@ struct PoseResult {
   bool flipped = false;  ///< the detected pose was replaced by its end-over-end turn
   /// The pose was taken by confirmation over frames (TrackerParams::confirm_frames).
   bool confirmed = false;
+  /// The reported pose was moved along its axis by the slide search (TrackerParams::slide_search).
+  bool slid = false;
+  /// The verification of the reported pose, as the tracker judged it (its tolerances).
+  Verification verification;
+  /// Why a reported pose is not `tracking`: the first test it failed ("score", "anchor",
+  /// "violation", ..., "flip" for the end-over-end check); empty when tracking or lost.
+  std::string_view rejected;
   double ms = 0;  ///< time spent in process()
 };
 
@@ -76,6 +87,11 @@ struct TrackerParams {
   double min_contour_share = 0.5;    ///< silhouette points with background behind them
   double min_contour_points = 0.02;  ///< silhouette points tested, x camera-facing points
   double min_normal_spread = 0.12;   ///< see Verification::normal_spread
+  /// The same on a smoothed frame, where a box's edge, rounded by the noise and the smoothing,
+  /// passes for the shaft: a cylinder seen from the side spreads its normals over half a
+  /// circle (1 - 2/pi = 0.36), a 90 deg edge over a quarter (0.10). On pmd-224 at 1000 mm the
+  /// true poses spread 0.25-0.42, poses along the lab table's front edge 0.12-0.16.
+  double min_normal_spread_smoothed = 0.2;
   /// Camera-facing model points in the image, x verification points: a pose mostly outside
   /// the view is not verified.
   double min_facing_share = 0.2;
@@ -175,6 +191,18 @@ struct TrackerParams {
   /// On smoothed frames a detection's other end is also searched for by a detection around
   /// its silhouette (its best candidates with the other end join the end-over-end check).
   bool focused_flip_search = true;
+  /// The slide search, on smoothed frames with a symmetric model: ICP does not pay for model
+  /// points it moves into free space (their pairs are trimmed), so a long, thin, symmetric
+  /// model slides along its axis until its cup rests on whatever noisy depth suits it (on
+  /// pmd-224 at 1000 mm, 20-70 mm from the true pose on single frames, where the true pose
+  /// left 0 free-space violations and the slid one 31). The verification's evidence
+  /// (Verification::rank) is evaluated at axial offsets up to `slide_range_mm` in steps of
+  /// `slide_step_mm`; the best, when it beats the pose by `slide_min_gain` points, is refined
+  /// with the axial position locked (IcpParams::lock_axial) and taken when it still beats the
+  /// pose. On detections, and with `slide_search_tracked` on tracked frames too.
+  bool slide_search = true;
+  bool slide_search_tracked = false;
+  double slide_range_mm = 40, slide_step_mm = 4, slide_min_gain = 3;
 };
 
 class InstrumentTracker {
@@ -188,11 +216,20 @@ class InstrumentTracker {
  private:
   /// Every test of accept() but the score's and the anchor's.
   bool shape_ok(const IcpResult& icp, const Verification& v) const;
+  std::string_view shape_rejection(const IcpResult& icp, const Verification& v) const;
   bool accept(const IcpResult& icp, const Verification& v) const;
+  /// The first test of accept() that `icp` / `v` fails; empty when it passes.
+  std::string_view rejection(const IcpResult& icp, const Verification& v) const;
   bool anchor_ok(const Verification& v) const;
   /// shape_ok(), and the score and the anchor at the confirmation's figures
   /// (TrackerParams::confirm_frames).
   bool tentative(const IcpResult& icp, const Verification& v) const;
+  /// TrackerParams::slide_search: `icp`, or the pose at a better axial position, refined by
+  /// `refine_locked`.
+  /// ICP from a pose with the translation along a direction pinned (IcpParams::locked_direction).
+  using Slide = std::function<IcpResult(const Eigen::Isometry3d&, const Eigen::Vector3d&)>;
+  IcpResult slide(const IcpResult& icp, const camera::OrganizedCloud& cloud,
+                  const camera::PinholeCamera& camera, const Slide& refine_locked) const;
   /// Within confirm_mm / confirm_deg of each other.
   bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
   /// `pose`'s symmetry axis points against `axis_camera` (the model's other end).

@@ -76,6 +76,25 @@ TEST(PoseIcp, ConvergesFromKnownOffsets) {
   }
 }
 
+TEST(PoseIcp, ALockedDirectionStaysWhereItWasPut) {
+  // From the true pose shifted 5 mm along a direction pinned (IcpParams::locked_direction):
+  // the reference point keeps its position along it, the fit of the free degrees of freedom
+  // cannot explain the offset (the residual stays above the converged one); unlocked, the same
+  // start converges to the truth (ConvergesFromKnownOffsets).
+  const BoxScene s;
+  const Eigen::Vector3d u = Eigen::Vector3d(1, 0.5, -0.3).normalized();
+  const Eigen::Isometry3d start = perturbed(s.truth, 5.0 * u, {0, 1, 0}, 2);
+  IcpParams locked;
+  locked.locked_direction = 3.0 * u;  // any length
+  const IcpResult r = refine_icp(s.model, start, s.cloud, s.cam, locked);
+  const IcpResult free = refine_icp(s.model, start, s.cloud, s.cam);
+  const Eigen::Vector3d c0 = start * s.model.centre, c1 = r.model_to_camera * s.model.centre;
+  EXPECT_NEAR(u.dot(c1 - c0), 0.0, 0.01);
+  EXPECT_GT(r.inliers, 300);
+  EXPECT_GT(r.rms_mm, 10 * free.rms_mm);
+  EXPECT_LT((free.model_to_camera.translation() - s.truth.translation()).norm(), 0.1);
+}
+
 TEST(PoseIcp, FailsCleanlyWithNothingToMatch) {
   const BoxScene s;
   camera::OrganizedCloud empty = s.cloud;

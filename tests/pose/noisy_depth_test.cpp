@@ -158,13 +158,14 @@ TEST(Denoise, SmoothsOnlyTheSelectedPixels) {
                std::invalid_argument);
 }
 
-/// Six `lab` frames of pmd-224 at `distance` with the simulator's random noise only (its
+/// `frames` `lab` frames of pmd-224 at `distance` with the simulator's random noise only (its
 /// systematic distance error is the distance calibration's job).
-Result<std::unique_ptr<sim::SimulatedSource>> pmd224_lab_source(double distance) {
+Result<std::unique_ptr<sim::SimulatedSource>> pmd224_lab_source(double distance,
+                                                                int frames = 6) {
   sim::SceneRequest request;
   request.preset = "pmd-224";
   request.distance_mm = distance;
-  request.frames = 6;
+  request.frames = frames;
   request.color = false;
   sim::RenderOptions options = sim::render_options(request);
   options.systematic_error = false;
@@ -173,11 +174,13 @@ Result<std::unique_ptr<sim::SimulatedSource>> pmd224_lab_source(double distance)
   return sim::make_simulated_source(std::move(scene.value()), request.preset, options);
 }
 
-/// Runs `tracker` over the six pmd-224 lab frames at `distance`: `hints(index, truth)` gives
-/// each frame's hints, `check(index, truth, result)` sees its result. Returns the frames run.
+/// Runs `tracker` over the pmd-224 lab frames `first` .. `first` + 5 at `distance` (the
+/// lab scene's orientation blocks are 10 frames long): `hints(index, truth)` gives each
+/// frame's hints, `check(index, truth, result)` sees its result. Returns the frames run.
 template <class Hints, class Check>
-int track_pmd224(double distance, InstrumentTracker& tracker, Hints hints, Check check) {
-  auto source = pmd224_lab_source(distance);
+int track_pmd224(double distance, InstrumentTracker& tracker, Hints hints, Check check,
+                 int first = 0) {
+  auto source = pmd224_lab_source(distance, first + 6);
   if (!source.ok()) {
     ADD_FAILURE() << source.error();
     return 0;
@@ -191,6 +194,7 @@ int track_pmd224(double distance, InstrumentTracker& tracker, Hints hints, Check
       break;
     }
     const sensor::Frame& frame = next->value();
+    if (frame.index < first) continue;
     const Eigen::Isometry3d truth = frame.truth->objects.at("impactor").to_camera;
     const PoseResult r =
         tracker.process(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm),
@@ -350,6 +354,66 @@ TEST(NoisyDepth, ConfirmationTakesAPoseSeenInConsecutiveFrames) {
       EXPECT_GE(confirmed, 3) << "frames 2-5: the candidate re-found frame after frame";
     }
   }
+}
+
+}  // namespace
+}  // namespace tofnav::pose
+
+namespace tofnav::pose {
+namespace {
+
+TEST(NoisyDepth, SlideSearchPutsTheCupBackOnItsAxis) {
+  // The lab block with the cup axis 45 deg from the line of sight, pmd-224 at 1000 mm: every
+  // frame tracked (no detection) from the true pose slid 25 mm along the cup axis. ICP does
+  // not pay for the model points it leaves in free space and keeps the slide; the slide
+  // search (TrackerParams::slide_search_tracked) puts the cup back where the depth has it
+  // once the temporal averaging has filled its window (frames 3-5; before it, single
+  // frames' ICP carries the pose out of the search's reach: 56 mm on the first).
+  std::map<bool, std::vector<double>> centre;
+  std::map<bool, int> tracked, filled_right;
+  for (const bool sliding : {false, true}) {
+    TrackerParams params;
+    params.slide_search_tracked = sliding;
+    params.confirm_frames = 0;
+    InstrumentTracker tracker(test::impactor_model(), params);
+    const auto slid = [](int, const Eigen::Isometry3d& truth) {
+      FrameHints hints;
+      Eigen::Isometry3d start = truth;
+      start.pretranslate(25.0 * (truth.linear() * Eigen::Vector3d::UnitZ()));
+      hints.predicted_model_to_camera = start;
+      hints.allow_detection = false;
+      hints.report_prediction = true;
+      return hints;
+    };
+    track_pmd224(
+        1000, tracker, slid,
+        [&](int index, const Eigen::Isometry3d& truth, const PoseResult& r) {
+          const PoseError e = pose_error(r.model_to_camera, truth);
+          std::printf("slide search %d, frame %d: %s%s%s, axis %.2f deg, centre %.1f mm%s\n",
+                      int(sliding), index, std::string(to_string(r.status)).c_str(),
+                      r.rejected.empty() ? "" : ": ", std::string(r.rejected).c_str(), e.axis_deg,
+                      e.centre_mm, r.slid ? " (slid)" : "");
+          centre[sliding].push_back(e.centre_mm);
+          // The model sticking out into free space is what fails.
+          if (!sliding) {
+            EXPECT_EQ(r.rejected, "violation") << "frame " << index;
+          }
+          if (r.status != TrackStatus::tracking) return;
+          ++tracked[sliding];
+          EXPECT_LE(e.centre_mm, 10.0) << "a wrong pose verified, frame " << index;
+          EXPECT_LE(e.axis_deg, 5.0) << "a wrong pose verified, frame " << index;
+          filled_right[sliding] += index >= 3;
+        },
+        40);
+  }
+  ASSERT_EQ(centre[true].size(), 6u);
+  const ErrorStats off = summarize(centre[false]), on = summarize(centre[true]);
+  std::printf("centre error: without %.1f mm (max %.1f), with the slide search %.1f (max %.1f)\n",
+              off.mean, off.max, on.mean, on.max);
+  EXPECT_EQ(tracked[false], 0) << "ICP alone took the slid pose back: nothing to test";
+  EXPECT_GT(off.mean, 20.0) << "ICP alone took the slid pose back: nothing to test";
+  EXPECT_EQ(filled_right[true], 3);
+  EXPECT_LT(on.mean, 0.5 * off.mean);
 }
 
 }  // namespace

@@ -32,13 +32,15 @@ inline std::string fmt3(const Eigen::Vector3d& v) {
 }
 
 /// The scene's frame source; TOFNAV_POSE_SYSTEMATIC=0 renders it without the ToF systematic
-/// distance error (wiggling, offset, trend), the random noise kept: a diagnostic switch.
+/// distance error (wiggling, offset, trend), the random noise kept, and TOFNAV_POSE_NOISE=0 without the random noise: diagnostic switches.
 inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest& request) {
   auto scene = sim::build_scene(request);
   if (!scene.ok()) throw std::runtime_error(scene.error());
   sim::RenderOptions options = sim::render_options(request);
   if (const char* env = std::getenv("TOFNAV_POSE_SYSTEMATIC"); env && std::string(env) == "0")
     options.systematic_error = false;
+  if (const char* env = std::getenv("TOFNAV_POSE_NOISE"); env && std::string(env) == "0")
+    options.random_noise = false;
   auto source = sim::make_source(std::move(*scene), request.preset, options);
   if (!source.ok()) throw std::runtime_error(source.error());
   return std::move(*source);
@@ -48,12 +50,14 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
 /// Diagnostic switches: TOFNAV_POSE_SEED sets the detector's random seed (the figures of a
 /// noisy sensor vary with it: measure more than one), TOFNAV_POSE_CONFIRM the confirmation
 /// over frames (TrackerParams::confirm_frames), TOFNAV_POSE_FOCUSED=0 turns the focused
-/// search for the other end off (TrackerParams::focused_flip_search), TOFNAV_POSE_TEMPORAL the
+/// search for the other end off (TrackerParams::focused_flip_search), TOFNAV_POSE_SLIDE the slide
+/// search (0 off, 1 on detections, 2 on tracked frames too), TOFNAV_POSE_TEMPORAL the
 /// temporal averaging's window (TrackerParams::temporal, 1 = off), TOFNAV_POSE_ICP_AVERAGED=0
-/// fits ICP to the raw depth, TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing
+/// fits ICP to the raw depth, TOFNAV_POSE_ICP_RADIUS sets its association window, TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing
 /// of averaged pixels (TrackerParams::denoise_averaged), TOFNAV_POSE_ROUNDS the detection
 /// rounds on smoothed frames (TrackerParams::detection_rounds_smoothed); with TOFNAV_POSE_VERBOSE,
-/// TOFNAV_POSE_PIXELS prints the pixel comparison (compare_explanations) of the estimate and
+/// TOFNAV_POSE_ORACLE tracks each frame from its true pose on a copy of the tracker (where
+/// ICP takes the truth, and why it fails verification), TOFNAV_POSE_PIXELS prints the pixel comparison (compare_explanations) of the estimate and
 /// the truth at three tolerance scales.
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
   if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
@@ -74,6 +78,13 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   if (const char* env = std::getenv("TOFNAV_POSE_ICP_AVERAGED")) {
     params.icp_on_averaged = std::atoi(env) != 0;
   }
+  if (const char* env = std::getenv("TOFNAV_POSE_ICP_RADIUS")) {
+    params.icp.search_radius_px = std::atoi(env);
+  }
+  if (const char* env = std::getenv("TOFNAV_POSE_SLIDE")) {
+    params.slide_search = std::atoi(env) >= 1;
+    params.slide_search_tracked = std::atoi(env) >= 2;
+  }
   if (const char* env = std::getenv("TOFNAV_POSE_FOCUSED")) {
     params.focused_flip_search = std::atoi(env) != 0;
   }
@@ -86,22 +97,53 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
     const sensor::Frame& frame = next->value();
     const camera::OrganizedCloud cloud =
         camera::backproject(frame.depth, rays, info.rig.depth_unit_mm);
-    const PoseResult r = tracker.process(cloud, info.rig.depth, frame.t_ms);
     const sensor::ObjectTruth* truth = nullptr;
     if (frame.truth) {
       auto it = frame.truth->objects.find("impactor");
       if (it != frame.truth->objects.end()) truth = &it->second;
     }
+    if (std::getenv("TOFNAV_POSE_ORACLE") != nullptr && truth) {
+      // Where tracking from the true pose goes, on a copy of the tracker (same history).
+      InstrumentTracker oracle = tracker;
+      FrameHints hints;
+      hints.predicted_model_to_camera = truth->to_camera;
+      hints.allow_detection = false;
+      hints.report_prediction = true;
+      const PoseResult o = oracle.process(cloud, info.rig.depth, frame.t_ms, hints);
+      const PoseError e = pose_error(o.model_to_camera, truth->to_camera);
+      const Verification& v = o.verification;
+      std::printf(
+          "oracle %d %s%s%s score %.2f rms %.2f axis %.2f centre %.2f | support %.2f viol %.3f "
+          "contour %.2f (%d) spread %.2f mis %.2f anchor %.2f (%d/%d of %d)\n",
+          frame.index, std::string(to_string(o.status)).c_str(), o.rejected.empty() ? "" : ": ",
+          std::string(o.rejected).c_str(), o.score, o.inlier_rms_mm, e.axis_deg, e.centre_mm,
+          v.support_share, v.violation_share, v.contour_share, v.contour, v.normal_spread,
+          v.misaligned_share, v.anchor_score, v.anchor_supported, v.anchor_facing,
+          v.anchor_in_view);
+    }
+    const PoseResult r = tracker.process(cloud, info.rig.depth, frame.t_ms);
     evaluation.add(r.status, r.model_to_camera, truth ? &truth->to_camera : nullptr,
                    truth ? truth->visible_fraction : 0.0, r.ms);
     if (std::getenv("TOFNAV_POSE_VERBOSE") != nullptr && truth) {
       const PoseError e = pose_error(r.model_to_camera, truth->to_camera);
       std::printf(
           "frame %d %s redet %d score %.2f rms %.2f inl %d axis %.2f centre %.2f vis %.2f ms "
-          "%.1f flip %.2f%s\n",
+          "%.1f flip %.2f%s%s%s\n",
           frame.index, std::string(to_string(r.status)).c_str(), int(r.redetected), r.score,
           r.inlier_rms_mm, r.inliers, e.axis_deg, e.centre_mm, truth->visible_fraction, r.ms,
-          r.flip_ratio.value_or(-1), r.flipped ? " turned" : "");
+          r.flip_ratio.value_or(-1), r.flipped ? " turned" : r.slid ? " slid" : "", r.rejected.empty() ? "" : " rejected: ",
+          std::string(r.rejected).c_str());
+      {
+        const Verification& v = r.verification;
+        std::printf(
+            "   tracker's: facing %d supported %d violated %d occluded %d | support %.2f viol "
+            "%.3f contour %.2f (%d) spread %.2f mis %.2f anchor %.2f (%d/%d of %d, occluded %d "
+            "near %d)\n",
+            v.facing, v.supported, v.violated, v.occluded, v.support_share, v.violation_share,
+            v.contour_share, v.contour, v.normal_spread, v.misaligned_share, v.anchor_score,
+            v.anchor_supported, v.anchor_facing, v.anchor_in_view, v.anchor_occluded,
+            v.anchor_occluded_near);
+      }
       const Eigen::Vector3d truth_axis =
           truth->to_camera.linear() * impactor_model()->symmetry_axis.normalized();
       std::printf("   est t %s axis %s | truth t %s axis %s\n",
