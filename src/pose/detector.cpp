@@ -230,6 +230,7 @@ Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
     polish.initial_gate_mm = std::max(icp_params.min_gate_mm, 3.0 * icp.rms_mm);
     icp = refine_icp(model, icp.model_to_camera, cloud, camera, polish);
     if (icp.inliers < icp_params.min_inliers) return false;
+    if (params.adjust) icp = params.adjust(icp);
     const Verification v =
         verify_pose(model, model.verify_points, icp.model_to_camera, cloud, camera, verify_params);
     const double rank = detection_rank(model, v);

@@ -47,6 +47,9 @@ struct DetectorParams {
   /// at each early-exit check the best unrefined candidate is refined, and once one passes
   /// the search runs `confirm_iterations` more for a better one, then stops.
   std::function<bool(const IcpResult&)> accept;
+  /// When set, applied to each refined candidate before its verification (the tracker's
+  /// slide search along a symmetric model's axis).
+  std::function<IcpResult(const IcpResult&)> adjust;
   int confirm_iterations = 150;
 };
 

@@ -314,22 +314,28 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   IcpParams raw_icp = params_.icp;
   raw_icp.min_gate_mm = std::max(saved.icp.min_gate_mm, 3.0 * raw_noise);
   raw_icp.initial_gate_mm = std::max(saved.icp.initial_gate_mm, 6.0 * raw_noise);
-  const auto refine_with = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked) {
-    if (!denoised_ || !params_.icp_on_raw) {
-      IcpParams p = params_.icp;
-      p.locked_direction = locked;
-      return refine_icp(*model_, from, cloud, depth_camera, p);
-    }
-    IcpParams p = raw_icp;
+  // `quick`: a few iterations on the verification points (a detection's candidates).
+  const auto refine_with = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked,
+                               bool quick) {
+    const bool raw = denoised_ && params_.icp_on_raw;
+    IcpParams p = raw ? raw_icp : params_.icp;
     p.locked_direction = locked;
-    IcpResult r = refine_icp(*model_, from, fit_cloud, depth_camera, p);
-    r.rms_mm *= noise_scale;
+    if (quick) p.max_iterations = std::min(p.max_iterations, params_.slide_candidate_iterations);
+    IcpResult r = refine_icp(*model_, from, raw ? fit_cloud : cloud, depth_camera, p, nullptr,
+                             quick ? &model_->verify_points : nullptr);
+    if (raw) r.rms_mm *= noise_scale;
     return r;
   };
   const Refine refine = [&](const Eigen::Isometry3d& from) {
-    return refine_with(from, Eigen::Vector3d::Zero());
+    return refine_with(from, Eigen::Vector3d::Zero(), false);
   };
-  const Slide refine_locked = refine_with;
+  const Slide refine_locked = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked) {
+    return refine_with(from, locked, false);
+  };
+  const Slide refine_locked_quick = [&](const Eigen::Isometry3d& from,
+                                        const Eigen::Vector3d& locked) {
+    return refine_with(from, locked, true);
+  };
   const bool sliding = denoised_ && params_.slide_search;
   auto finish = [&](const IcpResult& icp, const Verification& v, TrackStatus status) {
     out.status = status;
@@ -408,6 +414,11 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       DetectorParams detector = params_.detector;
       detector.max_depth_mm = std::min(detector.max_depth_mm, params_.max_depth_mm);
       detector.seed += static_cast<std::uint64_t>(attempt) * 7919u + ++detections_;
+      if (sliding && params_.slide_search_candidates) {
+        detector.adjust = [&](const IcpResult& icp) {
+          return slide(icp, cloud, depth_camera, refine_locked_quick);
+        };
+      }
       detector.accept = [&](const IcpResult& icp) {
         const Verification v = verify(icp, cloud, depth_camera);
         if (accept(icp, v)) return true;
@@ -549,9 +560,14 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
         // The depth alone cannot tell the ends apart; the silhouette may (a free-standing
         // instrument's outline against its background): detection's rank decides when it
         // clearly prefers the pose.
+        // Not for a pose the slide search placed: it was moved to where the evidence is
+        // best, its turn was not, and the ranks are no longer comparable (at 700 mm a pose
+        // turned end over end, its cup on the handle, won the ranks and was held five frames).
         const double own_rank = detection_rank(*model_, flip->own_verification);
         const double other_rank = detection_rank(*model_, flip->best_verification);
-        if (!(own_rank > 0 && other_rank < params_.max_flip_ratio * own_rank)) tracked = false;
+        if (out.slid || !(own_rank > 0 && other_rank < params_.max_flip_ratio * own_rank)) {
+          tracked = false;
+        }
       }
     } else if (flip->ratio() >= params_.max_tracked_flip_ratio) {
       tracked = false;  // tracking followed the wrong end: re-detect

@@ -202,6 +202,10 @@ struct TrackerParams {
   /// pose. On detections, and with `slide_search_tracked` on tracked frames too.
   bool slide_search = true;
   bool slide_search_tracked = false;
+  /// The slide search on every candidate a detection refines, before its verification
+  /// (slide_search alone: on the pose the detection keeps).
+  bool slide_search_candidates = true;
+  int slide_candidate_iterations = 8;  ///< the locked ICP's, on a candidate (verification points)
   double slide_range_mm = 40, slide_step_mm = 4, slide_min_gain = 3;
 };
 

@@ -51,7 +51,8 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
 /// noisy sensor vary with it: measure more than one), TOFNAV_POSE_CONFIRM the confirmation
 /// over frames (TrackerParams::confirm_frames), TOFNAV_POSE_FOCUSED=0 turns the focused
 /// search for the other end off (TrackerParams::focused_flip_search), TOFNAV_POSE_SLIDE the slide
-/// search (0 off, 1 on detections, 2 on tracked frames too), TOFNAV_POSE_TEMPORAL the
+/// search (0 off, 1 on detections, 2 on tracked frames too, 3 on
+/// every detection candidate, 4 with the full ICP there), TOFNAV_POSE_TEMPORAL the
 /// temporal averaging's window (TrackerParams::temporal, 1 = off), TOFNAV_POSE_ICP_AVERAGED=0
 /// fits ICP to the raw depth, TOFNAV_POSE_ICP_RADIUS sets its association window, TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing
 /// of averaged pixels (TrackerParams::denoise_averaged), TOFNAV_POSE_ROUNDS the detection
@@ -83,7 +84,9 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   }
   if (const char* env = std::getenv("TOFNAV_POSE_SLIDE")) {
     params.slide_search = std::atoi(env) >= 1;
-    params.slide_search_tracked = std::atoi(env) >= 2;
+    params.slide_search_tracked = std::atoi(env) == 2;
+    params.slide_search_candidates = std::atoi(env) >= 3;
+    if (std::atoi(env) == 4) params.slide_candidate_iterations = params.icp.max_iterations;
   }
   if (const char* env = std::getenv("TOFNAV_POSE_FOCUSED")) {
     params.focused_flip_search = std::atoi(env) != 0;
