@@ -560,12 +560,14 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
         // The depth alone cannot tell the ends apart; the silhouette may (a free-standing
         // instrument's outline against its background): detection's rank decides when it
         // clearly prefers the pose.
-        // Not for a pose the slide search placed: it was moved to where the evidence is
-        // best, its turn was not, and the ranks are no longer comparable (at 700 mm a pose
-        // turned end over end, its cup on the handle, won the ranks and was held five frames).
+        // A pose the slide search placed must at least explain the depth as well as its turn
+        // does: it was moved to where the evidence is best, its turn was not (at 700 mm a pose
+        // turned end over end, its cup on the handle, turn ratio 1.14, won the ranks and was
+        // held five frames).
         const double own_rank = detection_rank(*model_, flip->own_verification);
         const double other_rank = detection_rank(*model_, flip->best_verification);
-        if (out.slid || !(own_rank > 0 && other_rank < params_.max_flip_ratio * own_rank)) {
+        if ((out.slid && flip->ratio() >= 1.0) ||
+            !(own_rank > 0 && other_rank < params_.max_flip_ratio * own_rank)) {
           tracked = false;
         }
       }
