@@ -138,6 +138,7 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
       if (r.instrument_foreground_share.value_or(0) < config_.background.min_foreground_share) {
         // Resting on static background: not the instrument. Search afresh next frame.
         r.instrument.status = TrackStatus::unverified;
+        r.instrument.rejected = "foreground share";
         instrument_->reset();
       }
     }
@@ -157,6 +158,7 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
                                    std::max(0.0, frame.t_ms - accepted_t_ms_) / 1000.0;
         if (step > allowed) {
           r.instrument.status = TrackStatus::unverified;  // no hand turns the cup that fast
+          r.instrument.rejected = "turn rate";
           instrument_->reset();
         }
       }
@@ -179,7 +181,10 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
                     config_.acquisition.confirm_rate_deg_s * dt / 1000.0;
         previous_axis_ = axis;
         previous_t_ms_ = frame.t_ms;
-        if (!confirmed) r.instrument.status = TrackStatus::unverified;  // not yet confirmed
+        if (!confirmed) {
+          r.instrument.status = TrackStatus::unverified;  // not yet confirmed
+          r.instrument.rejected = "acquisition";
+        }
       } else {
         previous_axis_.reset();
       }

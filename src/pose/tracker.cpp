@@ -107,7 +107,7 @@ void InstrumentTracker::reset() {
 }
 
 std::string_view InstrumentTracker::shape_rejection(const IcpResult& icp,
-                                                   const Verification& v) const {
+                                                    const Verification& v) const {
   if (v.in_view < params_.min_facing_share * static_cast<double>(model_->verify_points.size()))
     return "in view";
   if (icp.inliers < params_.icp.min_inliers) return "inliers";
@@ -115,7 +115,8 @@ std::string_view InstrumentTracker::shape_rejection(const IcpResult& icp,
   if (v.violation_share > params_.max_violation_share) return "violation";
   if (v.contour_share < params_.min_contour_share) return "contour";
   if (v.contour < params_.min_contour_points * v.facing) return "contour points";
-  if (v.normal_spread < (denoised_ ? params_.min_normal_spread_smoothed : params_.min_normal_spread))
+  if (v.normal_spread <
+      (denoised_ ? params_.min_normal_spread_smoothed : params_.min_normal_spread))
     return "normal spread";
   if ((icp.model_to_camera * model_->centre).z() > params_.max_depth_mm) return "depth";
   if (icp.rms_mm > params_.max_rms_mm) return "rms";
@@ -242,8 +243,8 @@ IcpResult InstrumentTracker::slide(const IcpResult& icp, const camera::Organized
   if (locked.inliers < params_.icp.min_inliers) return icp;
   // The axial position is the anchor's to decide: it must be seen there, not hidden.
   const Verification v = verify(locked, cloud, camera);
-  const bool anchor_seen = v.anchor_facing > 0 &&
-                           v.anchor_occluded < params_.min_anchor_occluded * v.anchor_facing;
+  const bool anchor_seen =
+      v.anchor_facing > 0 && v.anchor_occluded < params_.min_anchor_occluded * v.anchor_facing;
   return anchor_seen && v.rank() >= own + params_.slide_min_gain ? locked : icp;
 }
 

@@ -65,7 +65,8 @@ struct PoseResult {
   /// The verification of the reported pose, as the tracker judged it (its tolerances).
   Verification verification;
   /// Why a reported pose is not `tracking`: the first test it failed ("score", "anchor",
-  /// "violation", ..., "flip" for the end-over-end check); empty when tracking or lost.
+  /// "violation", ..., "flip" for the end-over-end check, "track step"); empty when tracking or
+  /// lost. The pipeline adds its own: "foreground share", "turn rate", "acquisition".
   std::string_view rejected;
   double ms = 0;  ///< time spent in process()
 };

@@ -160,8 +160,7 @@ TEST(Denoise, SmoothsOnlyTheSelectedPixels) {
 
 /// `frames` `lab` frames of pmd-224 at `distance` with the simulator's random noise only (its
 /// systematic distance error is the distance calibration's job).
-Result<std::unique_ptr<sim::SimulatedSource>> pmd224_lab_source(double distance,
-                                                                int frames = 6) {
+Result<std::unique_ptr<sim::SimulatedSource>> pmd224_lab_source(double distance, int frames = 6) {
   sim::SceneRequest request;
   request.preset = "pmd-224";
   request.distance_mm = distance;

@@ -32,7 +32,8 @@ inline std::string fmt3(const Eigen::Vector3d& v) {
 }
 
 /// The scene's frame source; TOFNAV_POSE_SYSTEMATIC=0 renders it without the ToF systematic
-/// distance error (wiggling, offset, trend), the random noise kept, and TOFNAV_POSE_NOISE=0 without the random noise: diagnostic switches.
+/// distance error (wiggling, offset, trend), the random noise kept, and TOFNAV_POSE_NOISE=0 without
+/// the random noise: diagnostic switches.
 inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest& request) {
   auto scene = sim::build_scene(request);
   if (!scene.ok()) throw std::runtime_error(scene.error());
@@ -54,12 +55,13 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
 /// search (0 off, 1 on detections, 2 on tracked frames too, 3 on
 /// every detection candidate, 4 with the full ICP there), TOFNAV_POSE_TEMPORAL the
 /// temporal averaging's window (TrackerParams::temporal, 1 = off), TOFNAV_POSE_ICP_AVERAGED=0
-/// fits ICP to the raw depth, TOFNAV_POSE_ICP_RADIUS sets its association window, TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing
-/// of averaged pixels (TrackerParams::denoise_averaged), TOFNAV_POSE_ROUNDS the detection
-/// rounds on smoothed frames (TrackerParams::detection_rounds_smoothed); with TOFNAV_POSE_VERBOSE,
-/// TOFNAV_POSE_ORACLE tracks each frame from its true pose on a copy of the tracker (where
-/// ICP takes the truth, and why it fails verification), TOFNAV_POSE_PIXELS prints the pixel comparison (compare_explanations) of the estimate and
-/// the truth at three tolerance scales.
+/// fits ICP to the raw depth, TOFNAV_POSE_ICP_RADIUS sets its association window,
+/// TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing of averaged pixels
+/// (TrackerParams::denoise_averaged), TOFNAV_POSE_ROUNDS the detection rounds on smoothed frames
+/// (TrackerParams::detection_rounds_smoothed); with TOFNAV_POSE_VERBOSE, TOFNAV_POSE_ORACLE tracks
+/// each frame from its true pose on a copy of the tracker (where ICP takes the truth, and why it
+/// fails verification), TOFNAV_POSE_PIXELS prints the pixel comparison (compare_explanations) of
+/// the estimate and the truth at three tolerance scales.
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
   if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
     params.detector.seed = std::strtoull(env, nullptr, 10);
@@ -134,8 +136,11 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
           "%.1f flip %.2f%s%s%s\n",
           frame.index, std::string(to_string(r.status)).c_str(), int(r.redetected), r.score,
           r.inlier_rms_mm, r.inliers, e.axis_deg, e.centre_mm, truth->visible_fraction, r.ms,
-          r.flip_ratio.value_or(-1), r.flipped ? " turned" : r.slid ? " slid" : "", r.rejected.empty() ? "" : " rejected: ",
-          std::string(r.rejected).c_str());
+          r.flip_ratio.value_or(-1),
+          r.flipped ? " turned"
+          : r.slid  ? " slid"
+                    : "",
+          r.rejected.empty() ? "" : " rejected: ", std::string(r.rejected).c_str());
       {
         const Verification& v = r.verification;
         std::printf(

@@ -2,7 +2,8 @@
 // [--json OUT.jsonl] [--report OUT.json]: tracks the cup impactor (issue 4) and the marker tools,
 // the pelvic DRF among them (issue 5), in every frame of a recording, through the same
 // pipeline::Pipeline as `tofnav navigate`. One JSON line per frame, with `reference_to_camera` (the
-// DRF, filtered) and `impactor_to_reference` when both are tracked in that frame; with ground truth
+// DRF, filtered), `impactor_to_reference` when both are tracked in that frame and `rejected` (why
+// an `unverified` pose was not taken, see pose::PoseResult::rejected); with ground truth
 // in DIR, a report of recognition, false poses, axis and centre errors, the DRF's rotation (deg)
 // and translation (mm) errors and timing.
 #include <cstdio>
@@ -107,6 +108,7 @@ int run(const Options& o) {
           {"score", r.score},
           {"inlier_rms_mm", r.inlier_rms_mm},
           {"ms", r.ms},
+          {"rejected", std::string(r.rejected)},
           {"reference_status", std::string(to_string(f.reference_status))},
           {"reference_to_camera", pose_json(f.reference_to_camera)},
           {"reference_fre_mm", f.reference_fre_mm},
