@@ -54,6 +54,9 @@ TEST(TrackCommand, ReportsTheReferenceAndTheImpactorRelativeToIt) {
       EXPECT_TRUE(j.contains(key)) << key << " missing in " << line;
     ASSERT_EQ(j["reference_to_camera"].size(), 16u);
     EXPECT_TRUE(j["tools"].contains("pelvic-drf"));
+    // Why an unverified pose was not taken; nothing to say for a tracked or lost one.
+    ASSERT_TRUE(j.contains("rejected")) << line;
+    EXPECT_EQ(j["rejected"] == "", j["status"] != "unverified") << line;
     const bool ref = j["reference_status"] == "tracking";
     reference_tracked += ref;
     if (ref && j["status"] == "tracking") {
