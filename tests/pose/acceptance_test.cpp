@@ -150,23 +150,32 @@ TEST(PoseAcceptance, LabPmd224Corrected) {
   }
 }
 
+/// TOFNAV_POSE_PRESET runs the occlusion and handheld scenes on another sensor (diagnostics:
+/// their acceptance is azure-nfov's).
+std::string scene_preset() {
+  const char* env = std::getenv("TOFNAV_POSE_PRESET");
+  return env != nullptr ? env : "azure-nfov";
+}
+
 TEST(PoseAcceptance, Occlusion30) {
   sim::SceneRequest request;
+  request.preset = scene_preset();
   request.scene = "occlusion";
   request.occlusion = 0.3;
   request.frames = frames_for(100);
   const EvaluationReport r = test::run_scene(request);
-  test::print_report("occlusion 30 % azure-nfov 700", r);
+  test::print_report("occlusion 30 % " + request.preset + " 700", r);
   EXPECT_GE(r.recognition_rate, 0.98);
   EXPECT_LE(r.false_pose_rate, 0.005);
 }
 
 TEST(PoseAcceptance, Handheld) {
   sim::SceneRequest request;
+  request.preset = scene_preset();
   request.scene = "handheld";
   request.frames = frames_for(100);
   const EvaluationReport r = test::run_scene(request);
-  test::print_report("handheld azure-nfov", r);
+  test::print_report("handheld " + request.preset, r);
   EXPECT_GE(r.recognition_rate, 0.97);
 }
 
