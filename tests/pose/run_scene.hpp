@@ -53,15 +53,15 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
 /// over frames (TrackerParams::confirm_frames), TOFNAV_POSE_FOCUSED=0 turns the focused
 /// search for the other end off (TrackerParams::focused_flip_search), TOFNAV_POSE_SLIDE the slide
 /// search (0 off, 1 on detections, 2 on tracked frames too, 3 on
-/// every detection candidate, 4 with the full ICP there), TOFNAV_POSE_TEMPORAL the
-/// temporal averaging's window (TrackerParams::temporal, 1 = off), TOFNAV_POSE_ICP_AVERAGED=0
-/// fits ICP to the raw depth, TOFNAV_POSE_ICP_RADIUS sets its association window,
-/// TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing of averaged pixels
-/// (TrackerParams::denoise_averaged), TOFNAV_POSE_ROUNDS the detection rounds on smoothed frames
-/// (TrackerParams::detection_rounds_smoothed); with TOFNAV_POSE_VERBOSE, TOFNAV_POSE_ORACLE tracks
-/// each frame from its true pose on a copy of the tracker (where ICP takes the truth, and why it
-/// fails verification), TOFNAV_POSE_PIXELS prints the pixel comparison (compare_explanations) of
-/// the estimate and the truth at three tolerance scales.
+/// every detection candidate, 4 with the full ICP there), TOFNAV_POSE_SLIDE_RANGE its range (mm),
+/// TOFNAV_POSE_TEMPORAL the temporal averaging's window (TrackerParams::temporal, 1 = off),
+/// TOFNAV_POSE_ICP_AVERAGED=0 fits ICP to the raw depth, TOFNAV_POSE_ICP_RADIUS sets its
+/// association window, TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing of averaged
+/// pixels (TrackerParams::denoise_averaged), TOFNAV_POSE_ROUNDS the detection rounds on smoothed
+/// frames (TrackerParams::detection_rounds_smoothed); with TOFNAV_POSE_VERBOSE, TOFNAV_POSE_ORACLE
+/// tracks each frame from its true pose on a copy of the tracker (where ICP takes the truth, and
+/// why it fails verification), TOFNAV_POSE_PIXELS prints the pixel comparison
+/// (compare_explanations) of the estimate and the truth at three tolerance scales.
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
   if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
     params.detector.seed = std::strtoull(env, nullptr, 10);
@@ -89,6 +89,9 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
     params.slide_search_tracked = std::atoi(env) == 2;
     params.slide_search_candidates = std::atoi(env) >= 3;
     if (std::atoi(env) == 4) params.slide_candidate_iterations = params.icp.max_iterations;
+  }
+  if (const char* env = std::getenv("TOFNAV_POSE_SLIDE_RANGE")) {
+    params.slide_range_mm = std::atof(env);
   }
   if (const char* env = std::getenv("TOFNAV_POSE_FOCUSED")) {
     params.focused_flip_search = std::atoi(env) != 0;
