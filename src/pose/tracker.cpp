@@ -206,11 +206,12 @@ Verification InstrumentTracker::verify(const IcpResult& icp, const camera::Organ
   return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp, scale);
 }
 
-IcpResult InstrumentTracker::slide(const IcpResult& icp, const camera::OrganizedCloud& cloud,
-                                   const camera::PinholeCamera& camera,
-                                   const Slide& refine_locked) const {
+std::optional<IcpResult> InstrumentTracker::slide(const IcpResult& icp,
+                                                  const camera::OrganizedCloud& cloud,
+                                                  const camera::PinholeCamera& camera,
+                                                  const Slide& refine_locked) const {
   if (!model_->symmetric || params_.slide_step_mm <= 0 || icp.inliers < params_.icp.min_inliers) {
-    return icp;
+    return std::nullopt;
   }
   // Along the image-plane part of the axis: the depth is ICP's to measure (an end-on view's
   // axis is nearly the line of sight, and a search along it moved the pose in depth by the
@@ -221,7 +222,7 @@ IcpResult InstrumentTracker::slide(const IcpResult& icp, const camera::Organized
   const Eigen::Vector3d across = axis - axis.dot(sight) * sight;
   const double sine = across.norm();
   const int steps = static_cast<int>(params_.slide_range_mm * sine / params_.slide_step_mm);
-  if (steps < 1) return icp;
+  if (steps < 1) return std::nullopt;
   const Eigen::Vector3d u = across / sine;
   const auto shifted = [&](double d) {
     Eigen::Isometry3d p = icp.model_to_camera;
@@ -238,14 +239,15 @@ IcpResult InstrumentTracker::slide(const IcpResult& icp, const camera::Organized
         verify_pose(*model_, model_->verify_points, shifted(d), cloud, camera, vp, scale).rank();
     if (r > best) best = r, best_d = d;
   }
-  if (best < own + params_.slide_min_gain) return icp;
+  if (best < own + params_.slide_min_gain) return std::nullopt;
   const IcpResult locked = refine_locked(shifted(best_d), u);
-  if (locked.inliers < params_.icp.min_inliers) return icp;
+  if (locked.inliers < params_.icp.min_inliers) return std::nullopt;
   // The axial position is the anchor's to decide: it must be seen there, not hidden.
   const Verification v = verify(locked, cloud, camera);
   const bool anchor_seen =
       v.anchor_facing > 0 && v.anchor_occluded < params_.min_anchor_occluded * v.anchor_facing;
-  return anchor_seen && v.rank() >= own + params_.slide_min_gain ? locked : icp;
+  if (!anchor_seen || v.rank() < own + params_.slide_min_gain) return std::nullopt;
+  return locked;
 }
 
 PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
@@ -375,10 +377,9 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     bool slid = false;
     if (sliding && params_.slide_search_tracked && !jumped && !accept(icp, v)) {
       // A tracked pose that fails: slid along its axis?
-      const Eigen::Vector3d before = icp.model_to_camera.translation();
-      icp = slide(icp, cloud, depth_camera, refine_locked);
-      slid = icp.model_to_camera.translation() != before;
-      if (slid) {
+      if (std::optional<IcpResult> moved = slide(icp, cloud, depth_camera, refine_locked)) {
+        icp = *moved;
+        slid = true;
         jumped = jumped_from_prediction();
         v = jumped ? Verification{} : verify(icp, cloud, depth_camera);
       }
@@ -417,7 +418,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       detector.seed += static_cast<std::uint64_t>(attempt) * 7919u + ++detections_;
       if (sliding && params_.slide_search_candidates) {
         detector.adjust = [&](const IcpResult& icp) {
-          return slide(icp, cloud, depth_camera, refine_locked_quick);
+          return slide(icp, cloud, depth_camera, refine_locked_quick).value_or(icp);
         };
       }
       detector.accept = [&](const IcpResult& icp) {
@@ -443,12 +444,10 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
           full.inliers >= params_.icp.min_inliers) {
         d.icp = full;
       }
-      bool slid = false;
-      if (sliding) {
-        const Eigen::Vector3d before = d.icp.model_to_camera.translation();
-        d.icp = slide(d.icp, cloud, depth_camera, refine_locked);
-        slid = d.icp.model_to_camera.translation() != before;
-      }
+      const std::optional<IcpResult> moved =
+          sliding ? slide(d.icp, cloud, depth_camera, refine_locked) : std::nullopt;
+      const bool slid = moved.has_value();
+      if (slid) d.icp = *moved;
       const Verification v = verify(d.icp, cloud, depth_camera);
       if (accept(d.icp, v)) {
         finish(d.icp, v, TrackStatus::tracking);
