@@ -206,10 +206,11 @@ Verification InstrumentTracker::verify(const IcpResult& icp, const camera::Organ
   return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp, scale);
 }
 
-std::optional<IcpResult> InstrumentTracker::slide(const IcpResult& icp,
-                                                  const camera::OrganizedCloud& cloud,
-                                                  const camera::PinholeCamera& camera,
-                                                  const Slide& refine_locked) const {
+std::optional<InstrumentTracker::Slid> InstrumentTracker::slide(const IcpResult& icp,
+                                                                const Verification& verification,
+                                                                const camera::OrganizedCloud& cloud,
+                                                                const camera::PinholeCamera& camera,
+                                                                const Slide& refine_locked) const {
   if (!model_->symmetric || params_.slide_step_mm <= 0 || icp.inliers < params_.icp.min_inliers) {
     return std::nullopt;
   }
@@ -230,7 +231,7 @@ std::optional<IcpResult> InstrumentTracker::slide(const IcpResult& icp,
     return p;
   };
   const auto [vp, scale] = verify_setup(icp.model_to_camera, icp.rms_mm);
-  const double own = verify(icp, cloud, camera).rank();
+  const double own = verification.rank();
   double best = own, best_d = 0;
   for (int k = -steps; k <= steps; ++k) {
     if (k == 0) continue;
@@ -247,7 +248,7 @@ std::optional<IcpResult> InstrumentTracker::slide(const IcpResult& icp,
   const bool anchor_seen =
       v.anchor_facing > 0 && v.anchor_occluded < params_.min_anchor_occluded * v.anchor_facing;
   if (!anchor_seen || v.rank() < own + params_.slide_min_gain) return std::nullopt;
-  return locked;
+  return Slid{locked, v};
 }
 
 PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
@@ -340,7 +341,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     return refine_with(from, locked, true);
   };
   const bool sliding = denoised_ && params_.slide_search;
-  auto finish = [&](const IcpResult& icp, const Verification& v, TrackStatus status) {
+  auto finish = [&](const IcpResult& icp, const Verification& v, TrackStatus status,
+                    bool slid = false) {
     out.status = status;
     out.model_to_camera = icp.model_to_camera;
     out.axis_camera = (icp.model_to_camera.linear() * model_->symmetry_axis).normalized();
@@ -348,7 +350,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     out.inlier_rms_mm = icp.rms_mm;
     out.inliers = icp.inliers;
     out.verification = v;
-    out.slid = false;
+    out.slid = slid;
     out.rejected = status == TrackStatus::tracking ? std::string_view{} : rejection(icp, v);
   };
 
@@ -377,16 +379,15 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     bool slid = false;
     if (sliding && params_.slide_search_tracked && !jumped && !accept(icp, v)) {
       // A tracked pose that fails: slid along its axis?
-      if (std::optional<IcpResult> moved = slide(icp, cloud, depth_camera, refine_locked)) {
-        icp = *moved;
+      if (std::optional<Slid> moved = slide(icp, v, cloud, depth_camera, refine_locked)) {
+        icp = moved->icp;
         slid = true;
         jumped = jumped_from_prediction();
-        v = jumped ? Verification{} : verify(icp, cloud, depth_camera);
+        v = jumped ? Verification{} : moved->verification;
       }
     }
     if (!jumped && accept(icp, v)) {
-      finish(icp, v, TrackStatus::tracking);
-      out.slid = slid;
+      finish(icp, v, TrackStatus::tracking, slid);
       tracked = true;
       break;
     }
@@ -418,7 +419,9 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       detector.seed += static_cast<std::uint64_t>(attempt) * 7919u + ++detections_;
       if (sliding && params_.slide_search_candidates) {
         detector.adjust = [&](const IcpResult& icp) {
-          return slide(icp, cloud, depth_camera, refine_locked_quick).value_or(icp);
+          const std::optional<Slid> moved = slide(icp, verify(icp, cloud, depth_camera), cloud,
+                                                  depth_camera, refine_locked_quick);
+          return moved ? moved->icp : icp;
         };
       }
       detector.accept = [&](const IcpResult& icp) {
@@ -444,18 +447,18 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
           full.inliers >= params_.icp.min_inliers) {
         d.icp = full;
       }
-      const std::optional<IcpResult> moved =
-          sliding ? slide(d.icp, cloud, depth_camera, refine_locked) : std::nullopt;
-      const bool slid = moved.has_value();
-      if (slid) d.icp = *moved;
-      const Verification v = verify(d.icp, cloud, depth_camera);
+      Verification v = verify(d.icp, cloud, depth_camera);
+      const std::optional<Slid> moved =
+          sliding ? slide(d.icp, v, cloud, depth_camera, refine_locked) : std::nullopt;
+      if (moved) {
+        d.icp = moved->icp;
+        v = moved->verification;
+      }
       if (accept(d.icp, v)) {
-        finish(d.icp, v, TrackStatus::tracking);
-        out.slid = slid;
+        finish(d.icp, v, TrackStatus::tracking, moved.has_value());
         tracked = true;
       } else if (!have_pose) {
-        finish(d.icp, v, TrackStatus::unverified);
-        out.slid = slid;
+        finish(d.icp, v, TrackStatus::unverified, moved.has_value());
         have_pose = true;
       }
     }

@@ -229,13 +229,18 @@ class InstrumentTracker {
   /// shape_ok(), and the score and the anchor at the confirmation's figures
   /// (TrackerParams::confirm_frames).
   bool tentative(const IcpResult& icp, const Verification& v) const;
-  /// TrackerParams::slide_search: the pose at a better axial position than `icp`'s, refined by
-  /// `refine_locked`; none when there is none.
+  /// TrackerParams::slide_search: the pose at a better axial position than `icp`'s (whose
+  /// verification is `verification`), refined by `refine_locked`, with its verification; none
+  /// when there is none.
   /// ICP from a pose with the translation along a direction pinned (IcpParams::locked_direction).
   using Slide = std::function<IcpResult(const Eigen::Isometry3d&, const Eigen::Vector3d&)>;
-  std::optional<IcpResult> slide(const IcpResult& icp, const camera::OrganizedCloud& cloud,
-                                 const camera::PinholeCamera& camera,
-                                 const Slide& refine_locked) const;
+  struct Slid {
+    IcpResult icp;
+    Verification verification;
+  };
+  std::optional<Slid> slide(const IcpResult& icp, const Verification& verification,
+                            const camera::OrganizedCloud& cloud,
+                            const camera::PinholeCamera& camera, const Slide& refine_locked) const;
   /// Within confirm_mm / confirm_deg of each other.
   bool same_pose(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) const;
   /// `pose`'s symmetry axis points against `axis_camera` (the model's other end).
