@@ -89,7 +89,8 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
       const double res = n.cast<double>().dot((*partner - p).cast<double>());
       const double u = res / gate;
       if (std::abs(u) >= 1) continue;
-      const double w = (1 - u * u) * (1 - u * u);  // Tukey biweight
+      double w = (1 - u * u) * (1 - u * u);                    // Tukey biweight
+      if (params.incidence_weight) w *= -n.dot(p) / p.norm();  // 1 / variance, see IcpParams
       Vector6d a;
       a.head<3>() = (p.cast<double>() - c).cross(n.cast<double>());
       a.tail<3>() = n.cast<double>();

@@ -30,6 +30,16 @@ struct IcpParams {
   /// degrees of freedom at a position along it chosen elsewhere, see
   /// TrackerParams::slide_search); zero = none.
   Eigen::Vector3d locked_direction = Eigen::Vector3d::Zero();
+  /// Weights each pair by the inverse of its depth variance under a shot-noise-limited ToF
+  /// pixel: variance ~ 1 / amplitude ~ 1 / cos(incidence) (the sensor noise model of
+  /// sim/tof_model.hpp, sd ~ amplitude^-0.5), so pairs on the grazing flanks of a cylinder,
+  /// whose depth is the noisiest, weigh least. ICP from the true pose on pmd-224 lab frames
+  /// at 1000 mm leaves the cup centre biased away from the camera (across the axis) by 0.5 mm
+  /// on noise-free frames and 2.9 mm on 4-frame means of noisy ones (gate 15 mm); these
+  /// weights take that to 1.8 mm (centre RMS 3.4 -> 2.7 mm). The flank pairs carry the bias:
+  /// without the pairs under cos 0.6 it is 0.4 mm, but their lateral constraint is lost
+  /// (RMS 7.6 mm on single frames). Off in the tracker (TrackerParams::incidence_weight_smoothed).
+  bool incidence_weight = false;
 };
 
 struct IcpResult {

@@ -318,6 +318,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   IcpParams raw_icp = params_.icp;
   raw_icp.min_gate_mm = std::max(saved.icp.min_gate_mm, 3.0 * raw_noise);
   raw_icp.initial_gate_mm = std::max(saved.icp.initial_gate_mm, 6.0 * raw_noise);
+  raw_icp.incidence_weight = denoised_ && params_.incidence_weight_smoothed;
   // `quick`: a few iterations on the verification points (a detection's candidates).
   const auto refine_with = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked,
                                bool quick) {

@@ -165,6 +165,11 @@ struct TrackerParams {
   bool icp_on_averaged = true;
   /// The smoothing of pixels averaged over the whole window (`denoise` for the others).
   DenoiseParams denoise_averaged{1, 1.0, 2.5};
+  /// IcpParams::incidence_weight on smoothed frames, for the tracked pose's ICP. It lowers
+  /// the centre error of the poses recognised (lab pmd-224 corrected 1000 mm, seed 7: centre
+  /// RMS 4.5 -> 3.7 mm) but the verification, tuned on the unweighted fit, recognised fewer
+  /// (seeds 7 / 22: 84 / 87 % against 94 / 94 %; also on detection candidates: 86 / 88 %).
+  bool incidence_weight_smoothed = false;
   /// The end-over-end check (see check_flip): on every detection and on every
   /// `flip_check_every`-th tracked frame (0 = never). A detected pose whose turn explains the
   /// depth at least `max_flip_ratio` as well as it does is ambiguous and stays `unverified`,

@@ -415,5 +415,101 @@ TEST(NoisyDepth, SlideSearchPutsTheCupBackOnItsAxis) {
   EXPECT_LT(on.mean, 0.5 * off.mean);
 }
 
+/// ICP from the true pose over pmd-224 lab frames at 1000 mm (systematic error off): the mean
+/// signed error of the cup centre across the axis, in the plane of the axis and the line of
+/// sight (+ = away from the camera), and the centre RMS. `averaged`: each frame's depth is the
+/// mean of it and the 3 before (the orientation blocks are 10 frames long; frames 3-9 of each).
+struct IcpBias {
+  double across_mm = 0, centre_rms_mm = 0;
+};
+IcpBias icp_bias_from_truth(const std::vector<camera::OrganizedCloud>& clouds,
+                            const std::vector<Eigen::Isometry3d>& truths,
+                            const camera::PinholeCamera& camera, bool averaged,
+                            const IcpParams& params) {
+  const auto model = test::impactor_model();
+  const int window = averaged ? 4 : 1;
+  double across = 0, sq = 0;
+  int n = 0;
+  for (std::size_t f = 0; f < clouds.size(); ++f) {
+    if (static_cast<int>(f % 10) < window - 1) continue;
+    camera::OrganizedCloud cloud = clouds[f];
+    for (std::size_t i = 0; i < cloud.points.size() && window > 1; ++i) {
+      double z = 0;
+      int m = 0;
+      for (int k = 0; k < window; ++k) {
+        const Eigen::Vector3f& q = clouds[f - k].points[i];
+        if (camera::OrganizedCloud::valid(q)) z += q.z(), ++m;
+      }
+      if (m == window && camera::OrganizedCloud::valid(cloud.points[i])) {
+        cloud.points[i] *= float(z / m / cloud.points[i].z());
+      }
+    }
+    const IcpResult r = refine_icp(*model, truths[f], cloud, camera, params);
+    const Eigen::Vector3d axis = (truths[f].linear() * model->symmetry_axis).normalized();
+    const Eigen::Vector3d t = truths[f].translation();
+    const Eigen::Vector3d d = r.model_to_camera.translation() - t;
+    const Eigen::Vector3d away = (t.normalized() - t.normalized().dot(axis) * axis).normalized();
+    across += d.dot(away);
+    sq += d.squaredNorm();
+    ++n;
+  }
+  return {across / n, std::sqrt(sq / n)};
+}
+
+TEST(NoisyDepth, IcpFromTheTruthDriftsAwayWithTheNoiseAndIncidenceWeightsHalveIt) {
+  // The centre error of tracked poses on pmd-224 at 1000 mm is mostly across the axis, away
+  // from the camera (2-7 mm per orientation block), not along it. ICP alone, from the truth,
+  // shows it: the pairs on the cylinder's grazing flanks, whose depth is the noisiest (low
+  // amplitude), pull the fit back. Weighting pairs by 1 / variance (IcpParams::incidence_weight)
+  // takes most of it out.
+  sim::SceneRequest request;
+  request.preset = "pmd-224";
+  request.distance_mm = 1000;
+  request.frames = 100;
+  request.color = false;
+  std::vector<camera::OrganizedCloud> clean, noisy;
+  std::vector<Eigen::Isometry3d> truths;
+  camera::PinholeCamera camera;
+  for (auto* clouds : {&clean, &noisy}) {
+    sim::RenderOptions options = sim::render_options(request);
+    options.systematic_error = false;
+    options.random_noise = clouds == &noisy;
+    auto scene = sim::build_scene(request);
+    ASSERT_TRUE(scene.ok()) << scene.error();
+    auto source = sim::make_simulated_source(std::move(scene.value()), request.preset, options);
+    ASSERT_TRUE(source.ok()) << source.error();
+    const sensor::SourceInfo info = (*source)->info();
+    camera = info.rig.depth;
+    const camera::RayTable rays(info.rig.depth);
+    while (auto next = (*source)->next()) {
+      ASSERT_TRUE(next->ok()) << next->error();
+      const sensor::Frame& frame = next->value();
+      clouds->push_back(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm));
+      if (clouds == &clean) truths.push_back(frame.truth->objects.at("impactor").to_camera);
+    }
+  }
+  ASSERT_EQ(clean.size(), 100u);
+  ASSERT_EQ(noisy.size(), 100u);
+  IcpParams plain;  // the default gate, 4 mm
+  const IcpBias exact = icp_bias_from_truth(clean, truths, camera, false, plain);
+  IcpParams gated;  // a gate for pmd-224's noise left after averaging
+  gated.min_gate_mm = 15;
+  gated.initial_gate_mm = 30;
+  IcpParams weighted = gated;
+  weighted.incidence_weight = true;
+  const IcpBias unweighted = icp_bias_from_truth(noisy, truths, camera, true, gated);
+  const IcpBias with = icp_bias_from_truth(noisy, truths, camera, true, weighted);
+  std::printf(
+      "noise-free: across %.2f mm, centre RMS %.2f mm; 4-frame means: across %.2f -> %.2f "
+      "mm, centre RMS %.2f -> %.2f mm with incidence weights\n",
+      exact.across_mm, exact.centre_rms_mm, unweighted.across_mm, with.across_mm,
+      unweighted.centre_rms_mm, with.centre_rms_mm);
+  EXPECT_LT(std::abs(exact.across_mm), 1.0);
+  EXPECT_LT(exact.centre_rms_mm, 1.0);
+  EXPECT_GT(unweighted.across_mm, 2.0) << "the drift this test is about has gone: revisit";
+  EXPECT_LT(with.across_mm, 0.7 * unweighted.across_mm);
+  EXPECT_LT(with.centre_rms_mm, 0.9 * unweighted.centre_rms_mm);
+}
+
 }  // namespace
 }  // namespace tofnav::pose

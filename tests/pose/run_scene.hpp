@@ -93,6 +93,9 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   if (const char* env = std::getenv("TOFNAV_POSE_SLIDE_RANGE")) {
     params.slide_range_mm = std::atof(env);
   }
+  if (const char* env = std::getenv("TOFNAV_POSE_INCIDENCE")) {
+    params.incidence_weight_smoothed = std::atoi(env) != 0;
+  }
   if (const char* env = std::getenv("TOFNAV_POSE_FOCUSED")) {
     params.focused_flip_search = std::atoi(env) != 0;
   }
