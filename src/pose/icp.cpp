@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Cholesky>
 
@@ -14,6 +15,47 @@ namespace {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
 using Vector6d = Eigen::Matrix<double, 6, 1>;
+
+/// IcpParams::silhouette_cos: the distance (mm, along the normal n) from the grazing model
+/// point p to the measured silhouette, the step from the object (depth within `gate` of p, or
+/// nearer) to what lies behind it, searched along the projected normal; none when there is no
+/// step within reach or an occluder (far nearer) is met first.
+std::optional<double> silhouette_residual(const camera::OrganizedCloud& cloud,
+                                          const camera::PinholeCamera& camera,
+                                          const Eigen::Vector3f& p, const Eigen::Vector3f& n,
+                                          double gate, const IcpParams& params) {
+  const Eigen::Vector2d u0 = camera.project(p.cast<double>());
+  const double mm_per_px = p.z() / camera.fx;
+  const Eigen::Vector2d along = camera.project((p + n * float(mm_per_px)).cast<double>()) - u0;
+  const double px_per_mm = along.norm() / mm_per_px;
+  // A normal along the line of sight moves the projection less than a pixel per pixel's width.
+  if (!(along.norm() > 0.3)) return std::nullopt;
+  const Eigen::Vector2d dir = along.normalized();
+  const int reach = params.silhouette_reach_px;
+  const double depth =
+      params.silhouette_depth_mm > 0 ? std::min(gate, params.silhouette_depth_mm) : gate;
+  enum State { unknown, behind, object, in_front };
+  auto state = [&](int step) {
+    const Eigen::Vector2d q = u0 + dir * double(step);
+    const int qx = static_cast<int>(std::floor(q.x() + 0.5));
+    const int qy = static_cast<int>(std::floor(q.y() + 0.5));
+    if (qx < 0 || qy < 0 || qx >= cloud.width || qy >= cloud.height) return unknown;
+    const Eigen::Vector3f& m = cloud.at(qx, qy);
+    if (!camera::OrganizedCloud::valid(m)) return behind;
+    if (m.z() < p.z() - 3 * float(depth)) return in_front;
+    return m.z() <= p.z() + float(depth) ? object : behind;
+  };
+  // The step nearest the projection: object at j, behind at j + 1.
+  for (int d = 0; d <= reach; ++d) {
+    for (const int j : {d, -d - 1}) {
+      if (j < -reach || j + 1 > reach) continue;
+      const State a = state(j), b = state(j + 1);
+      if (a == in_front || b == in_front) return std::nullopt;
+      if (a == object && b == behind) return (j + 0.5) / px_per_mm;
+    }
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -62,6 +104,23 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
       if (have_visibility && visible[k] == 0) continue;  // hidden by the model itself
       int x, y;
       if (!projector.pixel(p, x, y)) continue;
+      if (params.silhouette_cos > 0 && -n.dot(p) < params.silhouette_cos * p.norm() &&
+          (model.outer.empty() || model.outer[i] != 0)) {
+        if (const std::optional<double> res =
+                silhouette_residual(cloud, camera, p, n, gate, params)) {
+          // Its own scale: the step is found to a pixel, whatever the depth noise.
+          const double u = *res / std::min(gate, params.silhouette_gate_px * p.z() / camera.fx);
+          if (std::abs(u) >= 1) continue;
+          const double w = (1 - u * u) * (1 - u * u);
+          Vector6d a;
+          a.head<3>() = (p.cast<double>() - c).cross(n.cast<double>());
+          a.tail<3>() = n.cast<double>();
+          h.noalias() += w * a * a.transpose();
+          g.noalias() += w * *res * a;
+          continue;
+        }
+        // No step within reach (the silhouette runs on into something else): paired by depth.
+      }
       // Projective association: the measured point at the projection when it is within the
       // gate, else the nearest in a small window (silhouettes, holes). Always taking the
       // nearest of the window would pick, of 9 noisy depths, the one closest to the model:

@@ -40,6 +40,22 @@ struct IcpParams {
   /// without the pairs under cos 0.6 it is 0.4 mm, but their lateral constraint is lost
   /// (RMS 7.6 mm on single frames). Off in the tracker (TrackerParams::incidence_weight_smoothed).
   bool incidence_weight = false;
+  /// Silhouette pairs: an outer model point seen at a grazing angle (incidence cosine below
+  /// this) is paired not with a depth but with the measured silhouette: the step from the
+  /// object (a pixel measuring at most silhouette_depth_mm behind the point, or the gate) to
+  /// what lies behind, found along the point's projected normal within silhouette_reach_px;
+  /// its residual is the distance to the step along the normal (to a pixel, whatever the depth
+  /// noise). Without a step in reach (the outline runs on into another object) the point is
+  /// paired by depth. The flank pixels of a thin shaft are the noisiest and, at its outline,
+  /// mixed with the background behind; paired by depth they pull the fit away from the camera.
+  /// ICP from the true pose on 4-frame means of pmd-224 lab frames at 1000 mm (gate 15 mm):
+  /// bias across the axis 2.86 -> 0.90 mm, centre RMS 3.36 -> 1.91 mm at 0.5; at the gate the
+  /// tracker uses there (65 mm) 3.13 -> 1.29, 3.62 -> 2.35. 0 = off.
+  double silhouette_cos = 0;
+  int silhouette_reach_px = 4;
+  double silhouette_gate_px = 2;  ///< Tukey scale of a silhouette pair's residual
+  /// A pixel is the object's when it measures at most this behind the point (0: the gate).
+  double silhouette_depth_mm = 0;
 };
 
 struct IcpResult {

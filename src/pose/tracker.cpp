@@ -308,6 +308,9 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   tuned.verify.tolerance_mm = std::max(params_.verify.tolerance_mm, 3.0 * noise);
   tuned.icp.min_gate_mm = std::max(params_.icp.min_gate_mm, 3.0 * noise);
   tuned.icp.initial_gate_mm = std::max(params_.icp.initial_gate_mm, 6.0 * noise);
+  if (denoised_ && params_.silhouette_on_candidates) {
+    tuned.icp.silhouette_cos = params_.silhouette_cos_smoothed;
+  }
   const TrackerParams saved = params_;
   saved_tolerance_mm_ = params_.verify.tolerance_mm;
   params_ = tuned;
@@ -319,6 +322,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   raw_icp.min_gate_mm = std::max(saved.icp.min_gate_mm, 3.0 * raw_noise);
   raw_icp.initial_gate_mm = std::max(saved.icp.initial_gate_mm, 6.0 * raw_noise);
   raw_icp.incidence_weight = denoised_ && params_.incidence_weight_smoothed;
+  if (denoised_) raw_icp.silhouette_cos = params_.silhouette_cos_smoothed;
   // `quick`: a few iterations on the verification points (a detection's candidates).
   const auto refine_with = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked,
                                bool quick) {

@@ -170,6 +170,17 @@ struct TrackerParams {
   /// RMS 4.5 -> 3.7 mm) but the verification, tuned on the unweighted fit, recognised fewer
   /// (seeds 7 / 22: 84 / 87 % against 94 / 94 %; also on detection candidates: 86 / 88 %).
   bool incidence_weight_smoothed = false;
+  /// IcpParams::silhouette_cos on smoothed frames: for the tracked pose's ICP, and with
+  /// silhouette_on_candidates for the detection's candidates too. At 0.5 (tracked poses), lab
+  /// pmd-224 corrected, 100 frames: 1000 mm seed 7 axis RMS 0.70 -> 0.49 deg, centre RMS 4.5 ->
+  /// 3.3 mm, 0 false (was 1), but recognised 90 % (was 94; seed 22: 88, was 94); 700 mm seed 7
+  /// 98 % (was 97), axis 0.38 -> 0.25 deg, centre 2.4 -> 1.9 mm; seed 11 94 % (was 96), axis 0.47
+  /// -> 0.25 deg, centre 2.7 -> 1.5 mm, 0 false (was 1); 400 mm seed 7 99 % as before. The true
+  /// poses it loses at 1000 mm fail the verification's free-space test (end-on cup: 7-8 % of
+  /// the facing points against 6 %), which the biased fit passed: off until the verification
+  /// is re-tuned with it. With the candidates as well: 1000 mm seed 7 89 %.
+  double silhouette_cos_smoothed = 0;
+  bool silhouette_on_candidates = false;
   /// The end-over-end check (see check_flip): on every detection and on every
   /// `flip_check_every`-th tracked frame (0 = never). A detected pose whose turn explains the
   /// depth at least `max_flip_ratio` as well as it does is ambiguous and stays `unverified`,

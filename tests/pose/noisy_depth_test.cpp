@@ -456,12 +456,13 @@ IcpBias icp_bias_from_truth(const std::vector<camera::OrganizedCloud>& clouds,
   return {across / n, std::sqrt(sq / n)};
 }
 
-TEST(NoisyDepth, IcpFromTheTruthDriftsAwayWithTheNoiseAndIncidenceWeightsHalveIt) {
+TEST(NoisyDepth, IcpFromTheTruthDriftsAwayWithTheNoiseUnlessTheFlanksArePairedWithTheSilhouette) {
   // The centre error of tracked poses on pmd-224 at 1000 mm is mostly across the axis, away
   // from the camera (2-7 mm per orientation block), not along it. ICP alone, from the truth,
   // shows it: the pairs on the cylinder's grazing flanks, whose depth is the noisiest (low
-  // amplitude), pull the fit back. Weighting pairs by 1 / variance (IcpParams::incidence_weight)
-  // takes most of it out.
+  // amplitude) and often mixed with what lies behind, pull the fit back. Weighting pairs by
+  // 1 / variance (IcpParams::incidence_weight) takes some of it out; pairing the flanks with
+  // the measured silhouette instead of the depth (IcpParams::silhouette_cos) most of it.
   sim::SceneRequest request;
   request.preset = "pmd-224";
   request.distance_mm = 1000;
@@ -497,18 +498,24 @@ TEST(NoisyDepth, IcpFromTheTruthDriftsAwayWithTheNoiseAndIncidenceWeightsHalveIt
   gated.initial_gate_mm = 30;
   IcpParams weighted = gated;
   weighted.incidence_weight = true;
+  IcpParams silhouette = gated;
+  silhouette.silhouette_cos = 0.5;
   const IcpBias unweighted = icp_bias_from_truth(noisy, truths, camera, true, gated);
   const IcpBias with = icp_bias_from_truth(noisy, truths, camera, true, weighted);
+  const IcpBias outline = icp_bias_from_truth(noisy, truths, camera, true, silhouette);
   std::printf(
-      "noise-free: across %.2f mm, centre RMS %.2f mm; 4-frame means: across %.2f -> %.2f "
-      "mm, centre RMS %.2f -> %.2f mm with incidence weights\n",
-      exact.across_mm, exact.centre_rms_mm, unweighted.across_mm, with.across_mm,
-      unweighted.centre_rms_mm, with.centre_rms_mm);
+      "noise-free: across %.2f mm, centre RMS %.2f mm; 4-frame means: across %.2f mm, "
+      "centre RMS %.2f mm; with incidence weights %.2f / %.2f mm; with silhouette pairs "
+      "%.2f / %.2f mm\n",
+      exact.across_mm, exact.centre_rms_mm, unweighted.across_mm, unweighted.centre_rms_mm,
+      with.across_mm, with.centre_rms_mm, outline.across_mm, outline.centre_rms_mm);
   EXPECT_LT(std::abs(exact.across_mm), 1.0);
   EXPECT_LT(exact.centre_rms_mm, 1.0);
   EXPECT_GT(unweighted.across_mm, 2.0) << "the drift this test is about has gone: revisit";
   EXPECT_LT(with.across_mm, 0.7 * unweighted.across_mm);
   EXPECT_LT(with.centre_rms_mm, 0.9 * unweighted.centre_rms_mm);
+  EXPECT_LT(std::abs(outline.across_mm), 0.4 * unweighted.across_mm);
+  EXPECT_LT(outline.centre_rms_mm, 0.7 * unweighted.centre_rms_mm);
 }
 
 }  // namespace

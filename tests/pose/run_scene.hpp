@@ -96,6 +96,12 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   if (const char* env = std::getenv("TOFNAV_POSE_INCIDENCE")) {
     params.incidence_weight_smoothed = std::atoi(env) != 0;
   }
+  if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE")) {
+    params.silhouette_cos_smoothed = std::atof(env);
+  }
+  if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE_CANDIDATES")) {
+    params.silhouette_on_candidates = std::atoi(env) != 0;
+  }
   if (const char* env = std::getenv("TOFNAV_POSE_FOCUSED")) {
     params.focused_flip_search = std::atoi(env) != 0;
   }
