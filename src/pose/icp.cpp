@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include <Eigen/Cholesky>
@@ -57,6 +58,15 @@ std::optional<double> silhouette_residual(const camera::OrganizedCloud& cloud,
   return std::nullopt;
 }
 
+/// The width in pixels, at depth z, of the part of a symmetric model at point i (twice the
+/// point's distance from the axis); infinite for a model without symmetry.
+double part_width_px(const Model& model, std::size_t i, float z, double fx) {
+  if (!model.symmetric) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d q = model.points[i].cast<double>() - model.centre;
+  const Eigen::Vector3d a = model.symmetry_axis.normalized();
+  return 2 * (q - q.dot(a) * a).norm() * fx / z;
+}
+
 }  // namespace
 
 IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
@@ -105,7 +115,8 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
       int x, y;
       if (!projector.pixel(p, x, y)) continue;
       if (params.silhouette_cos > 0 && -n.dot(p) < params.silhouette_cos * p.norm() &&
-          (model.outer.empty() || model.outer[i] != 0)) {
+          (model.outer.empty() || model.outer[i] != 0) &&
+          part_width_px(model, i, p.z(), camera.fx) >= params.silhouette_min_width_px) {
         if (const std::optional<double> res =
                 silhouette_residual(cloud, camera, p, n, gate, params)) {
           // Its own scale: the step is found to a pixel, whatever the depth noise.

@@ -56,6 +56,11 @@ struct IcpParams {
   double silhouette_gate_px = 2;  ///< Tukey scale of a silhouette pair's residual
   /// A pixel is the object's when it measures at most this behind the point (0: the gate).
   double silhouette_depth_mm = 0;
+  /// Only where the model's part is at least this many pixels wide at the point's depth
+  /// (twice its distance from a symmetric model's axis): the outline of a thinner part is a
+  /// pixel or two of mixed depth, no step to find (the impactor's 12 mm shaft is 2.2 px at
+  /// 1000 mm on pmd-224). 0 = everywhere.
+  double silhouette_min_width_px = 3;
 };
 
 struct IcpResult {

@@ -171,15 +171,17 @@ struct TrackerParams {
   /// (seeds 7 / 22: 84 / 87 % against 94 / 94 %; also on detection candidates: 86 / 88 %).
   bool incidence_weight_smoothed = false;
   /// IcpParams::silhouette_cos on smoothed frames: for the tracked pose's ICP, and with
-  /// silhouette_on_candidates for the detection's candidates too. At 0.5 (tracked poses), lab
-  /// pmd-224 corrected, 100 frames: 1000 mm seed 7 axis RMS 0.70 -> 0.49 deg, centre RMS 4.5 ->
-  /// 3.3 mm, 0 false (was 1), but recognised 90 % (was 94; seed 22: 88, was 94); 700 mm seed 7
-  /// 98 % (was 97), axis 0.38 -> 0.25 deg, centre 2.4 -> 1.9 mm; seed 11 94 % (was 96), axis 0.47
-  /// -> 0.25 deg, centre 2.7 -> 1.5 mm, 0 false (was 1); 400 mm seed 7 99 % as before. The true
-  /// poses it loses at 1000 mm fail the verification's free-space test (end-on cup: 7-8 % of
-  /// the facing points against 6 %), which the biased fit passed: off until the verification
-  /// is re-tuned with it. With the candidates as well: 1000 mm seed 7 89 %.
-  double silhouette_cos_smoothed = 0;
+  /// silhouette_on_candidates for the detection's candidates too (1000 mm seed 7: 89 %, not
+  /// kept). Lab pmd-224 corrected, 100 frames, seeds 7/22/33 at 1000 mm, 7/11/22/33 at 700,
+  /// 7/22 at 400 (recognition %, false poses; axis RMS deg; centre RMS mm):
+  ///   off:   1000 94,1 94,1 93,1; 0.68-0.70; 4.4-4.5 | 700 97,0 96,1 99,0 98,1; 0.38-0.53;
+  ///          2.4-2.8 | 400 99,0 99,0; 0.96-0.99; 0.9
+  ///   0.4:   1000 94,0 94,2 93,1; 0.56-0.64; 3.7-4.0 | 700 98,0 97,0 99,0 98,0; 0.29-0.33;
+  ///          1.7-1.9 | 400 98,0 100,0; 1.04-1.09; 0.9-1.1
+  ///   0.3 / 0.35: 1000 94 91 92 / 93 92 91; 700 98 99 99 98 / 98 98 98 98, 0 false.
+  ///   0.5: 1000 92 91 95; 700 98 94 93 98 (seed 22: 5 poses end over end).
+  ///   0.5 on every part (silhouette_min_width_px 0): 1000 90 88 89; 700 98 94 93 98.
+  double silhouette_cos_smoothed = 0.4;
   bool silhouette_on_candidates = false;
   /// The end-over-end check (see check_flip): on every detection and on every
   /// `flip_check_every`-th tracked frame (0 = never). A detected pose whose turn explains the

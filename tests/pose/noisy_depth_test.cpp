@@ -374,6 +374,9 @@ TEST(NoisyDepth, SlideSearchPutsTheCupBackOnItsAxis) {
     TrackerParams params;
     params.slide_search_tracked = sliding;
     params.confirm_frames = 0;
+    // The silhouette pairs take the slid pose back too (here from the fifth frame, without the
+    // search): off, to test the search alone.
+    params.silhouette_cos_smoothed = 0;
     InstrumentTracker tracker(test::impactor_model(), params);
     const auto slid = [](int, const Eigen::Isometry3d& truth) {
       FrameHints hints;
@@ -500,15 +503,20 @@ TEST(NoisyDepth, IcpFromTheTruthDriftsAwayWithTheNoiseUnlessTheFlanksArePairedWi
   weighted.incidence_weight = true;
   IcpParams silhouette = gated;
   silhouette.silhouette_cos = 0.5;
+  silhouette.silhouette_min_width_px = 0;  // every part, the 2-pixel shaft too
+  IcpParams tracker_like = gated;          // the tracker's: 0.4, parts 3 px wide or more
+  tracker_like.silhouette_cos = 0.4;
   const IcpBias unweighted = icp_bias_from_truth(noisy, truths, camera, true, gated);
   const IcpBias with = icp_bias_from_truth(noisy, truths, camera, true, weighted);
   const IcpBias outline = icp_bias_from_truth(noisy, truths, camera, true, silhouette);
+  const IcpBias wide = icp_bias_from_truth(noisy, truths, camera, true, tracker_like);
   std::printf(
       "noise-free: across %.2f mm, centre RMS %.2f mm; 4-frame means: across %.2f mm, "
       "centre RMS %.2f mm; with incidence weights %.2f / %.2f mm; with silhouette pairs "
-      "%.2f / %.2f mm\n",
+      "%.2f / %.2f mm (the tracker's, cos 0.4 on parts 3 px wide or more: %.2f / %.2f mm)\n",
       exact.across_mm, exact.centre_rms_mm, unweighted.across_mm, unweighted.centre_rms_mm,
-      with.across_mm, with.centre_rms_mm, outline.across_mm, outline.centre_rms_mm);
+      with.across_mm, with.centre_rms_mm, outline.across_mm, outline.centre_rms_mm, wide.across_mm,
+      wide.centre_rms_mm);
   EXPECT_LT(std::abs(exact.across_mm), 1.0);
   EXPECT_LT(exact.centre_rms_mm, 1.0);
   EXPECT_GT(unweighted.across_mm, 2.0) << "the drift this test is about has gone: revisit";
@@ -516,6 +524,8 @@ TEST(NoisyDepth, IcpFromTheTruthDriftsAwayWithTheNoiseUnlessTheFlanksArePairedWi
   EXPECT_LT(with.centre_rms_mm, 0.9 * unweighted.centre_rms_mm);
   EXPECT_LT(std::abs(outline.across_mm), 0.4 * unweighted.across_mm);
   EXPECT_LT(outline.centre_rms_mm, 0.7 * unweighted.centre_rms_mm);
+  EXPECT_LT(wide.across_mm, 0.85 * unweighted.across_mm);
+  EXPECT_LT(wide.centre_rms_mm, 0.9 * unweighted.centre_rms_mm);
 }
 
 }  // namespace
