@@ -181,7 +181,10 @@ struct TrackerParams {
   ///   0.3 / 0.35: 1000 94 91 92 / 93 92 91; 700 98 99 99 98 / 98 98 98 98, 0 false.
   ///   0.5: 1000 92 91 95; 700 98 94 93 98 (seed 22: 5 poses end over end).
   ///   0.5 on every part (silhouette_min_width_px 0): 1000 90 88 89; 700 98 94 93 98.
-  double silhouette_cos_smoothed = 0.4;
+  /// Off: at 0.4 the pmd-224 handheld scene (no systematic error) is recognised less, seeds
+  /// 7/22/33 74 / 65 / 74 % against 78 / 74 / 80 % off (`tofnav track`, seed 7: 49 % against
+  /// 73), also with the pairs only while the depth is averaged over time (68 %).
+  double silhouette_cos_smoothed = 0;
   bool silhouette_on_candidates = false;
   /// The end-over-end check (see check_flip): on every detection and on every
   /// `flip_check_every`-th tracked frame (0 = never). A detected pose whose turn explains the
