@@ -33,8 +33,6 @@ std::optional<double> silhouette_residual(const camera::OrganizedCloud& cloud,
   if (!(along.norm() > 0.3)) return std::nullopt;
   const Eigen::Vector2d dir = along.normalized();
   const int reach = params.silhouette_reach_px;
-  const double depth =
-      params.silhouette_depth_mm > 0 ? std::min(gate, params.silhouette_depth_mm) : gate;
   enum State { unknown, behind, object, in_front };
   auto state = [&](int step) {
     const Eigen::Vector2d q = u0 + dir * double(step);
@@ -43,8 +41,8 @@ std::optional<double> silhouette_residual(const camera::OrganizedCloud& cloud,
     if (qx < 0 || qy < 0 || qx >= cloud.width || qy >= cloud.height) return unknown;
     const Eigen::Vector3f& m = cloud.at(qx, qy);
     if (!camera::OrganizedCloud::valid(m)) return behind;
-    if (m.z() < p.z() - 3 * float(depth)) return in_front;
-    return m.z() <= p.z() + float(depth) ? object : behind;
+    if (m.z() < p.z() - 3 * float(gate)) return in_front;
+    return m.z() <= p.z() + float(gate) ? object : behind;
   };
   // The step nearest the projection: object at j, behind at j + 1.
   for (int d = 0; d <= reach; ++d) {
@@ -105,6 +103,16 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
     double sq = 0;
     int inliers = 0;
     const float gate_sq = float(gate * gate);
+    // A residual `res` along `dir` at the model point p, weight w: one row of the normal
+    // equations (rotation about the centre c, then translation).
+    const auto add_pair = [&](const Eigen::Vector3f& p, const Eigen::Vector3f& dir, double res,
+                              double w) {
+      Vector6d a;
+      a.head<3>() = (p.cast<double>() - c).cross(dir.cast<double>());
+      a.tail<3>() = dir.cast<double>();
+      h.noalias() += w * a * a.transpose();
+      g.noalias() += w * res * a;
+    };
     const std::size_t count = subset != nullptr ? subset->size() : model.points.size();
     for (std::size_t k = 0; k < count; ++k) {
       const std::size_t i = subset != nullptr ? (*subset)[k] : k;
@@ -122,12 +130,7 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
           // Its own scale: the step is found to a pixel, whatever the depth noise.
           const double u = *res / std::min(gate, params.silhouette_gate_px * p.z() / camera.fx);
           if (std::abs(u) >= 1) continue;
-          const double w = (1 - u * u) * (1 - u * u);
-          Vector6d a;
-          a.head<3>() = (p.cast<double>() - c).cross(n.cast<double>());
-          a.tail<3>() = n.cast<double>();
-          h.noalias() += w * a * a.transpose();
-          g.noalias() += w * *res * a;
+          add_pair(p, n, *res, (1 - u * u) * (1 - u * u));
           continue;
         }
         // No step within reach (the silhouette runs on into something else): paired by depth.
@@ -161,11 +164,7 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
       if (std::abs(u) >= 1) continue;
       double w = (1 - u * u) * (1 - u * u);                    // Tukey biweight
       if (params.incidence_weight) w *= -n.dot(p) / p.norm();  // 1 / variance, see IcpParams
-      Vector6d a;
-      a.head<3>() = (p.cast<double>() - c).cross(n.cast<double>());
-      a.tail<3>() = n.cast<double>();
-      h.noalias() += w * a * a.transpose();
-      g.noalias() += w * res * a;
+      add_pair(p, n, res, w);
       sq += res * res;
       ++inliers;
     }

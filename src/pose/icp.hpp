@@ -42,7 +42,7 @@ struct IcpParams {
   bool incidence_weight = false;
   /// Silhouette pairs: an outer model point seen at a grazing angle (incidence cosine below
   /// this) is paired not with a depth but with the measured silhouette: the step from the
-  /// object (a pixel measuring at most silhouette_depth_mm behind the point, or the gate) to
+  /// object (a pixel measuring at most the gate behind the point) to
   /// what lies behind, found along the point's projected normal within silhouette_reach_px;
   /// its residual is the distance to the step along the normal (to a pixel, whatever the depth
   /// noise). Without a step in reach (the outline runs on into another object) the point is
@@ -54,8 +54,6 @@ struct IcpParams {
   double silhouette_cos = 0;
   int silhouette_reach_px = 4;
   double silhouette_gate_px = 2;  ///< Tukey scale of a silhouette pair's residual
-  /// A pixel is the object's when it measures at most this behind the point (0: the gate).
-  double silhouette_depth_mm = 0;
   /// Only where the model's part is at least this many pixels wide at the point's depth
   /// (twice its distance from a symmetric model's axis): the outline of a thinner part is a
   /// pixel or two of mixed depth, no step to find (the impactor's 12 mm shaft is 2.2 px at

@@ -308,9 +308,6 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   tuned.verify.tolerance_mm = std::max(params_.verify.tolerance_mm, 3.0 * noise);
   tuned.icp.min_gate_mm = std::max(params_.icp.min_gate_mm, 3.0 * noise);
   tuned.icp.initial_gate_mm = std::max(params_.icp.initial_gate_mm, 6.0 * noise);
-  if (denoised_ && params_.silhouette_on_candidates) {
-    tuned.icp.silhouette_cos = params_.silhouette_cos_smoothed;
-  }
   const TrackerParams saved = params_;
   saved_tolerance_mm_ = params_.verify.tolerance_mm;
   params_ = tuned;

@@ -170,10 +170,10 @@ struct TrackerParams {
   /// RMS 4.5 -> 3.7 mm) but the verification, tuned on the unweighted fit, recognised fewer
   /// (seeds 7 / 22: 84 / 87 % against 94 / 94 %; also on detection candidates: 86 / 88 %).
   bool incidence_weight_smoothed = false;
-  /// IcpParams::silhouette_cos on smoothed frames: for the tracked pose's ICP, and with
-  /// silhouette_on_candidates for the detection's candidates too (1000 mm seed 7: 89 %, not
-  /// kept). Lab pmd-224 corrected, 100 frames, seeds 7/22/33 at 1000 mm, 7/11/22/33 at 700,
-  /// 7/22 at 400 (recognition %, false poses; axis RMS deg; centre RMS mm):
+  /// IcpParams::silhouette_cos on smoothed frames, for the tracked pose's ICP (on the
+  /// detection's candidates too: 1000 mm seed 7 89 %, not kept). Lab pmd-224 corrected, 100 frames,
+  /// seeds 7/22/33 at 1000 mm, 7/11/22/33 at 700, 7/22 at 400 (recognition %, false poses; axis RMS
+  /// deg; centre RMS mm):
   ///   off:   1000 94,1 94,1 93,1; 0.68-0.70; 4.4-4.5 | 700 97,0 96,1 99,0 98,1; 0.38-0.53;
   ///          2.4-2.8 | 400 99,0 99,0; 0.96-0.99; 0.9
   ///   0.4:   1000 94,0 94,2 93,1; 0.56-0.64; 3.7-4.0 | 700 98,0 97,0 99,0 98,0; 0.29-0.33;
@@ -185,7 +185,6 @@ struct TrackerParams {
   /// 7/22/33 74 / 65 / 74 % against 78 / 74 / 80 % off (`tofnav track`, seed 7: 49 % against
   /// 73), also with the pairs only while the depth is averaged over time (68 %).
   double silhouette_cos_smoothed = 0;
-  bool silhouette_on_candidates = false;
   /// The end-over-end check (see check_flip): on every detection and on every
   /// `flip_check_every`-th tracked frame (0 = never). A detected pose whose turn explains the
   /// depth at least `max_flip_ratio` as well as it does is ambiguous and stays `unverified`,

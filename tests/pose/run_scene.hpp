@@ -102,9 +102,6 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE_WIDTH")) {
     params.icp.silhouette_min_width_px = std::atof(env);
   }
-  if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE_CANDIDATES")) {
-    params.silhouette_on_candidates = std::atoi(env) != 0;
-  }
   if (const char* env = std::getenv("TOFNAV_POSE_FOCUSED")) {
     params.focused_flip_search = std::atoi(env) != 0;
   }
