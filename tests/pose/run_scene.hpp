@@ -99,6 +99,9 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE")) {
     params.silhouette_cos_smoothed = std::atof(env);
   }
+  if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE_REACH")) {
+    params.icp.silhouette_reach_px = std::atoi(env);
+  }
   if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE_WIDTH")) {
     params.icp.silhouette_min_width_px = std::atof(env);
   }
