@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include "camera/cloud.hpp"
 #include "pose/evaluation.hpp"
@@ -47,6 +48,20 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
   return std::move(*source);
 }
 
+/// Sets `value` from the environment variable `name` when it is set (bool: non-zero).
+template <class T>
+void override_from_env(const char* name, T& value) {
+  const char* env = std::getenv(name);
+  if (env == nullptr) return;
+  if constexpr (std::is_same_v<T, bool>) {
+    value = std::atoi(env) != 0;
+  } else if constexpr (std::is_integral_v<T>) {
+    value = static_cast<T>(std::atoi(env));
+  } else {
+    value = static_cast<T>(std::atof(env));
+  }
+}
+
 /// Runs the tracker over every frame of `source` and scores it against the frames' truth.
 /// Diagnostic switches: TOFNAV_POSE_SEED sets the detector's random seed (the figures of a
 /// noisy sensor vary with it: measure more than one), TOFNAV_POSE_CONFIRM the confirmation
@@ -62,52 +77,32 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
 /// tracks each frame from its true pose on a copy of the tracker (where ICP takes the truth, and
 /// why it fails verification), TOFNAV_POSE_PIXELS prints the pixel comparison
 /// (compare_explanations) of the estimate and the truth at three tolerance scales.
+/// TOFNAV_POSE_INCIDENCE=1 weights ICP's pairs by incidence (incidence_weight_smoothed),
+/// TOFNAV_POSE_SILHOUETTE the silhouette pairs' cosine (silhouette_cos_smoothed), with
+/// _SILHOUETTE_REACH / _SILHOUETTE_WIDTH their reach and the narrowest part (px).
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
   if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
     params.detector.seed = std::strtoull(env, nullptr, 10);
   }
-  if (const char* env = std::getenv("TOFNAV_POSE_CONFIRM")) params.confirm_frames = std::atoi(env);
-  if (const char* env = std::getenv("TOFNAV_POSE_TEMPORAL"))
-    params.temporal.frames = std::atoi(env);
-  if (const char* env = std::getenv("TOFNAV_POSE_ROUNDS")) {
-    params.detection_rounds_smoothed = std::atoi(env);
-  }
-  if (const char* env = std::getenv("TOFNAV_POSE_DENOISE_RADIUS")) {
-    params.denoise_averaged.radius_px = std::atoi(env);
-  }
-  if (const char* env = std::getenv("TOFNAV_POSE_DENOISE_SIGMA")) {
-    params.denoise_averaged.spatial_sigma_px = std::atof(env);
-  }
-  if (const char* env = std::getenv("TOFNAV_POSE_ICP_AVERAGED")) {
-    params.icp_on_averaged = std::atoi(env) != 0;
-  }
-  if (const char* env = std::getenv("TOFNAV_POSE_ICP_RADIUS")) {
-    params.icp.search_radius_px = std::atoi(env);
-  }
+  override_from_env("TOFNAV_POSE_CONFIRM", params.confirm_frames);
+  override_from_env("TOFNAV_POSE_TEMPORAL", params.temporal.frames);
+  override_from_env("TOFNAV_POSE_ROUNDS", params.detection_rounds_smoothed);
+  override_from_env("TOFNAV_POSE_DENOISE_RADIUS", params.denoise_averaged.radius_px);
+  override_from_env("TOFNAV_POSE_DENOISE_SIGMA", params.denoise_averaged.spatial_sigma_px);
+  override_from_env("TOFNAV_POSE_ICP_AVERAGED", params.icp_on_averaged);
+  override_from_env("TOFNAV_POSE_ICP_RADIUS", params.icp.search_radius_px);
   if (const char* env = std::getenv("TOFNAV_POSE_SLIDE")) {
     params.slide_search = std::atoi(env) >= 1;
     params.slide_search_tracked = std::atoi(env) == 2;
     params.slide_search_candidates = std::atoi(env) >= 3;
     if (std::atoi(env) == 4) params.slide_candidate_iterations = params.icp.max_iterations;
   }
-  if (const char* env = std::getenv("TOFNAV_POSE_SLIDE_RANGE")) {
-    params.slide_range_mm = std::atof(env);
-  }
-  if (const char* env = std::getenv("TOFNAV_POSE_INCIDENCE")) {
-    params.incidence_weight_smoothed = std::atoi(env) != 0;
-  }
-  if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE")) {
-    params.silhouette_cos_smoothed = std::atof(env);
-  }
-  if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE_REACH")) {
-    params.icp.silhouette_reach_px = std::atoi(env);
-  }
-  if (const char* env = std::getenv("TOFNAV_POSE_SILHOUETTE_WIDTH")) {
-    params.icp.silhouette_min_width_px = std::atof(env);
-  }
-  if (const char* env = std::getenv("TOFNAV_POSE_FOCUSED")) {
-    params.focused_flip_search = std::atoi(env) != 0;
-  }
+  override_from_env("TOFNAV_POSE_SLIDE_RANGE", params.slide_range_mm);
+  override_from_env("TOFNAV_POSE_INCIDENCE", params.incidence_weight_smoothed);
+  override_from_env("TOFNAV_POSE_SILHOUETTE", params.silhouette_cos_smoothed);
+  override_from_env("TOFNAV_POSE_SILHOUETTE_REACH", params.icp.silhouette_reach_px);
+  override_from_env("TOFNAV_POSE_SILHOUETTE_WIDTH", params.icp.silhouette_min_width_px);
+  override_from_env("TOFNAV_POSE_FOCUSED", params.focused_flip_search);
   const sensor::SourceInfo& info = source.info();
   const camera::RayTable rays(info.rig.depth);
   InstrumentTracker tracker(impactor_model(), params);
