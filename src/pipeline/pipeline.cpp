@@ -167,29 +167,29 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
         accepted_t_ms_ = frame.t_ms;
       }
     }
-    // Confirmation by the previous frame's pose.
-    if (config_.acquisition.confirm_step_deg > 0) {
-      if (r.instrument.status == TrackStatus::tracking) {
-        const Eigen::Vector3d axis =
-            reference ? (camera_to_reference.linear() * r.instrument.axis_camera).normalized()
-                      : r.instrument.axis_camera.normalized();
-        const double dt = frame.t_ms - previous_t_ms_;
-        const bool confirmed =
-            previous_axis_ && dt > 0 && dt <= config_.acquisition.confirm_max_gap_ms &&
-            std::acos(std::clamp(axis.dot(*previous_axis_), -1.0, 1.0)) * 180.0 / M_PI <=
-                config_.acquisition.confirm_step_deg +
-                    config_.acquisition.confirm_rate_deg_s * dt / 1000.0;
-        previous_axis_ = axis;
-        previous_t_ms_ = frame.t_ms;
-        if (!confirmed) {
-          r.instrument.status = TrackStatus::unverified;  // not yet confirmed
-          r.instrument.rejected = "acquisition";
-        }
-      } else {
-        previous_axis_.reset();
+    // Confirmation by the previous frame's pose: what a navigation display may show.
+    if (r.instrument.status == TrackStatus::tracking) {
+      const Eigen::Vector3d axis =
+          reference ? (camera_to_reference.linear() * r.instrument.axis_camera).normalized()
+                    : r.instrument.axis_camera.normalized();
+      const double dt = frame.t_ms - previous_t_ms_;
+      r.instrument_confirmed =
+          config_.acquisition.confirm_step_deg <= 0 ||
+          (previous_axis_ && dt > 0 && dt <= config_.acquisition.confirm_max_gap_ms &&
+           std::acos(std::clamp(axis.dot(*previous_axis_), -1.0, 1.0)) * 180.0 / M_PI <=
+               config_.acquisition.confirm_step_deg +
+                   config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
+      previous_axis_ = axis;
+      previous_t_ms_ = frame.t_ms;
+      if (!r.instrument_confirmed && r.instrument.score < config_.acquisition.acquire_min_score) {
+        r.instrument.status = TrackStatus::unverified;  // weak, and not yet confirmed
+        r.instrument.rejected = "acquisition";
       }
+    } else {
+      previous_axis_.reset();
     }
-    if (r.instrument.redetected && r.instrument.status != TrackStatus::tracking) {
+    // Pacing: a detection that found nothing confirmed to track.
+    if (r.instrument.redetected && !r.instrument_confirmed) {
       detection_cooldown_ = std::max(0, config_.acquisition.redetect_every - 1);
     }
     if (background_ && reference && reference_frames_++ % config_.background.learn_every == 0) {

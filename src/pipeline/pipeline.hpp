@@ -74,6 +74,9 @@ struct FrameResult {
   /// its symmetry axis) / that of the pose itself (pose::check_flip), when computed. Near or
   /// above 1 the view cannot tell the ends apart (the shaft alone in view).
   std::optional<double> instrument_flip_ratio;
+  /// The instrument pose is `tracking` and the previous frame's pose confirms it
+  /// (AcquisitionConfig's confirmation): what a navigation display may show as current.
+  bool instrument_confirmed = false;
   /// Angle of the instrument axis (reference frame) from the last accepted one, when gated.
   std::optional<double> instrument_axis_step_deg;
   StageTimes times;
@@ -115,9 +118,10 @@ struct BackgroundConfig {
 /// Checks of a newly detected instrument pose before it is accepted as `tracking`.
 struct AcquisitionConfig {
   // The end-over-end check runs in the tracker: pose::TrackerParams::flip_check_every.
-  /// After a detection that found nothing to track, the next detections from scratch run on
-  /// every n-th frame only (tracking from the last pose still runs on every frame): while the
-  /// instrument is away, detection would otherwise dominate the frame time.
+  /// After a detection that found nothing confirmed to track (see the confirmation below), the
+  /// next detections from scratch run on every n-th frame only (tracking from the last pose
+  /// still runs on every frame): while the instrument is away, detection would otherwise
+  /// dominate the frame time.
   int redetect_every = 3;
   /// Motion gate, in the reference frame: the cup's axis cannot turn faster than a hand turns
   /// it. A pose whose axis is more than `gate_margin_deg` + `max_turn_rate_deg_s` x (time
@@ -125,11 +129,20 @@ struct AcquisitionConfig {
   /// reversed-axis poses of a half-hidden impactor). 0 = no gate.
   double max_turn_rate_deg_s = 90;
   double gate_margin_deg = 20;
-  /// Confirmation: a pose counts as `tracking` only when the previous frame (at most
-  /// `confirm_max_gap_ms` before) had a pose whose axis lies within `confirm_step_deg` +
-  /// `confirm_rate_deg_s` x the time between them; otherwise it is `unverified` for this frame
-  /// (one frame of latency after an acquisition; an ICP still converging on a moving cup is
-  /// not shown). 0 = no confirmation.
+  /// Confirmation: a `tracking` pose is confirmed (FrameResult::instrument_confirmed) when the
+  /// previous frame (at most `confirm_max_gap_ms` before) had a `tracking` pose whose axis lies
+  /// within `confirm_step_deg` + `confirm_rate_deg_s` x the time between them. Only confirmed
+  /// poses give a current navigation reading: one frame of latency after an acquisition, and
+  /// an ICP still converging on a moving cup is not shown. The pose's status is the tracker's
+  /// (and the checks' above): a first acquisition is `tracking`, not yet confirmed.
+  /// 0 = every tracked pose is confirmed.
+  /// A pose not confirmed (a first acquisition) stays `tracking` only with a verification score
+  /// of at least `acquire_min_score`; a weaker one is `unverified` ("acquisition") until the
+  /// next frame confirms it. `tofnav track` on azure-nfov recordings (lab 700 mm, occlusion
+  /// 30 %, handheld, thr): the 42 true first acquisitions scored 0.929-0.989, the 6 wrong ones
+  /// 0.752-0.833 (a cup entering the view at the image border 19 deg off, a cup "found" on the
+  /// pelvis).
+  double acquire_min_score = 0.9;
   double confirm_step_deg = 1.0;
   double confirm_rate_deg_s = 60;
   double confirm_max_gap_ms = 100;

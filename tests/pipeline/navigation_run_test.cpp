@@ -72,6 +72,9 @@ struct Scene {
     truth.objects["pelvis"].to_camera = pelvis_to_camera();
     if (cup_in_pelvis) {
       r.instrument.status = TrackStatus::tracking;
+      // As the pipeline: a first acquisition is tracking, confirmed from the next frame on.
+      r.instrument_confirmed = !frames.empty() && frames.back().has_instrument &&
+                               frames.back().instrument.status == TrackStatus::tracking;
       r.instrument.model_to_camera = pelvis_to_camera() * *cup_in_pelvis;
       truth.objects["impactor"].to_camera = r.instrument.model_to_camera;
       truth.objects["impactor"].visible_fraction = 0.8;
@@ -172,7 +175,7 @@ TEST(NavigationRun, GoesThroughTheWorkflowAndMeasuresTheTrueAngles) {
     ASSERT_TRUE(summary->navigation_errors);
     EXPECT_LT(summary->navigation_errors->inclination.max, 1e-6);
     EXPECT_GT(summary->navigation_frames, 80);  // from the last capture to the end
-    EXPECT_EQ(summary->current_frames, 60);
+    EXPECT_EQ(summary->current_frames, 59);  // the acquisition's frame is not confirmed
     // The digitised landmarks are the landmarks, not the divot.
     const auto& reg = run->session().workflow().registration();
     ASSERT_TRUE(reg);

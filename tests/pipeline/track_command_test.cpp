@@ -43,6 +43,7 @@ TEST(TrackCommand, ReportsTheReferenceAndTheImpactorRelativeToIt) {
   std::ifstream in(lines);
   std::string line;
   int frames = 0, reference_tracked = 0, both = 0;
+  bool previous_tracking = false;
   while (std::getline(in, line)) {
     const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     ASSERT_FALSE(j.is_discarded()) << line;
@@ -57,6 +58,13 @@ TEST(TrackCommand, ReportsTheReferenceAndTheImpactorRelativeToIt) {
     // Why an unverified pose was not taken; nothing to say for a tracked or lost one.
     ASSERT_TRUE(j.contains("rejected")) << line;
     EXPECT_EQ(j["rejected"] == "", j["status"] != "unverified") << line;
+    // Confirmed only when tracking and so was the frame before (a first acquisition is not;
+    // nor is a pose turned further than a hand turns it in a frame: this short recording
+    // runs the whole handheld path in 8 frames).
+    ASSERT_TRUE(j.contains("confirmed")) << line;
+    const bool tracking = j["status"] == "tracking";
+    EXPECT_TRUE(!j["confirmed"].get<bool>() || (tracking && previous_tracking)) << line;
+    previous_tracking = tracking;
     const bool ref = j["reference_status"] == "tracking";
     reference_tracked += ref;
     if (ref && j["status"] == "tracking") {

@@ -61,6 +61,7 @@ json frame_json(const pipeline::NavigationFrameReport& f) {
     j["reference_status"] = status_name(f.result->reference_status);
     j["impactor_status"] = status_name(f.result->instrument.status);
     j["ms"] = f.result->times.total_ms;
+    j["impactor_confirmed"] = f.result->instrument_confirmed;
     if (f.result->instrument.redetected) j["impactor_redetected"] = true;
     if (f.result->instrument_foreground_share) {
       j["impactor_foreground_share"] = *f.result->instrument_foreground_share;

@@ -3,7 +3,9 @@
 // the pelvic DRF among them (issue 5), in every frame of a recording, through the same
 // pipeline::Pipeline as `tofnav navigate`. One JSON line per frame, with `reference_to_camera` (the
 // DRF, filtered), `impactor_to_reference` when both are tracked in that frame and `rejected` (why
-// an `unverified` pose was not taken, see pose::PoseResult::rejected); with ground truth
+// an `unverified` pose was not taken, see pose::PoseResult::rejected) and `confirmed` (a `tracking`
+// pose the previous frame's agrees with: what a navigation display shows as current; a first
+// acquisition is `tracking`, not yet confirmed); with ground truth
 // in DIR, a report of recognition, false poses, axis and centre errors, the DRF's rotation (deg)
 // and translation (mm) errors and timing.
 #include <cstdio>
@@ -109,6 +111,7 @@ int run(const Options& o) {
           {"inlier_rms_mm", r.inlier_rms_mm},
           {"ms", r.ms},
           {"rejected", std::string(r.rejected)},
+          {"confirmed", f.instrument_confirmed},
           {"reference_status", std::string(to_string(f.reference_status))},
           {"reference_to_camera", pose_json(f.reference_to_camera)},
           {"reference_fre_mm", f.reference_fre_mm},
@@ -124,6 +127,10 @@ int run(const Options& o) {
       }
       line["tools"] = std::move(tool_lines);
       line["drf_ms"] = f.times.drf_ms;
+      // The pipeline's checks of the instrument pose, when they ran (see pipeline::FrameResult).
+      line["foreground_used"] = f.foreground_used;
+      if (f.instrument_foreground_share) line["foreground_share"] = *f.instrument_foreground_share;
+      if (f.instrument_flip_ratio) line["flip_ratio"] = *f.instrument_flip_ratio;
       json << line.dump() << '\n';
     }
     const sensor::ObjectTruth* truth = nullptr;
