@@ -179,17 +179,24 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
            std::acos(std::clamp(axis.dot(*previous_axis_), -1.0, 1.0)) * 180.0 / M_PI <=
                config_.acquisition.confirm_step_deg +
                    config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
-      previous_axis_ = axis;
-      previous_t_ms_ = frame.t_ms;
       if (!r.instrument_confirmed && r.instrument.score < config_.acquisition.acquire_min_score) {
-        r.instrument.status = TrackStatus::unverified;  // weak, and not yet confirmed
+        // Weak, and not yet confirmed; nor does it confirm the next frame's (two weak
+        // detections of a cup cut by the image border agree on a pose 10-14 deg off).
+        r.instrument.status = TrackStatus::unverified;
         r.instrument.rejected = "acquisition";
+        previous_axis_.reset();
+      } else {
+        previous_axis_ = axis;
+        previous_t_ms_ = frame.t_ms;
       }
     } else {
       previous_axis_.reset();
     }
-    // Pacing: a detection that found nothing confirmed to track.
-    if (r.instrument.redetected && !r.instrument_confirmed) {
+    // Pacing: after detections that found nothing to track.
+    if (r.instrument.status == TrackStatus::tracking) {
+      failed_detections_ = 0;
+    } else if (r.instrument.redetected &&
+               ++failed_detections_ >= config_.acquisition.pace_after_failures) {
       detection_cooldown_ = std::max(0, config_.acquisition.redetect_every - 1);
     }
     if (background_ && reference && reference_frames_++ % config_.background.learn_every == 0) {

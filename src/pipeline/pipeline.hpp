@@ -118,11 +118,13 @@ struct BackgroundConfig {
 /// Checks of a newly detected instrument pose before it is accepted as `tracking`.
 struct AcquisitionConfig {
   // The end-over-end check runs in the tracker: pose::TrackerParams::flip_check_every.
-  /// After a detection that found nothing confirmed to track (see the confirmation below), the
-  /// next detections from scratch run on every n-th frame only (tracking from the last pose
-  /// still runs on every frame): while the instrument is away, detection would otherwise
-  /// dominate the frame time.
+  /// After `pace_after_failures` detections in a row that found nothing to track, the next
+  /// detections from scratch run on every n-th frame only (tracking from the last pose still
+  /// runs on every frame): while the instrument is away, detection would otherwise dominate
+  /// the frame time. A single failed detection (one frame's noise, a moment of occlusion) is
+  /// retried on the next frame.
   int redetect_every = 3;
+  int pace_after_failures = 3;
   /// Motion gate, in the reference frame: the cup's axis cannot turn faster than a hand turns
   /// it. A pose whose axis is more than `gate_margin_deg` + `max_turn_rate_deg_s` x (time
   /// since the last accepted pose) away from the last accepted one is not accepted (the
@@ -178,6 +180,7 @@ class Pipeline {
   std::unique_ptr<segment::ReferenceVoxelBackground> background_;
   int reference_frames_ = 0;    ///< frames with the reference tracked (learning cadence)
   int detection_cooldown_ = 0;  ///< frames until detection from scratch may run again
+  int failed_detections_ = 0;   ///< detections in a row that found nothing to track
   /// The last accepted instrument axis in the reference frame, and its time.
   std::optional<Eigen::Vector3d> accepted_axis_reference_;
   double accepted_t_ms_ = 0;
