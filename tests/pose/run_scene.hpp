@@ -80,6 +80,8 @@ void override_from_env(const char* name, T& value) {
 /// TOFNAV_POSE_INCIDENCE=1 weights ICP's pairs by incidence (incidence_weight_smoothed),
 /// TOFNAV_POSE_SILHOUETTE the silhouette pairs' cosine (silhouette_cos_smoothed), with
 /// _SILHOUETTE_REACH / _SILHOUETTE_WIDTH their reach and the narrowest part (px).
+/// TOFNAV_POSE_ANCHOR_SCORE, _MIN_SCORE_SMOOTHED and _CONFIRM_SCORE set the verification's
+/// min_anchor_score, min_score_smoothed and confirm_min_score.
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
   if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
     params.detector.seed = std::strtoull(env, nullptr, 10);
@@ -103,6 +105,9 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   override_from_env("TOFNAV_POSE_SILHOUETTE_REACH", params.icp.silhouette_reach_px);
   override_from_env("TOFNAV_POSE_SILHOUETTE_WIDTH", params.icp.silhouette_min_width_px);
   override_from_env("TOFNAV_POSE_FOCUSED", params.focused_flip_search);
+  override_from_env("TOFNAV_POSE_ANCHOR_SCORE", params.min_anchor_score);
+  override_from_env("TOFNAV_POSE_MIN_SCORE_SMOOTHED", params.min_score_smoothed);
+  override_from_env("TOFNAV_POSE_CONFIRM_SCORE", params.confirm_min_score);
   const sensor::SourceInfo& info = source.info();
   const camera::RayTable rays(info.rig.depth);
   InstrumentTracker tracker(impactor_model(), params);
