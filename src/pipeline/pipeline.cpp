@@ -129,8 +129,6 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
     r.times.pose_ms = ms_since(t);
 
     t = std::chrono::steady_clock::now();
-    const bool posed = r.instrument.status == TrackStatus::tracking ||
-                       r.instrument.status == TrackStatus::unverified;
     if (r.foreground_used && r.instrument.status == TrackStatus::tracking) {
       r.instrument_foreground_share =
           foreground_share(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth,
@@ -200,6 +198,11 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
       detection_cooldown_ = std::max(0, config_.acquisition.redetect_every - 1);
     }
     if (background_ && reference && reference_frames_++ % config_.background.learn_every == 0) {
+      // Not learnt: the pixels around an instrument pose, unless it is a weak acquisition
+      // refused above (a pose on unlearnt static scene would otherwise keep it unlearnt).
+      const bool posed = r.instrument.status == TrackStatus::tracking ||
+                         (r.instrument.status == TrackStatus::unverified &&
+                          r.instrument.rejected != "acquisition");
       if (posed) {
         const Image8 exclude =
             instrument_pixels(*config_.instrument, r.instrument.model_to_camera, rig_.depth,
