@@ -281,12 +281,12 @@ void NavigationRun::navigate(const FrameResult& r, NavigationFrameReport& report
   f.t_ms = r.t_ms;
   f.reference_status = r.reference_status;
   f.reference_t_ms = r.t_ms;
+  f.impactor_status = r.has_instrument ? r.instrument.status : TrackStatus::lost;
   // A pose not yet confirmed by the frame before (a first acquisition) gives no current
   // reading (AcquisitionConfig's confirmation).
-  f.impactor_status = !r.has_instrument ? TrackStatus::lost
-                      : r.instrument.status == TrackStatus::tracking && !r.instrument_confirmed
-                          ? TrackStatus::unverified
-                          : r.instrument.status;
+  if (f.impactor_status == TrackStatus::tracking && !r.instrument_confirmed) {
+    f.impactor_status = TrackStatus::unverified;
+  }
   f.impactor_t_ms = r.t_ms;
   f.impactor_to_reference = r.reference_to_camera.inverse() * r.instrument.model_to_camera;
   if (resume_last_frame_ && r.index <= *resume_last_frame_) {

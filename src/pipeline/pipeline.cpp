@@ -166,6 +166,7 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
       }
     }
     // Confirmation by the previous frame's pose: what a navigation display may show.
+    bool weak_acquisition = false;
     if (r.instrument.status == TrackStatus::tracking) {
       const Eigen::Vector3d axis =
           reference ? (camera_to_reference.linear() * r.instrument.axis_camera).normalized()
@@ -177,8 +178,10 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
            std::acos(std::clamp(axis.dot(*previous_axis_), -1.0, 1.0)) * 180.0 / M_PI <=
                config_.acquisition.confirm_step_deg +
                    config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
-      if (!r.instrument_confirmed && r.instrument.score < config_.acquisition.acquire_min_score) {
-        // Weak, and not yet confirmed; nor does it confirm the next frame's (two weak
+      weak_acquisition =
+          !r.instrument_confirmed && r.instrument.score < config_.acquisition.acquire_min_score;
+      if (weak_acquisition) {
+        // Not yet confirmed, and weak; nor does it confirm the next frame's (two weak
         // detections of a cup cut by the image border agree on a pose 10-14 deg off).
         r.instrument.status = TrackStatus::unverified;
         r.instrument.rejected = "acquisition";
@@ -201,8 +204,7 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
       // Not learnt: the pixels around an instrument pose, unless it is a weak acquisition
       // refused above (a pose on unlearnt static scene would otherwise keep it unlearnt).
       const bool posed = r.instrument.status == TrackStatus::tracking ||
-                         (r.instrument.status == TrackStatus::unverified &&
-                          r.instrument.rejected != "acquisition");
+                         (r.instrument.status == TrackStatus::unverified && !weak_acquisition);
       if (posed) {
         const Image8 exclude =
             instrument_pixels(*config_.instrument, r.instrument.model_to_camera, rig_.depth,

@@ -175,7 +175,7 @@ TEST(NavigationRun, GoesThroughTheWorkflowAndMeasuresTheTrueAngles) {
     ASSERT_TRUE(summary->navigation_errors);
     EXPECT_LT(summary->navigation_errors->inclination.max, 1e-6);
     EXPECT_GT(summary->navigation_frames, 80);  // from the last capture to the end
-    EXPECT_EQ(summary->current_frames, 59);  // the acquisition's frame is not confirmed
+    EXPECT_EQ(summary->current_frames, 59);     // the acquisition's frame is not confirmed
     // The digitised landmarks are the landmarks, not the divot.
     const auto& reg = run->session().workflow().registration();
     ASSERT_TRUE(reg);
