@@ -178,8 +178,10 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
            std::acos(std::clamp(axis.dot(*previous_axis_), -1.0, 1.0)) * 180.0 / M_PI <=
                config_.acquisition.confirm_step_deg +
                    config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
-      weak_acquisition =
-          !r.instrument_confirmed && r.instrument.score < config_.acquisition.acquire_min_score;
+      // (A pose the tracker confirmed over frames itself is not weak: the frames before
+      // agreed with it, pose::TrackerParams::confirm_frames.)
+      weak_acquisition = !r.instrument_confirmed && !r.instrument.confirmed &&
+                         r.instrument.score < config_.acquisition.acquire_min_score;
       if (weak_acquisition) {
         // Not yet confirmed, and weak; nor does it confirm the next frame's (two weak
         // detections of a cup cut by the image border agree on a pose 10-14 deg off).

@@ -139,11 +139,11 @@ struct AcquisitionConfig {
   /// (and the checks' above): a first acquisition is `tracking`, not yet confirmed.
   /// 0 = every tracked pose is confirmed.
   /// A pose not confirmed (a first acquisition) stays `tracking` only with a verification score
-  /// of at least `acquire_min_score`; a weaker one is `unverified` ("acquisition") until the
-  /// next frame confirms it. `tofnav track` on azure-nfov recordings (lab 700 mm, occlusion
-  /// 30 %, handheld, thr): the 42 true first acquisitions scored 0.929-0.989, the 6 wrong ones
-  /// 0.752-0.833 (a cup entering the view at the image border 19 deg off, a cup "found" on the
-  /// pelvis).
+  /// of at least `acquire_min_score`, or when the tracker confirmed it over frames itself
+  /// (pose::PoseResult::confirmed); a weaker one is `unverified` ("acquisition"). `tofnav track` on
+  /// azure-nfov recordings (lab 700 mm, occlusion 30 %, handheld, thr): the 42 true first
+  /// acquisitions scored 0.929-0.989, the 6 wrong ones 0.752-0.833 (a cup entering the view at the
+  /// image border 19 deg off, a cup "found" on the pelvis).
   double acquire_min_score = 0.9;
   double confirm_step_deg = 1.0;
   double confirm_rate_deg_s = 60;
