@@ -2,6 +2,12 @@ tofnav_add_test(pipeline_tests
   SOURCES frame_loop_test.cpp navigation_run_test.cpp instrument_checks_test.cpp
   DEPS tofnav::pipeline tofnav::nav_io)
 
+# The confirmation of a first acquisition on a short simulated lab scene (simulator in process).
+tofnav_add_test(acquisition_tests
+  SOURCES acquisition_test.cpp
+  DEPS tofnav::pipeline tofnav::sim
+  LABELS slow)
+
 # `tofnav navigate` under SIGKILL: runs the real binary on a simulated recording.
 tofnav_add_test(navigate_kill_tests
   SOURCES navigate_kill_test.cpp
