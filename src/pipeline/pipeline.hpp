@@ -137,17 +137,17 @@ struct AcquisitionConfig {
   /// poses give a current navigation reading: one frame of latency after an acquisition, and
   /// an ICP still converging on a moving cup is not shown. The pose's status is the tracker's
   /// (and the checks' above): a first acquisition is `tracking`, not yet confirmed.
-  /// 0 = every tracked pose is confirmed.
-  /// A pose not confirmed (a first acquisition) stays `tracking` only with a verification score
-  /// of at least `acquire_min_score`, or when the tracker confirmed it over frames itself
-  /// (pose::PoseResult::confirmed); a weaker one is `unverified` ("acquisition"). `tofnav track` on
-  /// azure-nfov recordings (lab 700 mm, occlusion 30 %, handheld, thr): the 42 true first
-  /// acquisitions scored 0.929-0.989, the 6 wrong ones 0.752-0.833 (a cup entering the view at the
-  /// image border 19 deg off, a cup "found" on the pelvis).
-  double acquire_min_score = 0.9;
+  /// confirm_step_deg 0 = every tracked pose is confirmed.
   double confirm_step_deg = 1.0;
   double confirm_rate_deg_s = 60;
   double confirm_max_gap_ms = 100;
+  /// A pose not confirmed (a first acquisition) stays `tracking` only with a verification score
+  /// of at least `acquire_min_score`, or when the tracker confirmed it over frames itself
+  /// (pose::PoseResult::confirmed); a weaker one is `unverified` ("acquisition") and confirms
+  /// nothing. `tofnav track` on azure-nfov recordings (lab 700 mm, occlusion 30 %, handheld,
+  /// thr): the 42 true first acquisitions scored 0.929-0.989, the 6 wrong ones 0.752-0.833 (a
+  /// cup entering the view at the image border 19 deg off, a cup "found" on the pelvis).
+  double acquire_min_score = 0.9;
 };
 
 struct PipelineConfig {
