@@ -187,6 +187,7 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
         // detections of a cup cut by the image border agree on a pose 10-14 deg off).
         r.instrument.status = TrackStatus::unverified;
         r.instrument.rejected = "acquisition";
+        instrument_->forget_pose();  // nor is it tracked on from
         previous_axis_.reset();
       } else {
         previous_axis_ = axis;

@@ -101,6 +101,10 @@ InstrumentTracker::InstrumentTracker(std::shared_ptr<const Model> model,
 
 void InstrumentTracker::reset() {
   temporal_.reset();
+  forget_pose();
+}
+
+void InstrumentTracker::forget_pose() {
   tentative_.clear();
   last_.reset();
   previous_.reset();

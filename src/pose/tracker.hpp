@@ -237,6 +237,10 @@ class InstrumentTracker {
                      const camera::PinholeCamera& depth_camera, double t_ms,
                      const FrameHints& hints = {});
   void reset();
+  /// Forgets the pose and the tentative ones (the next frame is searched from scratch) but
+  /// keeps the depth averaged over time, which holds for the scene whatever the pose: for a
+  /// pose a check outside the tracker refused.
+  void forget_pose();
 
  private:
   /// Every test of accept() but the score's and the anchor's.

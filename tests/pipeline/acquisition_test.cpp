@@ -2,7 +2,7 @@
 // scene (azure-nfov, 700 mm; the impactor jumps to a new orientation every 10 frames) the
 // first frame of each orientation is `tracking` but not yet confirmed, the next one confirmed,
 // and every pose agrees with the scene's truth. A first acquisition below acquire_min_score is
-// held back as `unverified` ("acquisition") and confirms nothing.
+// held back as `unverified` ("acquisition"), confirms nothing and is not tracked on from.
 #include <string>
 #include <vector>
 
@@ -19,6 +19,7 @@ namespace {
 struct Seen {
   TrackStatus status = TrackStatus::lost;
   bool confirmed = false;
+  bool redetected = false;  ///< detection from scratch ran
   std::string rejected;
   double axis_deg = 180, centre_mm = 1e9;  ///< against the truth
 };
@@ -49,6 +50,7 @@ std::vector<Seen> run_lab(const AcquisitionConfig& acquisition, int frames) {
     Seen s;
     s.status = r.instrument.status;
     s.confirmed = r.instrument_confirmed;
+    s.redetected = r.instrument.redetected;
     s.rejected = std::string(r.instrument.rejected);
     if (r.truth) {
       const auto it = r.truth->objects.find("impactor");
@@ -81,13 +83,22 @@ TEST(PipelineAcquisition, AFirstAcquisitionIsTrackingAndTheNextFrameConfirmsIt) 
 TEST(PipelineAcquisition, AWeakFirstAcquisitionIsHeldBackAndConfirmsNothing) {
   AcquisitionConfig strict;
   strict.acquire_min_score = 1.01;  // no score reaches it: every acquisition is weak
-  const std::vector<Seen> seen = run_lab(strict, 4);
-  ASSERT_EQ(seen.size(), 4u);
+  const std::vector<Seen> seen = run_lab(strict, 6);
+  ASSERT_EQ(seen.size(), 6u);
   for (std::size_t i = 0; i < seen.size(); ++i) {
     SCOPED_TRACE("frame " + std::to_string(i));
-    EXPECT_EQ(seen[i].status, TrackStatus::unverified);
-    EXPECT_EQ(seen[i].rejected, "acquisition");
+    EXPECT_NE(seen[i].status, TrackStatus::tracking);
     EXPECT_FALSE(seen[i].confirmed);
+    // The refused pose is forgotten, so each frame detects afresh, until three failures in a
+    // row pace it (AcquisitionConfig::pace_after_failures, redetect_every): frames 3 and 4
+    // run no detection.
+    EXPECT_EQ(seen[i].redetected, i != 3 && i != 4);
+    if (i != 3 && i != 4) {
+      EXPECT_EQ(seen[i].status, TrackStatus::unverified);
+      EXPECT_EQ(seen[i].rejected, "acquisition");
+    } else {
+      EXPECT_EQ(seen[i].status, TrackStatus::lost);
+    }
   }
 }
 
