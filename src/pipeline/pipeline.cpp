@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string_view>
 
 #include "geometry/rigid.hpp"
+#include "geometry/rotation.hpp"
 #include "pipeline/instrument_checks.hpp"
 
 namespace tofnav::pipeline {
@@ -129,36 +131,46 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
     r.times.pose_ms = ms_since(t);
 
     t = std::chrono::steady_clock::now();
+    // A pose the checks below refuse: `unverified`, and the tracker searches afresh
+    // (`keep_average`: it keeps the depth averaged over time).
+    const auto refuse = [&](std::string_view why, bool keep_average) {
+      r.instrument.status = TrackStatus::unverified;
+      r.instrument.rejected = why;
+      if (keep_average) {
+        instrument_->forget_pose();
+      } else {
+        instrument_->reset();
+      }
+    };
     if (r.foreground_used && r.instrument.status == TrackStatus::tracking) {
       r.instrument_foreground_share =
           foreground_share(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth,
                            foreground, std::max(6.0, 2.5 * r.instrument.inlier_rms_mm));
       if (r.instrument_foreground_share.value_or(0) < config_.background.min_foreground_share) {
-        // Resting on static background: not the instrument. Search afresh next frame.
-        r.instrument.status = TrackStatus::unverified;
-        r.instrument.rejected = "foreground share";
-        instrument_->reset();
+        refuse("foreground share", false);  // resting on static background: not the instrument
       }
     }
     // The end-over-end check ran in the tracker (pose::TrackerParams::flip_check_every).
     r.instrument_flip_ratio = r.instrument.flip_ratio;
+    // The instrument axis in the reference frame (in the camera's without one), for the
+    // motion gate and the confirmation.
+    const Eigen::Vector3d axis =
+        (reference ? camera_to_reference.linear() * r.instrument.axis_camera
+                   : r.instrument.axis_camera)
+            .normalized();
+    const auto degrees_from = [&](const Eigen::Vector3d& other) {
+      return geometry::angle_between(axis, other) * 180.0 / M_PI;
+    };
     // The motion gate against the last accepted axis, in the reference frame.
     if (r.instrument.status == TrackStatus::tracking && reference &&
         config_.acquisition.max_turn_rate_deg_s > 0) {
-      const Eigen::Vector3d axis =
-          (camera_to_reference.linear() * r.instrument.axis_camera).normalized();
       if (accepted_axis_reference_) {
-        const double step =
-            std::acos(std::clamp(axis.dot(*accepted_axis_reference_), -1.0, 1.0)) * 180.0 / M_PI;
+        const double step = degrees_from(*accepted_axis_reference_);
         r.instrument_axis_step_deg = step;
         const double allowed = config_.acquisition.gate_margin_deg +
                                config_.acquisition.max_turn_rate_deg_s *
                                    std::max(0.0, frame.t_ms - accepted_t_ms_) / 1000.0;
-        if (step > allowed) {
-          r.instrument.status = TrackStatus::unverified;  // no hand turns the cup that fast
-          r.instrument.rejected = "turn rate";
-          instrument_->reset();
-        }
+        if (step > allowed) refuse("turn rate", false);  // no hand turns the cup that fast
       }
       if (r.instrument.status == TrackStatus::tracking) {
         accepted_axis_reference_ = axis;
@@ -168,14 +180,11 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
     // Confirmation by the previous frame's pose: what a navigation display may show.
     bool weak_acquisition = false;
     if (r.instrument.status == TrackStatus::tracking) {
-      const Eigen::Vector3d axis =
-          reference ? (camera_to_reference.linear() * r.instrument.axis_camera).normalized()
-                    : r.instrument.axis_camera.normalized();
       const double dt = frame.t_ms - previous_t_ms_;
       r.instrument_confirmed =
           config_.acquisition.confirm_step_deg <= 0 ||
           (previous_axis_ && dt > 0 && dt <= config_.acquisition.confirm_max_gap_ms &&
-           std::acos(std::clamp(axis.dot(*previous_axis_), -1.0, 1.0)) * 180.0 / M_PI <=
+           degrees_from(*previous_axis_) <=
                config_.acquisition.confirm_step_deg +
                    config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
       // (A pose the tracker confirmed over frames itself is not weak: the frames before
@@ -183,11 +192,10 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
       weak_acquisition = !r.instrument_confirmed && !r.instrument.confirmed &&
                          r.instrument.score < config_.acquisition.acquire_min_score;
       if (weak_acquisition) {
-        // Not yet confirmed, and weak; nor does it confirm the next frame's (two weak
-        // detections of a cup cut by the image border agree on a pose 10-14 deg off).
-        r.instrument.status = TrackStatus::unverified;
-        r.instrument.rejected = "acquisition";
-        instrument_->forget_pose();  // nor is it tracked on from
+        // Not yet confirmed, and weak: not taken, not tracked on from, and it confirms
+        // nothing (two weak detections of a cup cut by the image border agree on a pose
+        // 10-14 deg off).
+        refuse("acquisition", true);
         previous_axis_.reset();
       } else {
         previous_axis_ = axis;
