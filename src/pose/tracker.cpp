@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "pose/evaluation.hpp"
+#include "pose/mixed_pixels.hpp"
 #include "pose/render.hpp"
 
 namespace tofnav::pose {
@@ -272,14 +273,25 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   const NoiseProfile profile(raw_cloud);
   double noise = profile.within(params_.max_depth_mm);
   const double raw_noise = noise;
-  camera::OrganizedCloud smoothed, averaged;
+  camera::OrganizedCloud smoothed, averaged, unmixed;
   double noise_scale = 1.0;
   if (params_.denoise_above_mm > 0 && noise > params_.denoise_above_mm) {
     const auto noise_at = [&profile](double z) { return profile.at(z); };
     if (params_.temporal.frames > 1) averaged = temporal_.apply(raw_cloud, t_ms, noise_at);
+    if (params_.drop_mixed_pixels) {
+      if (averaged.points.empty()) {
+        unmixed = raw_cloud;
+        out.mixed_pixels = static_cast<int>(
+            invalidate(unmixed, mixed_pixels(unmixed, noise_at, params_.mixed)));
+      } else {
+        out.mixed_pixels = static_cast<int>(invalidate(
+            averaged, mixed_pixels(averaged, noise_at, params_.mixed, temporal_.counts())));
+      }
+    }
     noise_scale = denoised_noise_factor(params_.denoise);
     if (averaged.points.empty()) {
-      smoothed = denoise_depth(raw_cloud, noise_at, params_.denoise);
+      smoothed = denoise_depth(unmixed.points.empty() ? raw_cloud : unmixed, noise_at,
+                               params_.denoise);
     } else {
       // Pixels averaged over the whole window are smoothed less (less noise left to smooth,
       // the detail of a cup a few pixels wide kept). The tolerances follow the larger noise
@@ -304,7 +316,9 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     temporal_.reset();
   }
   const camera::OrganizedCloud& fit_cloud =
-      averaged.points.empty() || !params_.icp_on_averaged ? raw_cloud : averaged;
+      averaged.points.empty() || !params_.icp_on_averaged
+          ? (unmixed.points.empty() ? raw_cloud : unmixed)
+          : averaged;
   const camera::OrganizedCloud& cloud = smoothed.points.empty() ? raw_cloud : smoothed;
   noise_ = [&profile, noise_scale](double z) { return noise_scale * profile.at(z); };
   out.denoised = denoised_ = !smoothed.points.empty();

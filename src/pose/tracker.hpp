@@ -22,6 +22,7 @@
 #include "pose/detector.hpp"
 #include "pose/flip.hpp"
 #include "pose/icp.hpp"
+#include "pose/mixed_pixels.hpp"
 #include "pose/model.hpp"
 #include "pose/normals.hpp"
 #include "pose/temporal.hpp"
@@ -68,6 +69,7 @@ struct PoseResult {
   /// "violation", ..., "flip" for the end-over-end check, "track step"); empty when tracking or
   /// lost. The pipeline adds its own: "foreground share", "turn rate", "acquisition".
   std::string_view rejected;
+  int mixed_pixels = 0;  ///< pixels found mixed and left out (TrackerParams::mixed)
   double ms = 0;  ///< time spent in process()
 };
 
@@ -140,6 +142,28 @@ struct TrackerParams {
   /// The verification's measured-normal baseline grows to this x the depth noise.
   double normal_baseline_noise = 6.0;
   DenoiseParams denoise;
+  /// Mixed pixels (an outline's depth between the object and what lies behind, see
+  /// mixed_pixels.hpp) are left out of smoothed frames: of ICP, the smoothing and the
+  /// verification. They are why pmd-224 at 1000 mm fell short: rendered without them (one ray
+  /// per pixel) the lab scene there was recognised 99 % with no false pose, axis RMS 0.39 deg;
+  /// with them the cup centre sat 4-5 mm too far along the line of sight on side views
+  /// (noise alone, no systematic error), because the noise-wide ICP gate (3 x the noise) takes
+  /// in the shaft's outline pixels, which all lie behind it. Lab pmd-224 corrected, 100
+  /// frames, seeds 7/22/33 at 1000 mm, 7/11/22/33 at 700, 7/22 at 400 (recognition %, false
+  /// poses; axis RMS deg; centre RMS mm):
+  ///   off:           1000 94,1 94,1 93,1; 0.68-0.70; 4.4-4.5 | 700 97,0 96,1 99,0 98,1;
+  ///                  0.38-0.53; 2.4-2.8 | 400 99,0 99,0; 0.96-0.99; 0.9
+  ///   on, jump 25:   1000 95,1 96,2 95,0; 0.48-0.50; 3.0-3.3 | 700 100,0 99,1 100,0 99,0;
+  ///                  0.27-0.43; 1.9-2.4 | 400 100,0 100,0; 0.97; 0.9-1.0
+  ///   jump 40: 400 98 97 (1000 and 700 alike); jump 15: 400 99 99; clear 1.5 x noise: 400 s22
+  ///   87 %, 700 s11 5 false; far flat 0.5: 1000 96 96 96 but seed 7 held a pose 77 deg off;
+  ///   an unknown pixel beyond taken as no jump: 1000 95,2 (a pose 77 deg off) 96,1 95,0.
+  /// Off for now: tracked from a pose slid 25 mm along the cup axis (NoisyDepth.SlideSearch...,
+  /// pmd-224 at 1000 mm), ICP without the outline pixels runs 160-200 mm along the shaft
+  /// (rejected as a track step) where with them it stays 25 mm off for the slide search to
+  /// put back. On when that is solved (1000 mm is still short of 97 % either way).
+  bool drop_mixed_pixels = false;
+  MixedPixelParams mixed;
   /// On a smoothed frame ICP still fits the raw depth (point-to-plane on the model's normals
   /// with robust weights: the noise averages out over the points), and its residual is then
   /// measured on the smoothed depth for verification. The smoothing flattens concave detail

@@ -33,8 +33,9 @@ inline std::string fmt3(const Eigen::Vector3d& v) {
 }
 
 /// The scene's frame source; TOFNAV_POSE_SYSTEMATIC=0 renders it without the ToF systematic
-/// distance error (wiggling, offset, trend), the random noise kept, and TOFNAV_POSE_NOISE=0 without
-/// the random noise: diagnostic switches.
+/// distance error (wiggling, offset, trend), the random noise kept, TOFNAV_POSE_NOISE=0 without
+/// the random noise, TOFNAV_POSE_SUPERSAMPLING sets the rays per pixel (n x n): diagnostic
+/// switches.
 inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest& request) {
   auto scene = sim::build_scene(request);
   if (!scene.ok()) throw std::runtime_error(scene.error());
@@ -43,6 +44,9 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
     options.systematic_error = false;
   if (const char* env = std::getenv("TOFNAV_POSE_NOISE"); env && std::string(env) == "0")
     options.random_noise = false;
+  // One ray per pixel (1): no mixed pixels at outlines (see TrackerParams::drop_mixed_pixels).
+  if (const char* env = std::getenv("TOFNAV_POSE_SUPERSAMPLING"))
+    options.supersampling = std::atoi(env);
   auto source = sim::make_source(std::move(*scene), request.preset, options);
   if (!source.ok()) throw std::runtime_error(source.error());
   return std::move(*source);
@@ -81,7 +85,9 @@ void override_from_env(const char* name, T& value) {
 /// TOFNAV_POSE_SILHOUETTE the silhouette pairs' cosine (silhouette_cos_smoothed), with
 /// _SILHOUETTE_REACH / _SILHOUETTE_WIDTH their reach and the narrowest part (px).
 /// TOFNAV_POSE_ANCHOR_SCORE, _MIN_SCORE_SMOOTHED and _CONFIRM_SCORE set the verification's
-/// min_anchor_score, min_score_smoothed and confirm_min_score.
+/// min_anchor_score, min_score_smoothed and confirm_min_score. TOFNAV_POSE_MIXED=1 drops the
+/// mixed pixels (TrackerParams::drop_mixed_pixels), _MIXED_JUMP / _MIXED_CLEAR / _MIXED_FLAT set
+/// MixedPixelParams.
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
   if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
     params.detector.seed = std::strtoull(env, nullptr, 10);
@@ -108,6 +114,10 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   override_from_env("TOFNAV_POSE_ANCHOR_SCORE", params.min_anchor_score);
   override_from_env("TOFNAV_POSE_MIN_SCORE_SMOOTHED", params.min_score_smoothed);
   override_from_env("TOFNAV_POSE_CONFIRM_SCORE", params.confirm_min_score);
+  override_from_env("TOFNAV_POSE_MIXED", params.drop_mixed_pixels);
+  override_from_env("TOFNAV_POSE_MIXED_JUMP", params.mixed.min_jump_mm);
+  override_from_env("TOFNAV_POSE_MIXED_CLEAR", params.mixed.clear_noise);
+  override_from_env("TOFNAV_POSE_MIXED_FLAT", params.mixed.far_flat_share);
   const sensor::SourceInfo& info = source.info();
   const camera::RayTable rays(info.rig.depth);
   InstrumentTracker tracker(impactor_model(), params);

@@ -1,0 +1,71 @@
+#include "pose/mixed_pixels.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tofnav::pose {
+
+std::vector<std::uint8_t> mixed_pixels(const camera::OrganizedCloud& cloud,
+                                       const std::function<double(double)>& noise_at,
+                                       const MixedPixelParams& params,
+                                       std::span<const std::uint8_t> counts) {
+  const int w = cloud.width, h = cloud.height;
+  const std::size_t n = cloud.points.size();
+  std::vector<std::uint8_t> out(n, 0);
+  if (n == 0 || static_cast<std::size_t>(w) * static_cast<std::size_t>(h) != n) return out;
+  const bool have_counts = counts.size() == n;
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  const auto z_at = [&](int x, int y) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return kNaN;
+    return cloud.points[static_cast<std::size_t>(y) * w + x].z();
+  };
+  // The noise per 50 mm depth bin (noise_at may be costly).
+  constexpr double kBinMm = 50;
+  std::vector<double> bins;
+  const auto noise = [&](double z) {
+    const auto bin = static_cast<std::size_t>(std::clamp(z / kBinMm, 0.0, 1000.0));
+    if (bin >= bins.size()) bins.resize(bin + 1, -1.0);
+    if (bins[bin] < 0) bins[bin] = noise_at((static_cast<double>(bin) + 0.5) * kBinMm);
+    return bins[bin];
+  };
+  constexpr int kDirections[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * w + x;
+      const float z = cloud.points[i].z();
+      if (!(z == z) || !(z > 0)) continue;
+      double sigma = noise(z);
+      if (have_counts && counts[i] > 1) sigma /= std::sqrt(static_cast<double>(counts[i]));
+      const double min_jump = std::max(params.min_jump_mm, params.jump_noise * sigma);
+      const double clear = params.clear_noise * sigma;
+      for (const auto& d : kDirections) {
+        const float a = z_at(x - d[0], y - d[1]), b = z_at(x + d[0], y + d[1]);
+        if (!(a == a) || !(b == b)) continue;
+        const float lo = std::min(a, b), hi = std::max(a, b);
+        if (hi - lo < min_jump || z - lo < clear || hi - z < clear) continue;
+        // Beyond the far neighbour: flat (a jump), not the slope going on (a steep surface).
+        const int s = b > a ? 1 : -1;
+        const float beyond = z_at(x + 2 * s * d[0], y + 2 * s * d[1]);
+        if (beyond == beyond && std::abs(beyond - hi) >= params.far_flat_share * (hi - lo))
+          continue;
+        out[i] = 1;
+        break;
+      }
+    }
+  }
+  return out;
+}
+
+std::size_t invalidate(camera::OrganizedCloud& cloud, const std::vector<std::uint8_t>& flags) {
+  std::size_t count = 0;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 0; i < cloud.points.size() && i < flags.size(); ++i) {
+    if (flags[i] == 0) continue;
+    cloud.points[i] = Eigen::Vector3f(nan, nan, nan);
+    ++count;
+  }
+  return count;
+}
+
+}  // namespace tofnav::pose

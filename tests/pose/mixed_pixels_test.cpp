@@ -1,0 +1,103 @@
+// Mixed-pixel detection on analytic depth images: a bar in front of a wall with mixed
+// outline pixels (flagged, nothing else), a clean step and a steep plane (nothing flagged
+// away from the border),
+// a mixed pixel within the noise of its surface (kept), and the noise of averaged pixels.
+#include "pose/mixed_pixels.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace tofnav::pose {
+namespace {
+
+constexpr int kW = 40, kH = 30;
+
+/// A cloud whose depth at column x is depth(x) (every row alike), on the rays of a
+/// 1-px-per-mm-at-1-m camera.
+template <class F>
+camera::OrganizedCloud columns(F depth) {
+  camera::OrganizedCloud c;
+  c.width = kW;
+  c.height = kH;
+  c.points.resize(static_cast<std::size_t>(kW) * kH);
+  for (int y = 0; y < kH; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      const Eigen::Vector3f ray((x - kW / 2) * 1e-3f, (y - kH / 2) * 1e-3f, 1.0f);
+      c.points[static_cast<std::size_t>(y) * kW + x] = ray * static_cast<float>(depth(x));
+    }
+  }
+  return c;
+}
+
+const auto kNoise5 = [](double) { return 5.0; };
+
+/// The columns with a flag in every row, and whether any other pixel is flagged.
+std::vector<int> flagged_columns(const std::vector<std::uint8_t>& flags, bool& stray) {
+  std::vector<int> out;
+  stray = false;
+  for (int x = 0; x < kW; ++x) {
+    int n = 0;
+    for (int y = 0; y < kH; ++y) n += flags[static_cast<std::size_t>(y) * kW + x];
+    if (n == kH) out.push_back(x);
+    else if (n > 0) stray = true;
+  }
+  return out;
+}
+
+TEST(MixedPixels, OutlineOfABarInFrontOfAWall) {
+  // Wall at 1000 mm, bar at 700 mm in columns 18-21, its outline columns 17 and 22 mixed
+  // (850 and 930 mm: between the two, clear of both).
+  const auto cloud = columns([](int x) {
+    if (x == 17) return 850.0;
+    if (x == 22) return 930.0;
+    return x >= 18 && x <= 21 ? 700.0 : 1000.0;
+  });
+  bool stray = true;
+  EXPECT_EQ(flagged_columns(mixed_pixels(cloud, kNoise5), stray), (std::vector<int>{17, 22}));
+  EXPECT_FALSE(stray);
+}
+
+TEST(MixedPixels, CleanStepAndSteepPlaneKeepEveryPixel) {
+  const auto step = columns([](int x) { return x < 20 ? 700.0 : 1000.0; });
+  for (std::uint8_t f : mixed_pixels(step, kNoise5)) ASSERT_EQ(f, 0);
+  // 30 mm per column: neighbours 60 mm apart (a jump by size), the slope going on beyond;
+  // within two pixels of the image border the surface beyond is unknown and a jump assumed.
+  const auto steep = columns([](int x) { return 600.0 + 30.0 * x; });
+  const std::vector<std::uint8_t> flags = mixed_pixels(steep, kNoise5);
+  for (int y = 2; y < kH - 2; ++y) {
+    for (int x = 2; x < kW - 2; ++x) {
+      ASSERT_EQ(flags[static_cast<std::size_t>(y) * kW + x], 0) << x << "," << y;
+    }
+  }
+}
+
+TEST(MixedPixels, ClearanceFollowsTheNoiseOfAveragedPixels) {
+  // The outline pixel 8 mm behind the bar: within 2 sigma of one frame (5 mm), clear of the
+  // mean of four (2.5 mm).
+  const auto cloud = columns([](int x) {
+    if (x == 17) return 708.0;
+    return x >= 18 && x <= 21 ? 700.0 : 1000.0;
+  });
+  bool stray = true;
+  EXPECT_TRUE(flagged_columns(mixed_pixels(cloud, kNoise5), stray).empty());
+  EXPECT_FALSE(stray);
+  const std::vector<std::uint8_t> four(cloud.points.size(), 4);
+  EXPECT_EQ(flagged_columns(mixed_pixels(cloud, kNoise5, {}, four), stray),
+            (std::vector<int>{17}));
+  EXPECT_FALSE(stray);
+}
+
+TEST(MixedPixels, InvalidateLeavesFlaggedPixelsInvalid) {
+  auto cloud = columns([](int x) { return x == 5 ? 850.0 : (x < 5 ? 700.0 : 1000.0); });
+  const std::vector<std::uint8_t> flags = mixed_pixels(cloud, kNoise5);
+  EXPECT_EQ(invalidate(cloud, flags), static_cast<std::size_t>(kH));
+  for (int y = 0; y < kH; ++y) {
+    EXPECT_FALSE(camera::OrganizedCloud::valid(cloud.points[static_cast<std::size_t>(y) * kW + 5]));
+    EXPECT_TRUE(camera::OrganizedCloud::valid(cloud.points[static_cast<std::size_t>(y) * kW + 4]));
+  }
+}
+
+}  // namespace
+}  // namespace tofnav::pose
