@@ -20,9 +20,9 @@
 namespace tofnav::pose {
 
 struct MixedPixelParams {
-  double min_jump_mm = 25;    ///< the neighbours differ by at least this ...
-  double jump_noise = 6.0;    ///< ... and this x the noise
-  double clear_noise = 2.0;   ///< the pixel lies this many sigmas from each neighbour
+  double min_jump_mm = 25;       ///< the neighbours differ by at least this ...
+  double jump_noise = 6.0;       ///< ... and this x the noise
+  double clear_noise = 2.0;      ///< the pixel lies this many sigmas from each neighbour
   double far_flat_share = 0.35;  ///< beyond the far neighbour the depth changes < this x the jump
 };
 

@@ -281,8 +281,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     if (params_.drop_mixed_pixels) {
       if (averaged.points.empty()) {
         unmixed = raw_cloud;
-        out.mixed_pixels = static_cast<int>(
-            invalidate(unmixed, mixed_pixels(unmixed, noise_at, params_.mixed)));
+        out.mixed_pixels =
+            static_cast<int>(invalidate(unmixed, mixed_pixels(unmixed, noise_at, params_.mixed)));
       } else {
         out.mixed_pixels = static_cast<int>(invalidate(
             averaged, mixed_pixels(averaged, noise_at, params_.mixed, temporal_.counts())));
@@ -290,8 +290,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     }
     noise_scale = denoised_noise_factor(params_.denoise);
     if (averaged.points.empty()) {
-      smoothed = denoise_depth(unmixed.points.empty() ? raw_cloud : unmixed, noise_at,
-                               params_.denoise);
+      smoothed =
+          denoise_depth(unmixed.points.empty() ? raw_cloud : unmixed, noise_at, params_.denoise);
     } else {
       // Pixels averaged over the whole window are smoothed less (less noise left to smooth,
       // the detail of a cup a few pixels wide kept). The tolerances follow the larger noise
@@ -315,10 +315,9 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   } else {
     temporal_.reset();
   }
-  const camera::OrganizedCloud& fit_cloud =
-      averaged.points.empty() || !params_.icp_on_averaged
-          ? (unmixed.points.empty() ? raw_cloud : unmixed)
-          : averaged;
+  const camera::OrganizedCloud& fit_cloud = averaged.points.empty() || !params_.icp_on_averaged
+                                                ? (unmixed.points.empty() ? raw_cloud : unmixed)
+                                                : averaged;
   const camera::OrganizedCloud& cloud = smoothed.points.empty() ? raw_cloud : smoothed;
   noise_ = [&profile, noise_scale](double z) { return noise_scale * profile.at(z); };
   out.denoised = denoised_ = !smoothed.points.empty();

@@ -70,7 +70,7 @@ struct PoseResult {
   /// lost. The pipeline adds its own: "foreground share", "turn rate", "acquisition".
   std::string_view rejected;
   int mixed_pixels = 0;  ///< pixels found mixed and left out (TrackerParams::mixed)
-  double ms = 0;  ///< time spent in process()
+  double ms = 0;         ///< time spent in process()
 };
 
 struct TrackerParams {

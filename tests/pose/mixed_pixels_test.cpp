@@ -40,8 +40,10 @@ std::vector<int> flagged_columns(const std::vector<std::uint8_t>& flags, bool& s
   for (int x = 0; x < kW; ++x) {
     int n = 0;
     for (int y = 0; y < kH; ++y) n += flags[static_cast<std::size_t>(y) * kW + x];
-    if (n == kH) out.push_back(x);
-    else if (n > 0) stray = true;
+    if (n == kH)
+      out.push_back(x);
+    else if (n > 0)
+      stray = true;
   }
   return out;
 }
@@ -84,8 +86,7 @@ TEST(MixedPixels, ClearanceFollowsTheNoiseOfAveragedPixels) {
   EXPECT_TRUE(flagged_columns(mixed_pixels(cloud, kNoise5), stray).empty());
   EXPECT_FALSE(stray);
   const std::vector<std::uint8_t> four(cloud.points.size(), 4);
-  EXPECT_EQ(flagged_columns(mixed_pixels(cloud, kNoise5, {}, four), stray),
-            (std::vector<int>{17}));
+  EXPECT_EQ(flagged_columns(mixed_pixels(cloud, kNoise5, {}, four), stray), (std::vector<int>{17}));
   EXPECT_FALSE(stray);
 }
 
