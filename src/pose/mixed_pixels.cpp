@@ -6,13 +6,13 @@
 
 namespace tofnav::pose {
 
-std::vector<std::uint8_t> mixed_pixels(const camera::OrganizedCloud& cloud,
-                                       const std::function<double(double)>& noise_at,
-                                       const MixedPixelParams& params,
-                                       std::span<const std::uint8_t> counts) {
+std::vector<float> mixed_pixels(const camera::OrganizedCloud& cloud,
+                                const std::function<double(double)>& noise_at,
+                                const MixedPixelParams& params,
+                                std::span<const std::uint8_t> counts) {
   const int w = cloud.width, h = cloud.height;
   const std::size_t n = cloud.points.size();
-  std::vector<std::uint8_t> out(n, 0);
+  std::vector<float> out(n, 0.0f);
   if (n == 0 || static_cast<std::size_t>(w) * static_cast<std::size_t>(h) != n) return out;
   const bool have_counts = counts.size() == n;
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
@@ -49,7 +49,7 @@ std::vector<std::uint8_t> mixed_pixels(const camera::OrganizedCloud& cloud,
         const float beyond = z_at(x + 2 * s * d[0], y + 2 * s * d[1]);
         if (beyond == beyond && std::abs(beyond - hi) >= params.far_flat_share * (hi - lo))
           continue;
-        out[i] = 1;
+        out[i] = lo;
         break;
       }
     }
@@ -57,12 +57,12 @@ std::vector<std::uint8_t> mixed_pixels(const camera::OrganizedCloud& cloud,
   return out;
 }
 
-std::size_t invalidate(camera::OrganizedCloud& cloud, const std::vector<std::uint8_t>& flags) {
+std::size_t move_to_front(camera::OrganizedCloud& cloud, const std::vector<float>& front) {
   std::size_t count = 0;
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  for (std::size_t i = 0; i < cloud.points.size() && i < flags.size(); ++i) {
-    if (flags[i] == 0) continue;
-    cloud.points[i] = Eigen::Vector3f(nan, nan, nan);
+  for (std::size_t i = 0; i < cloud.points.size() && i < front.size(); ++i) {
+    const float z = cloud.points[i].z();
+    if (!(front[i] > 0) || !(z > 0)) continue;
+    cloud.points[i] *= front[i] / z;
     ++count;
   }
   return count;

@@ -3,7 +3,8 @@
 // from the object and from what lies behind it, and measures a depth in between (the phasors
 // add up), off both surfaces. On a thin part a few pixels wide they are a large share of its
 // pixels, and always lie behind it: paired with the model by depth they pull a fit away from
-// the camera, and in verification they are free space in front of the background. On a
+// the camera. Left out instead, the outline is lost with them (a fit slides along a thin
+// part whose sides are gone); moved onto the surface in front they keep it. On a
 // noisy sensor no gate tells them from noise, so they are found by their neighbours: a pixel
 // is mixed when, along one of four directions, its two neighbours differ by a jump (well
 // above the noise) and it lies between them, clear of both, while the surface beyond the far
@@ -26,15 +27,18 @@ struct MixedPixelParams {
   double far_flat_share = 0.35;  ///< beyond the far neighbour the depth changes < this x the jump
 };
 
-/// One flag per pixel, 1 = mixed. `noise_at(z)` is one frame's 1-sigma depth noise at depth z;
+/// Per pixel, the depth of the surface in front of a mixed pixel (its nearer neighbour along
+/// the jump), 0 for the others. `noise_at(z)` is one frame's 1-sigma depth noise at depth z;
 /// with `counts` (samples averaged per pixel, see TemporalDepthFilter) a pixel's noise is
 /// that / sqrt(count).
-std::vector<std::uint8_t> mixed_pixels(const camera::OrganizedCloud& cloud,
-                                       const std::function<double(double)>& noise_at,
-                                       const MixedPixelParams& params = {},
-                                       std::span<const std::uint8_t> counts = {});
+std::vector<float> mixed_pixels(const camera::OrganizedCloud& cloud,
+                                const std::function<double(double)>& noise_at,
+                                const MixedPixelParams& params = {},
+                                std::span<const std::uint8_t> counts = {});
 
-/// `cloud` with the flagged pixels invalid (NaN); returns how many were flagged.
-std::size_t invalidate(camera::OrganizedCloud& cloud, const std::vector<std::uint8_t>& flags);
+/// Moves each mixed pixel of `cloud` along its ray onto the surface in front (`front`, from
+/// mixed_pixels): the outline keeps its extent, without the blend's depth behind the object.
+/// Returns how many were moved.
+std::size_t move_to_front(camera::OrganizedCloud& cloud, const std::vector<float>& front);
 
 }  // namespace tofnav::pose

@@ -278,13 +278,13 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   if (params_.denoise_above_mm > 0 && noise > params_.denoise_above_mm) {
     const auto noise_at = [&profile](double z) { return profile.at(z); };
     if (params_.temporal.frames > 1) averaged = temporal_.apply(raw_cloud, t_ms, noise_at);
-    if (params_.drop_mixed_pixels) {
+    if (params_.move_mixed_pixels) {
       if (averaged.points.empty()) {
         unmixed = raw_cloud;
-        out.mixed_pixels =
-            static_cast<int>(invalidate(unmixed, mixed_pixels(unmixed, noise_at, params_.mixed)));
+        out.mixed_pixels = static_cast<int>(
+            move_to_front(unmixed, mixed_pixels(unmixed, noise_at, params_.mixed)));
       } else {
-        out.mixed_pixels = static_cast<int>(invalidate(
+        out.mixed_pixels = static_cast<int>(move_to_front(
             averaged, mixed_pixels(averaged, noise_at, params_.mixed, temporal_.counts())));
       }
     }

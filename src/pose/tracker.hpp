@@ -143,26 +143,31 @@ struct TrackerParams {
   double normal_baseline_noise = 6.0;
   DenoiseParams denoise;
   /// Mixed pixels (an outline's depth between the object and what lies behind, see
-  /// mixed_pixels.hpp) are left out of smoothed frames: of ICP, the smoothing and the
-  /// verification. They are why pmd-224 at 1000 mm fell short: rendered without them (one ray
-  /// per pixel) the lab scene there was recognised 99 % with no false pose, axis RMS 0.39 deg;
-  /// with them the cup centre sat 4-5 mm too far along the line of sight on side views
-  /// (noise alone, no systematic error), because the noise-wide ICP gate (3 x the noise) takes
-  /// in the shaft's outline pixels, which all lie behind it. Lab pmd-224 corrected, 100
-  /// frames, seeds 7/22/33 at 1000 mm, 7/11/22/33 at 700, 7/22 at 400 (recognition %, false
-  /// poses; axis RMS deg; centre RMS mm):
-  ///   off:           1000 94,1 94,1 93,1; 0.68-0.70; 4.4-4.5 | 700 97,0 96,1 99,0 98,1;
+  /// mixed_pixels.hpp) are moved onto the surface in front on smoothed frames, for ICP, the
+  /// smoothing and the verification. They are why pmd-224 at 1000 mm fell short: rendered
+  /// without them (one ray per pixel) the lab scene there was recognised 99 % with no false
+  /// pose, axis RMS 0.39 deg; with them the cup centre sat 4-5 mm too far along the line of
+  /// sight on side views (noise alone, no systematic error), because the noise-wide ICP gate
+  /// (3 x the noise) takes in the shaft's outline pixels, which all lie behind it. Lab pmd-224
+  /// corrected, 100 frames, seeds 7/22/33 at 1000 mm, 7/11/22/33 at 700, 7/22 at 400
+  /// (recognition %, false poses; axis RMS deg; centre RMS mm):
+  ///   as measured:   1000 94,1 94,1 93,1; 0.68-0.70; 4.4-4.5 | 700 97,0 96,1 99,0 98,1;
   ///                  0.38-0.53; 2.4-2.8 | 400 99,0 99,0; 0.96-0.99; 0.9
-  ///   on, jump 25:   1000 95,1 96,2 95,0; 0.48-0.50; 3.0-3.3 | 700 100,0 99,1 100,0 99,0;
-  ///                  0.27-0.43; 1.9-2.4 | 400 100,0 100,0; 0.97; 0.9-1.0
-  ///   jump 40: 400 98 97 (1000 and 700 alike); jump 15: 400 99 99; clear 1.5 x noise: 400 s22
-  ///   87 %, 700 s11 5 false; far flat 0.5: 1000 96 96 96 but seed 7 held a pose 77 deg off;
-  ///   an unknown pixel beyond taken as no jump: 1000 95,2 (a pose 77 deg off) 96,1 95,0.
-  /// Off for now: tracked from a pose slid 25 mm along the cup axis (NoisyDepth.SlideSearch...,
-  /// pmd-224 at 1000 mm), ICP without the outline pixels runs 160-200 mm along the shaft
-  /// (rejected as a track step) where with them it stays 25 mm off for the slide search to
-  /// put back. On when that is solved (1000 mm is still short of 97 % either way).
-  bool drop_mixed_pixels = false;
+  ///   moved:         1000 97,0 95,0 97,0; 0.56-0.58; 2.8-3.1 | 700 100,0 100,0 99,0 99,0;
+  ///                  0.25-0.60; 1.5-1.8 | 400 100,0 100,0; 1.08-1.13; 1.0
+  ///   left out:      1000 95,1 96,2 95,0; 0.48-0.50; 3.0-3.3 | 700 100,0 99,1 100,0 99,0 |
+  ///                  400 100 100; but the pmd-224 handheld scene (no systematic error, seeds
+  ///                  7/22/33) 48/51/48 % against 78/74/80 as measured (86/84/84 moved): ICP
+  ///                  from a pose off along the axis runs on along a shaft without its sides
+  ///                  (from 25 mm off, NoisyDepth.SlideSearch...: 160-200 mm, not 25-65).
+  ///   moved only when the pixel is mostly the object's (its depth nearer the front): 1000 mm
+  ///   seed 7 97 %, handheld seed 7 71 %.
+  /// Left out, the jump at 40 mm: 400 98 97; at 15: 400 99 99; clear of 1.5 x the noise: 400
+  /// s22 87 %, 700 s11 5 false; far flat 0.5: 1000 96 96 96 but seed 7 held a pose 77 deg off.
+  /// Off for now: ThrAcceptance.Pmd224 ends with the impactor unverified (no final record),
+  /// and tracked from a pose 25 mm off along the axis (NoisyDepth.SlideSearch...) ICP stops
+  /// 13-16 mm off on 3 of 6 frames, which verify.
+  bool move_mixed_pixels = false;
   MixedPixelParams mixed;
   /// On a smoothed frame ICP still fits the raw depth (point-to-plane on the model's normals
   /// with robust weights: the noise averages out over the points), and its residual is then

@@ -1,7 +1,8 @@
 // Mixed-pixel detection on analytic depth images: a bar in front of a wall with mixed
 // outline pixels (flagged, nothing else), a clean step and a steep plane (nothing flagged
 // away from the border),
-// a mixed pixel within the noise of its surface (kept), and the noise of averaged pixels.
+// a mixed pixel within the noise of its surface (kept), the noise of averaged pixels, and the
+// move onto the surface in front.
 #include "pose/mixed_pixels.hpp"
 
 #include <cmath>
@@ -33,13 +34,13 @@ camera::OrganizedCloud columns(F depth) {
 
 const auto kNoise5 = [](double) { return 5.0; };
 
-/// The columns with a flag in every row, and whether any other pixel is flagged.
-std::vector<int> flagged_columns(const std::vector<std::uint8_t>& flags, bool& stray) {
+/// The columns found mixed in every row, and whether any other pixel is.
+std::vector<int> flagged_columns(const std::vector<float>& front, bool& stray) {
   std::vector<int> out;
   stray = false;
   for (int x = 0; x < kW; ++x) {
     int n = 0;
-    for (int y = 0; y < kH; ++y) n += flags[static_cast<std::size_t>(y) * kW + x];
+    for (int y = 0; y < kH; ++y) n += front[static_cast<std::size_t>(y) * kW + x] > 0;
     if (n == kH)
       out.push_back(x);
     else if (n > 0)
@@ -57,20 +58,24 @@ TEST(MixedPixels, OutlineOfABarInFrontOfAWall) {
     return x >= 18 && x <= 21 ? 700.0 : 1000.0;
   });
   bool stray = true;
-  EXPECT_EQ(flagged_columns(mixed_pixels(cloud, kNoise5), stray), (std::vector<int>{17, 22}));
+  const std::vector<float> front = mixed_pixels(cloud, kNoise5);
+  EXPECT_EQ(flagged_columns(front, stray), (std::vector<int>{17, 22}));
   EXPECT_FALSE(stray);
+  // The surface in front of both is the bar's.
+  EXPECT_FLOAT_EQ(front[5 * kW + 17], 700.0f);
+  EXPECT_FLOAT_EQ(front[5 * kW + 22], 700.0f);
 }
 
 TEST(MixedPixels, CleanStepAndSteepPlaneKeepEveryPixel) {
   const auto step = columns([](int x) { return x < 20 ? 700.0 : 1000.0; });
-  for (std::uint8_t f : mixed_pixels(step, kNoise5)) ASSERT_EQ(f, 0);
+  for (float f : mixed_pixels(step, kNoise5)) ASSERT_EQ(f, 0.0f);
   // 30 mm per column: neighbours 60 mm apart (a jump by size), the slope going on beyond;
   // within two pixels of the image border the surface beyond is unknown and a jump assumed.
   const auto steep = columns([](int x) { return 600.0 + 30.0 * x; });
-  const std::vector<std::uint8_t> flags = mixed_pixels(steep, kNoise5);
+  const std::vector<float> front = mixed_pixels(steep, kNoise5);
   for (int y = 2; y < kH - 2; ++y) {
     for (int x = 2; x < kW - 2; ++x) {
-      ASSERT_EQ(flags[static_cast<std::size_t>(y) * kW + x], 0) << x << "," << y;
+      ASSERT_EQ(front[static_cast<std::size_t>(y) * kW + x], 0.0f) << x << "," << y;
     }
   }
 }
@@ -90,13 +95,22 @@ TEST(MixedPixels, ClearanceFollowsTheNoiseOfAveragedPixels) {
   EXPECT_FALSE(stray);
 }
 
-TEST(MixedPixels, InvalidateLeavesFlaggedPixelsInvalid) {
+TEST(MixedPixels, MoveToFrontPutsThemOnTheSurfaceInFront) {
   auto cloud = columns([](int x) { return x == 5 ? 850.0 : (x < 5 ? 700.0 : 1000.0); });
-  const std::vector<std::uint8_t> flags = mixed_pixels(cloud, kNoise5);
-  EXPECT_EQ(invalidate(cloud, flags), static_cast<std::size_t>(kH));
+  const camera::OrganizedCloud before = cloud;
+  EXPECT_EQ(move_to_front(cloud, mixed_pixels(cloud, kNoise5)), static_cast<std::size_t>(kH));
   for (int y = 0; y < kH; ++y) {
-    EXPECT_FALSE(camera::OrganizedCloud::valid(cloud.points[static_cast<std::size_t>(y) * kW + 5]));
-    EXPECT_TRUE(camera::OrganizedCloud::valid(cloud.points[static_cast<std::size_t>(y) * kW + 4]));
+    for (int x = 0; x < kW; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * kW + x;
+      if (x == 5) {
+        EXPECT_FLOAT_EQ(cloud.points[i].z(), 700.0f);
+        // Along its ray: the image position is kept.
+        EXPECT_NEAR(cloud.points[i].x() / cloud.points[i].z(),
+                    before.points[i].x() / before.points[i].z(), 1e-6);
+      } else {
+        EXPECT_EQ(cloud.points[i], before.points[i]);
+      }
+    }
   }
 }
 

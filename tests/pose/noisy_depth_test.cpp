@@ -377,6 +377,10 @@ TEST(NoisyDepth, SlideSearchPutsTheCupBackOnItsAxis) {
     // The silhouette pairs take the slid pose back too (here from the fifth frame, without the
     // search): off, to test the search alone.
     params.silhouette_cos_smoothed = 0;
+    // With the outline's mixed pixels moved onto the shaft, ICP from this start runs on along
+    // the shaft on frames 0-1 (170 mm) and stops 13-16 mm off on frames 2, 4 and 5, which
+    // verify (axis within 1 deg): measured as depth, to test the search.
+    params.move_mixed_pixels = false;
     InstrumentTracker tracker(test::impactor_model(), params);
     const auto slid = [](int, const Eigen::Isometry3d& truth) {
       FrameHints hints;

@@ -44,7 +44,7 @@ inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest
     options.systematic_error = false;
   if (const char* env = std::getenv("TOFNAV_POSE_NOISE"); env && std::string(env) == "0")
     options.random_noise = false;
-  // One ray per pixel (1): no mixed pixels at outlines (see TrackerParams::drop_mixed_pixels).
+  // One ray per pixel (1): no mixed pixels at outlines (see TrackerParams::move_mixed_pixels).
   if (const char* env = std::getenv("TOFNAV_POSE_SUPERSAMPLING"))
     options.supersampling = std::atoi(env);
   auto source = sim::make_source(std::move(*scene), request.preset, options);
@@ -85,8 +85,8 @@ void override_from_env(const char* name, T& value) {
 /// TOFNAV_POSE_SILHOUETTE the silhouette pairs' cosine (silhouette_cos_smoothed), with
 /// _SILHOUETTE_REACH / _SILHOUETTE_WIDTH their reach and the narrowest part (px).
 /// TOFNAV_POSE_ANCHOR_SCORE, _MIN_SCORE_SMOOTHED and _CONFIRM_SCORE set the verification's
-/// min_anchor_score, min_score_smoothed and confirm_min_score. TOFNAV_POSE_MIXED=1 drops the
-/// mixed pixels (TrackerParams::drop_mixed_pixels), _MIXED_JUMP / _MIXED_CLEAR / _MIXED_FLAT set
+/// min_anchor_score, min_score_smoothed and confirm_min_score. TOFNAV_POSE_MIXED=1 moves the
+/// mixed pixels (TrackerParams::move_mixed_pixels), _MIXED_JUMP / _MIXED_CLEAR / _MIXED_FLAT set
 /// MixedPixelParams.
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
   if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
@@ -114,7 +114,7 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   override_from_env("TOFNAV_POSE_ANCHOR_SCORE", params.min_anchor_score);
   override_from_env("TOFNAV_POSE_MIN_SCORE_SMOOTHED", params.min_score_smoothed);
   override_from_env("TOFNAV_POSE_CONFIRM_SCORE", params.confirm_min_score);
-  override_from_env("TOFNAV_POSE_MIXED", params.drop_mixed_pixels);
+  override_from_env("TOFNAV_POSE_MIXED", params.move_mixed_pixels);
   override_from_env("TOFNAV_POSE_MIXED_JUMP", params.mixed.min_jump_mm);
   override_from_env("TOFNAV_POSE_MIXED_CLEAR", params.mixed.clear_noise);
   override_from_env("TOFNAV_POSE_MIXED_FLAT", params.mixed.far_flat_share);
