@@ -73,6 +73,7 @@ void override_from_env(const char* name, T& value) {
 /// search for the other end off (TrackerParams::focused_flip_search), TOFNAV_POSE_SLIDE the slide
 /// search (0 off, 1 on detections, 2 on tracked frames too, 3 on
 /// every detection candidate, 4 with the full ICP there), TOFNAV_POSE_SLIDE_RANGE its range (mm),
+/// TOFNAV_POSE_SLIDE_TRACKED=1 the search on tracked frames alone (slide_search_tracked),
 /// TOFNAV_POSE_TEMPORAL the temporal averaging's window (TrackerParams::temporal, 1 = off),
 /// TOFNAV_POSE_ICP_AVERAGED=0 fits ICP to the raw depth, TOFNAV_POSE_ICP_RADIUS sets its
 /// association window, TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing of averaged
@@ -106,6 +107,7 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
     if (std::atoi(env) == 4) params.slide_candidate_iterations = params.icp.max_iterations;
   }
   override_from_env("TOFNAV_POSE_SLIDE_RANGE", params.slide_range_mm);
+  override_from_env("TOFNAV_POSE_SLIDE_TRACKED", params.slide_search_tracked);
   override_from_env("TOFNAV_POSE_INCIDENCE", params.incidence_weight_smoothed);
   override_from_env("TOFNAV_POSE_SILHOUETTE", params.silhouette_cos_smoothed);
   override_from_env("TOFNAV_POSE_SILHOUETTE_REACH", params.icp.silhouette_reach_px);
