@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "pose/noise_bins.hpp"
+
 namespace tofnav::pose {
 
 std::vector<float> mixed_pixels(const camera::OrganizedCloud& cloud,
@@ -20,15 +22,7 @@ std::vector<float> mixed_pixels(const camera::OrganizedCloud& cloud,
     if (x < 0 || y < 0 || x >= w || y >= h) return kNaN;
     return cloud.points[static_cast<std::size_t>(y) * w + x].z();
   };
-  // The noise per 50 mm depth bin (noise_at may be costly).
-  constexpr double kBinMm = 50;
-  std::vector<double> bins;
-  const auto noise = [&](double z) {
-    const auto bin = static_cast<std::size_t>(std::clamp(z / kBinMm, 0.0, 1000.0));
-    if (bin >= bins.size()) bins.resize(bin + 1, -1.0);
-    if (bins[bin] < 0) bins[bin] = noise_at((static_cast<double>(bin) + 0.5) * kBinMm);
-    return bins[bin];
-  };
+  NoiseBins noise(noise_at);
   constexpr int kDirections[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "pose/noise_bins.hpp"
+
 namespace tofnav::pose {
 
 TemporalDepthFilter::TemporalDepthFilter(const TemporalParams& params) : params_(params) {
@@ -34,15 +36,11 @@ camera::OrganizedCloud TemporalDepthFilter::apply(const camera::OrganizedCloud& 
 
   // 1. Each pixel's difference from its mean, and the noise at its depth (per 50 mm bin).
   std::vector<float> diff(n, 0.0f), sigma(n, 0.0f);
-  std::vector<float> bin_sigma;
-  constexpr float kBinMm = 50;
+  NoiseBins noise(noise_at);
   for (std::size_t i = 0; i < n; ++i) {
     const float z = cloud.points[i].z();
     if (!camera::OrganizedCloud::valid(cloud.points[i]) || !(z > 0)) continue;
-    const auto bin = static_cast<std::size_t>(std::min(z / kBinMm, 1000.0f));
-    if (bin >= bin_sigma.size()) bin_sigma.resize(bin + 1, -1.0f);
-    if (bin_sigma[bin] < 0) bin_sigma[bin] = static_cast<float>(noise_at((bin + 0.5) * kBinMm));
-    sigma[i] = bin_sigma[bin];
+    sigma[i] = noise(z);
     if (count_[i] > 0) diff[i] = z - static_cast<float>(sum_[i] / count_[i]);
   }
 

@@ -274,6 +274,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   double noise = profile.within(params_.max_depth_mm);
   const double raw_noise = noise;
   camera::OrganizedCloud smoothed, averaged, unmixed;
+  // The frame as measured, or with its mixed pixels moved (TrackerParams::move_mixed_pixels).
+  const camera::OrganizedCloud* measured = &raw_cloud;
   double noise_scale = 1.0;
   if (params_.denoise_above_mm > 0 && noise > params_.denoise_above_mm) {
     const auto noise_at = [&profile](double z) { return profile.at(z); };
@@ -283,6 +285,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
         unmixed = raw_cloud;
         out.mixed_pixels = static_cast<int>(
             move_to_front(unmixed, mixed_pixels(unmixed, noise_at, params_.mixed)));
+        measured = &unmixed;
       } else {
         out.mixed_pixels = static_cast<int>(move_to_front(
             averaged, mixed_pixels(averaged, noise_at, params_.mixed, temporal_.counts())));
@@ -290,8 +293,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     }
     noise_scale = denoised_noise_factor(params_.denoise);
     if (averaged.points.empty()) {
-      smoothed =
-          denoise_depth(unmixed.points.empty() ? raw_cloud : unmixed, noise_at, params_.denoise);
+      smoothed = denoise_depth(*measured, noise_at, params_.denoise);
     } else {
       // Pixels averaged over the whole window are smoothed less (less noise left to smooth,
       // the detail of a cup a few pixels wide kept). The tolerances follow the larger noise
@@ -315,9 +317,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   } else {
     temporal_.reset();
   }
-  const camera::OrganizedCloud& fit_cloud = averaged.points.empty() || !params_.icp_on_averaged
-                                                ? (unmixed.points.empty() ? raw_cloud : unmixed)
-                                                : averaged;
+  const camera::OrganizedCloud& fit_cloud =
+      averaged.points.empty() || !params_.icp_on_averaged ? *measured : averaged;
   const camera::OrganizedCloud& cloud = smoothed.points.empty() ? raw_cloud : smoothed;
   noise_ = [&profile, noise_scale](double z) { return noise_scale * profile.at(z); };
   out.denoised = denoised_ = !smoothed.points.empty();

@@ -69,7 +69,7 @@ struct PoseResult {
   /// "violation", ..., "flip" for the end-over-end check, "track step"); empty when tracking or
   /// lost. The pipeline adds its own: "foreground share", "turn rate", "acquisition".
   std::string_view rejected;
-  int mixed_pixels = 0;  ///< pixels found mixed and left out (TrackerParams::mixed)
+  int mixed_pixels = 0;  ///< pixels found mixed and moved (TrackerParams::move_mixed_pixels)
   double ms = 0;         ///< time spent in process()
 };
 

@@ -1,8 +1,7 @@
 // Mixed-pixel detection on analytic depth images: a bar in front of a wall with mixed
-// outline pixels (flagged, nothing else), a clean step and a steep plane (nothing flagged
-// away from the border),
-// a mixed pixel within the noise of its surface (kept), the noise of averaged pixels, and the
-// move onto the surface in front.
+// outline pixels (flagged, nothing else), a clean step and a steep plane (nothing flagged away
+// from the border), a mixed pixel within the noise of its surface (kept), the noise of
+// averaged pixels, and the move onto the surface in front.
 #include "pose/mixed_pixels.hpp"
 
 #include <cmath>
@@ -10,26 +9,17 @@
 
 #include <gtest/gtest.h>
 
+#include "synthetic.hpp"
+
 namespace tofnav::pose {
 namespace {
 
 constexpr int kW = 40, kH = 30;
 
-/// A cloud whose depth at column x is depth(x) (every row alike), on the rays of a
-/// 1-px-per-mm-at-1-m camera.
+/// A cloud whose depth at column x is depth(x), every row alike.
 template <class F>
 camera::OrganizedCloud columns(F depth) {
-  camera::OrganizedCloud c;
-  c.width = kW;
-  c.height = kH;
-  c.points.resize(static_cast<std::size_t>(kW) * kH);
-  for (int y = 0; y < kH; ++y) {
-    for (int x = 0; x < kW; ++x) {
-      const Eigen::Vector3f ray((x - kW / 2) * 1e-3f, (y - kH / 2) * 1e-3f, 1.0f);
-      c.points[static_cast<std::size_t>(y) * kW + x] = ray * static_cast<float>(depth(x));
-    }
-  }
-  return c;
+  return test::on_unit_rays(kW, kH, [&](int x, int) { return depth(x); });
 }
 
 const auto kNoise5 = [](double) { return 5.0; };

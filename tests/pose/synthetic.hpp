@@ -19,6 +19,23 @@ inline camera::PinholeCamera test_camera() {
   return camera::PinholeCamera::from_fov(320, 240, 70.0, 55.0);
 }
 
+/// A w x h cloud on the rays of a 1-px-per-mm-at-1-m camera centred in the image, pixel (x, y)
+/// at depth `depth(x, y)` (called in row-major order).
+inline camera::OrganizedCloud on_unit_rays(int w, int h,
+                                           const std::function<double(int, int)>& depth) {
+  camera::OrganizedCloud c;
+  c.width = w;
+  c.height = h;
+  c.points.resize(static_cast<std::size_t>(w) * h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const Eigen::Vector3f ray((x - w / 2) * 1e-3f, (y - h / 2) * 1e-3f, 1.0f);
+      c.points[static_cast<std::size_t>(y) * w + x] = ray * static_cast<float>(depth(x, y));
+    }
+  }
+  return c;
+}
+
 /// Casts every pixel's ray (x/z, y/z, 1) through `hit`, which returns the depth z or nullopt.
 inline camera::OrganizedCloud cast(
     const camera::PinholeCamera& cam,

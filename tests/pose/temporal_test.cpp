@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "synthetic.hpp"
+
 namespace tofnav::pose {
 namespace {
 
@@ -17,18 +19,7 @@ constexpr int kW = 40, kH = 30;
 /// A fronto-parallel plane at depth z: points on the rays of a 1-px-per-mm-at-1-m camera.
 camera::OrganizedCloud plane(double z, double noise_sd, std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, noise_sd);
-  camera::OrganizedCloud c;
-  c.width = kW;
-  c.height = kH;
-  c.points.resize(static_cast<std::size_t>(kW) * kH);
-  for (int y = 0; y < kH; ++y) {
-    for (int x = 0; x < kW; ++x) {
-      const double d = z + (noise_sd > 0 ? n(rng) : 0.0);
-      const Eigen::Vector3f ray((x - kW / 2) * 1e-3f, (y - kH / 2) * 1e-3f, 1.0f);
-      c.points[static_cast<std::size_t>(y) * kW + x] = ray * static_cast<float>(d);
-    }
-  }
-  return c;
+  return test::on_unit_rays(kW, kH, [&](int, int) { return z + (noise_sd > 0 ? n(rng) : 0.0); });
 }
 
 double depth_sd(const camera::OrganizedCloud& c, double z) {
