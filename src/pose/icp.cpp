@@ -56,6 +56,33 @@ std::optional<double> silhouette_residual(const camera::OrganizedCloud& cloud,
   return std::nullopt;
 }
 
+/// IcpParams::free_space_reach_px: the move (mm) across the line of sight, and its
+/// direction, that takes the seen-through model point p (at pixel x, y) to the nearest pixel
+/// within reach that measures at its depth (within `band`); none without one.
+std::optional<std::pair<double, Eigen::Vector3f>> free_space_pull(
+    const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
+    const Eigen::Vector3f& p, int x, int y, double band, int reach) {
+  const Eigen::Vector2d u0 = camera.project(p.cast<double>());
+  double best = std::numeric_limits<double>::infinity();
+  Eigen::Vector2d best_dir = Eigen::Vector2d::Zero();
+  for (int v = std::max(0, y - reach); v <= std::min(cloud.height - 1, y + reach); ++v) {
+    for (int u = std::max(0, x - reach); u <= std::min(cloud.width - 1, x + reach); ++u) {
+      const Eigen::Vector3f& m = cloud.at(u, v);
+      if (!camera::OrganizedCloud::valid(m) || std::abs(m.z() - p.z()) > float(band)) continue;
+      const Eigen::Vector2d d = Eigen::Vector2d(u, v) - u0;
+      const double n2 = d.squaredNorm();
+      if (n2 < best) best = n2, best_dir = d;
+    }
+  }
+  if (!std::isfinite(best) || best <= 0) return std::nullopt;
+  const double px = std::sqrt(best);
+  if (px > reach + 0.5) return std::nullopt;
+  // To the pixel's near edge: a point over the object's last pixel is where it should be.
+  const double move = std::max(0.0, px - 0.5) * p.z() / camera.fx;
+  const Eigen::Vector2d dir = best_dir / px;
+  return std::make_pair(move, Eigen::Vector3f(float(dir.x()), float(dir.y()), 0.f));
+}
+
 /// The width in pixels, at depth z, of the part of a symmetric model at point i (twice the
 /// point's distance from the axis); infinite for a model without symmetry.
 double part_width_px(const Model& model, std::size_t i, float z, double fx) {
@@ -158,7 +185,22 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
           if (d < best) best = d, partner = &s;
         }
       }
-      if (partner == nullptr) continue;
+      if (partner == nullptr) {
+        if (params.free_space_reach_px > 0) {
+          const Eigen::Vector3f& m = cloud.points[static_cast<std::size_t>(y) * cloud.width + x];
+          if (!camera::OrganizedCloud::valid(m) || m.z() > p.z() + float(gate)) {  // seen through
+            const double band =
+                params.free_space_band > 0 ? params.free_space_band * params.min_gate_mm : gate;
+            if (const auto pull =
+                    free_space_pull(cloud, camera, p, x, y, band, params.free_space_reach_px)) {
+              const double scale = (params.free_space_reach_px + 1) * p.z() / camera.fx;
+              const double u = pull->first / scale;
+              add_pair(p, pull->second, pull->first, (1 - u * u) * (1 - u * u));
+            }
+          }
+        }
+        continue;
+      }
       const double res = n.cast<double>().dot((*partner - p).cast<double>());
       const double u = res / gate;
       if (std::abs(u) >= 1) continue;

@@ -59,6 +59,20 @@ struct IcpParams {
   /// pixel or two of mixed depth, no step to find (the impactor's 12 mm shaft is 2.2 px at
   /// 1000 mm on pmd-224). 0 = everywhere.
   double silhouette_min_width_px = 3;
+  /// Free-space pairs: a model point whose pixel measures clearly behind it (beyond the gate,
+  /// or nothing: the depth camera sees through where the model says it is solid) and has no
+  /// depth partner in its window is pulled across the line of sight (in the image plane's
+  /// direction) to the nearest pixel within this reach that measures at its depth (within
+  /// `free_space_band` x min_gate_mm), by the image distance to that pixel's near edge at the
+  /// point's depth, Tukey-weighted on reach + 1 pixels. Without them such a point is merely
+  /// dropped, and ICP pays nothing for moving a thin symmetric model along its axis into free
+  /// space (PoseIcp.FreeSpacePairsTakeBackASlideTheDepthCannotSee: a box seen face on, slid
+  /// 8 mm sideways, stays 8 mm off without them and comes back to within a pixel with them).
+  /// They are not depth residuals: no part of rms_mm or inliers. 0 = off.
+  int free_space_reach_px = 0;
+  /// "At its depth" for the free-space pairs: within this x min_gate_mm (0: the current gate,
+  /// which is wider in the first iterations).
+  double free_space_band = 1;
 };
 
 struct IcpResult {

@@ -118,6 +118,9 @@ std::string_view InstrumentTracker::shape_rejection(const IcpResult& icp,
   if (icp.inliers < params_.icp.min_inliers) return "inliers";
   if (v.support_share < params_.min_support_share) return "support";
   if (v.violation_share > params_.max_violation_share) return "violation";
+  if (v.raw_violation_share > params_.max_raw_violation_share &&
+      params_.max_raw_violation_share > 0)
+    return "raw violation";
   if (v.contour_share < params_.min_contour_share) return "contour";
   if (v.contour < params_.min_contour_points * v.facing) return "contour points";
   if (v.normal_spread <
@@ -208,7 +211,18 @@ std::pair<VerifyParams, double> InstrumentTracker::verify_setup(
 Verification InstrumentTracker::verify(const IcpResult& icp, const camera::OrganizedCloud& cloud,
                                        const camera::PinholeCamera& camera) const {
   const auto [vp, scale] = verify_setup(icp.model_to_camera, icp.rms_mm);
-  return verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp, scale);
+  Verification v =
+      verify_pose(*model_, model_->verify_points, icp.model_to_camera, cloud, camera, vp, scale);
+  if (denoised_ && raw_ != nullptr && params_.max_raw_violation_share > 0) {
+    VerifyParams strict = params_.verify;
+    strict.tolerance_mm = saved_tolerance_mm_;
+    strict.self_occlusion = true;
+    strict.min_normal_agreement = -2;  // no normals: the violations alone
+    const Verification r =
+        verify_pose(*model_, model_->verify_points, icp.model_to_camera, *raw_, camera, strict);
+    v.raw_violation_share = r.violation_share;
+  }
+  return v;
 }
 
 std::optional<InstrumentTracker::Slid> InstrumentTracker::slide(const IcpResult& icp,
@@ -273,7 +287,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   const NoiseProfile profile(raw_cloud);
   double noise = profile.within(params_.max_depth_mm);
   const double raw_noise = noise;
-  camera::OrganizedCloud smoothed, averaged, unmixed;
+  camera::OrganizedCloud smoothed, averaged, unmixed, unmoved;
   // The frame as measured, or with its mixed pixels moved (TrackerParams::move_mixed_pixels).
   const camera::OrganizedCloud* measured = &raw_cloud;
   double noise_scale = 1.0;
@@ -287,6 +301,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
             move_to_front(unmixed, mixed_pixels(unmixed, noise_at, params_.mixed)));
         measured = &unmixed;
       } else {
+        unmoved = averaged;
         out.mixed_pixels = static_cast<int>(move_to_front(
             averaged, mixed_pixels(averaged, noise_at, params_.mixed, temporal_.counts())));
       }
@@ -320,6 +335,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   const camera::OrganizedCloud& fit_cloud =
       averaged.points.empty() || !params_.icp_on_averaged ? *measured : averaged;
   const camera::OrganizedCloud& cloud = smoothed.points.empty() ? raw_cloud : smoothed;
+  raw_ = &raw_cloud;
   noise_ = [&profile, noise_scale](double z) { return noise_scale * profile.at(z); };
   out.denoised = denoised_ = !smoothed.points.empty();
   TrackerParams tuned = params_;
@@ -338,27 +354,36 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   raw_icp.initial_gate_mm = std::max(saved.icp.initial_gate_mm, 6.0 * raw_noise);
   raw_icp.incidence_weight = denoised_ && params_.incidence_weight_smoothed;
   if (denoised_) raw_icp.silhouette_cos = params_.silhouette_cos_smoothed;
+  if (denoised_) raw_icp.free_space_reach_px = params_.free_space_reach_smoothed;
+  // The cloud ICP fits, before its mixed pixels were moved (TrackerParams::unmoved_fallback).
+  const camera::OrganizedCloud& fit_unmoved =
+      !unmoved.points.empty() ? unmoved : (measured != &raw_cloud ? raw_cloud : fit_cloud);
+  bool fit_moved = true;
   // `quick`: a few iterations on the verification points (a detection's candidates).
   const auto refine_with = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked,
-                               bool quick) {
+                               bool quick, bool free_space) {
     const bool raw = denoised_ && params_.icp_on_raw;
     IcpParams p = raw ? raw_icp : params_.icp;
+    if (!free_space) p.free_space_reach_px = params_.icp.free_space_reach_px;
     p.locked_direction = locked;
     if (quick) p.max_iterations = std::min(p.max_iterations, params_.slide_candidate_iterations);
-    IcpResult r = refine_icp(*model_, from, raw ? fit_cloud : cloud, depth_camera, p, nullptr,
-                             quick ? &model_->verify_points : nullptr);
+    IcpResult r = refine_icp(*model_, from, raw ? (fit_moved ? fit_cloud : fit_unmoved) : cloud,
+                             depth_camera, p, nullptr, quick ? &model_->verify_points : nullptr);
     if (raw) r.rms_mm *= noise_scale;
     return r;
   };
   const Refine refine = [&](const Eigen::Isometry3d& from) {
-    return refine_with(from, Eigen::Vector3d::Zero(), false);
+    return refine_with(from, Eigen::Vector3d::Zero(), false, true);
+  };
+  const Refine refine_flip = [&](const Eigen::Isometry3d& from) {
+    return refine_with(from, Eigen::Vector3d::Zero(), false, params_.free_space_in_flip_check);
   };
   const Slide refine_locked = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked) {
-    return refine_with(from, locked, false);
+    return refine_with(from, locked, false, true);
   };
   const Slide refine_locked_quick = [&](const Eigen::Isometry3d& from,
                                         const Eigen::Vector3d& locked) {
-    return refine_with(from, locked, true);
+    return refine_with(from, locked, true, true);
   };
   const bool sliding = denoised_ && params_.slide_search;
   auto finish = [&](const IcpResult& icp, const Verification& v, TrackStatus status,
@@ -404,6 +429,23 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
         slid = true;
         jumped = jumped_from_prediction();
         v = jumped ? Verification{} : moved->verification;
+      }
+    }
+    if (!jumped && params_.unmoved_fallback && &fit_unmoved != &fit_cloud &&
+        rejection(icp, v) == "raw violation") {
+      // The fit to the depth with its mixed pixels moved is contradicted by the frame as
+      // measured: the fit to the depth as averaged, unmoved, when that verifies.
+      fit_moved = false;
+      const IcpResult unmoved_fit = refine(prediction);
+      fit_moved = true;
+      const IcpResult moved_fit = icp;
+      icp = unmoved_fit;
+      const Verification w =
+          jumped_from_prediction() ? Verification{} : verify(icp, cloud, depth_camera);
+      if (w.facing > 0 && accept(icp, w)) {
+        v = w;
+      } else {
+        icp = moved_fit;
       }
     }
     if (!jumped && accept(icp, v)) {
@@ -563,8 +605,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     // After a detection, its candidates with the other end are alternatives too.
     const std::span<const Eigen::Isometry3d> alternatives(
         opposite.data(), out.redetected ? std::min<std::size_t>(opposite.size(), 7) : 0);
-    const std::optional<FlipCheck> flip = check_flip(*model_, out.model_to_camera, cloud,
-                                                     depth_camera, vp, refine, scale, alternatives);
+    const std::optional<FlipCheck> flip = check_flip(
+        *model_, out.model_to_camera, cloud, depth_camera, vp, refine_flip, scale, alternatives);
     if (flip) out.flip_ratio = flip->ratio();
     if (!flip) {
       tracked = false;  // no depth evidence of its own
@@ -622,6 +664,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   }
   params_ = saved;
   noise_ = nullptr;
+  raw_ = nullptr;
   out.ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
   return out;

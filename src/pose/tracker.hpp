@@ -87,6 +87,19 @@ struct TrackerParams {
   double min_score_smoothed = 0.88;
   double min_support_share = 0.25;  ///< supported / camera-facing model points
   double max_violation_share = 0.06;
+  /// On a smoothed frame the violations are counted a second time, on the frame as measured
+  /// and at the base tolerance (verify.tolerance_mm): a violation there needs every pixel of
+  /// its neighbourhood measured behind the model point (see verify_pose), which the noise
+  /// alone hardly ever gives, while the tolerance widened for the smoothed depth let a cup
+  /// slid 25-35 mm along its axis into the bone it sits in pass (pmd-224 handheld, no
+  /// systematic error: those false poses had 10-28 such violations of about 200 points, the
+  /// true poses at the same frames 0-3). The depth must be corrected (calib/distance): an
+  /// uncorrected systematic error the size of the noise passes for free space. Pmd-224
+  /// handheld, seeds 7/22/33/1/2/3/4, with the mixed pixels moved and the free-space pairs:
+  /// false poses 3 of 700 frames with this test, 13 of 300 (seeds 7/22/33) without; counted
+  /// on the depth with its mixed pixels moved instead, 21 of 700; over the anchor's points
+  /// only, 7 of 300. 0 = off.
+  double max_raw_violation_share = 0.06;
   double min_contour_share = 0.5;    ///< silhouette points with background behind them
   double min_contour_points = 0.02;  ///< silhouette points tested, x camera-facing points
   double min_normal_spread = 0.12;   ///< see Verification::normal_spread
@@ -164,11 +177,18 @@ struct TrackerParams {
   ///   seed 7 97 %, handheld seed 7 71 %.
   /// Left out, the jump at 40 mm: 400 98 97; at 15: 400 99 99; clear of 1.5 x the noise: 400
   /// s22 87 %, 700 s11 5 false; far flat 0.5: 1000 96 96 96 but seed 7 held a pose 77 deg off.
-  /// Off for now: ThrAcceptance.Pmd224 ends with the impactor unverified (no final record),
-  /// and tracked from a pose 25 mm off along the axis (NoisyDepth.SlideSearch...) ICP stops
-  /// 13-16 mm off on 3 of 6 frames, which verify.
-  bool move_mixed_pixels = false;
+  /// Moved alone, ThrAcceptance.Pmd224 ended with the impactor unverified (no final record)
+  /// and, tracked from a pose 25 mm off along the axis, ICP ran 170 mm along the shaft or
+  /// stopped 12-16 mm off, verified: on with the free-space pairs (free_space_reach_smoothed)
+  /// and the second look at the violations (max_raw_violation_share), see docs/pose.md.
+  bool move_mixed_pixels = true;
   MixedPixelParams mixed;
+  /// A tracked pose whose fit, to the depth with its mixed pixels moved, fails the second look
+  /// at the violations (max_raw_violation_share) is fitted again to the depth as averaged,
+  /// unmoved, and taken when that verifies. On single pmd-224 frames at 1000 mm the moved
+  /// depth's fit from the true pose tilted 1 deg, its shaft and handle a pixel beside the
+  /// measured ones (12 % seen through; the truth 0 %).
+  bool unmoved_fallback = true;
   /// On a smoothed frame ICP still fits the raw depth (point-to-plane on the model's normals
   /// with robust weights: the noise averages out over the points), and its residual is then
   /// measured on the smoothed depth for verification. The smoothing flattens concave detail
@@ -214,6 +234,26 @@ struct TrackerParams {
   /// 7/22/33 74 / 65 / 74 % against 78 / 74 / 80 % off (`tofnav track`, seed 7: 49 % against
   /// 73), also with the pairs only while the depth is averaged over time (68 %).
   double silhouette_cos_smoothed = 0;
+  /// IcpParams::free_space_reach_px on smoothed frames (ICP of tracked poses, of a detection's
+  /// pose, of the confirmation's and of the slide search): ICP without them does not pay for
+  /// the model points it moves into free space, and on pmd-224 at 1000 mm ran 70-157 mm along
+  /// the shaft from the true pose. Lab pmd-224 corrected, 100 frames, with the mixed pixels
+  /// moved and max_raw_violation_share (recognition %, all with 0 false poses unless given):
+  ///   1000 mm seeds 7/22/33/1/2/3/4: 98 100 98 97(2 false) 98 96 97, axis RMS 0.49-0.56 deg,
+  ///   centre RMS 2.7-3.4 mm (moved alone: 97 95 97 96 95 93 96; neither: 94 94 93, one
+  ///   false pose each, 0.68-0.70 deg, 4.4-4.5 mm); 700 mm seeds 7/11/22/33: 100 100 99 99;
+  ///   400 mm seeds 7/22: 100 100. Pmd-224 handheld (no systematic error), seeds
+  ///   7/22/33/1/2/3/4: 87 82 82 84 84 85 76 %, 3 false poses of 700 frames (neither: 78 74 80
+  ///   78 67 71 81 %, 12 false).
+  /// "At its depth" within the gate (free_space_band 0): 1000 mm 98 98 99 but 700 mm 96 97 97
+  /// 96 and handheld 3-5 false poses per 100 frames. Not "clearly behind" unless beyond 100 mm
+  /// (against clutter just behind): no change. Tracked poses alone: 1000 mm 97 95.
+  int free_space_reach_smoothed = 4;
+  /// The free-space pairs in the end-over-end check's refinement too: they fit the turned pose
+  /// to the lab's stand (a 24 mm rod under the clamp) as well as the true one, and the 700 mm
+  /// block seen from 60 deg stayed ambiguous (turn ratio 0.85-0.91) for 3 frames: 700 mm
+  /// seeds 7/11/22/33 96 96 97 97 % against 100 100 99 99 without.
+  bool free_space_in_flip_check = false;
   /// The end-over-end check (see check_flip): on every detection and on every
   /// `flip_check_every`-th tracked frame (0 = never). A detected pose whose turn explains the
   /// depth at least `max_flip_ratio` as well as it does is ambiguous and stays `unverified`,
@@ -312,6 +352,7 @@ class InstrumentTracker {
   std::uint64_t detections_ = 0;
   std::function<double(double)> noise_;  ///< depth noise at a depth, during process()
   double saved_tolerance_mm_ = 0;
+  const camera::OrganizedCloud* raw_ = nullptr;  ///< the frame as measured, during process()
   bool denoised_ = false;  ///< this frame was smoothed (a noisy, low-resolution sensor)
   int tracked_since_flip_check_ = 0;
   bool tracking_path_ = false;  ///< accept() judges a pose tracked from a prediction

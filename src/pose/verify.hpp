@@ -63,6 +63,10 @@ struct Verification {
   double support_share = 0;     ///< supported / facing
   double contour_share = 0;     ///< contour_supported / contour (0 when none)
   double misaligned_share = 0;  ///< misaligned / (supported + misaligned)
+  /// Free-space violations on the frame as measured, at the base tolerance (the tracker's
+  /// second look on a smoothed frame, see TrackerParams::max_raw_violation_share), / facing
+  /// there; -1 when not measured.
+  double raw_violation_share = -1;
   /// How well the supported points pin the translation down: the smallest eigenvalue of
   /// sum n n^T over their normals, / supported (0..1/3). Near 0 when all support comes from
   /// a cylinder (free to slide along it) or a plane: such a pose is not determined.

@@ -1,6 +1,7 @@
 // Point-to-plane ICP on an exactly ray-cast box: convergence from known offsets, reported
 // residual and inliers; and verification telling the true pose from shifted ones.
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include <gtest/gtest.h>
@@ -93,6 +94,43 @@ TEST(PoseIcp, ALockedDirectionStaysWhereItWasPut) {
   EXPECT_GT(r.inliers, 300);
   EXPECT_GT(r.rms_mm, 10 * free.rms_mm);
   EXPECT_LT((free.model_to_camera.translation() - s.truth.translation()).norm(), 0.1);
+}
+
+TEST(PoseIcp, FreeSpacePairsTakeBackASlideTheDepthCannotSee) {
+  // The box seen face on in front of a wall, started 8 mm (3.5 px) off sideways: every pair the
+  // depth gives is on the front face, whose normal says nothing about the sideways position;
+  // the model points slid past the box's edge see the wall, 280 mm behind, and are trimmed.
+  // Free-space pairs pull them back across the line of sight to the box's edge.
+  BoxScene s;
+  s.truth.linear().setIdentity();
+  const camera::OrganizedCloud cloud =
+      test::cast(s.cam, [&](const Eigen::Vector3d& ray) -> std::optional<double> {
+        if (auto z = test::box_hit(ray, s.truth, s.half)) return z;
+        return test::plane_hit(ray, Eigen::Vector3d(0, 0, -1), -800.0);
+      });
+  for (const Eigen::Vector3d& shift :
+       {Eigen::Vector3d(8, 0, 0), Eigen::Vector3d(0, -8, 0), Eigen::Vector3d(-6, 5, 0)}) {
+    const Eigen::Isometry3d start = perturbed(s.truth, shift, {0, 0, 1}, 0);
+    IcpParams plain;
+    IcpParams pulled;
+    pulled.free_space_reach_px = 4;
+    const IcpResult a = refine_icp(s.model, start, cloud, s.cam, plain);
+    const IcpResult b = refine_icp(s.model, start, cloud, s.cam, pulled);
+    const double before = (a.model_to_camera.translation() - s.truth.translation()).norm();
+    const double after = (b.model_to_camera.translation() - s.truth.translation()).norm();
+    const Eigen::Vector3d off = b.model_to_camera.translation() - s.truth.translation();
+    std::printf(
+        "slid (%.0f %.0f) mm: plain ICP %.2f mm off, with free-space pairs %.2f (%.2f %.2f %.2f)\n",
+        shift.x(), shift.y(), before, after, off.x(), off.y(), off.z());
+    // The box's edge is measured to a pixel (2.3 mm at 520 mm): in each direction across the
+    // line of sight the pose is within one, in depth the front face holds it.
+    EXPECT_GT(before, 0.6 * shift.norm()) << "the depth alone took it back: nothing to test";
+    EXPECT_LT(std::abs(off.x()), 520 / s.cam.fx) << shift.transpose();
+    EXPECT_LT(std::abs(off.y()), 520 / s.cam.fy) << shift.transpose();
+    EXPECT_LT(std::abs(off.z()), 0.1) << shift.transpose();
+    EXPECT_LT(rotation_error_deg(b.model_to_camera, s.truth), 0.5);
+    EXPECT_NEAR(b.rms_mm, 0.0, 0.1);  // the pulls are not depth residuals
+  }
 }
 
 TEST(PoseIcp, FailsCleanlyWithNothingToMatch) {

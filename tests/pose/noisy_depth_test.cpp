@@ -377,10 +377,14 @@ TEST(NoisyDepth, SlideSearchPutsTheCupBackOnItsAxis) {
     // The silhouette pairs take the slid pose back too (here from the fifth frame, without the
     // search): off, to test the search alone.
     params.silhouette_cos_smoothed = 0;
-    // With the outline's mixed pixels moved onto the shaft, ICP from this start runs on along
-    // the shaft on frames 0-1 (170 mm) and stops 13-16 mm off on frames 2, 4 and 5, which
-    // verify (axis within 1 deg): measured as depth, to test the search.
+    // The defaults take the slid pose back without the search, in part: with the outline's
+    // mixed pixels moved and the free-space pairs, ICP from this start stops 20, 14, 12, 9, 2
+    // and 2 mm off, and frames 1-2 (14 and 12 mm) verify (with the search as well, also frame
+    // 0, slid to 11 mm); with the pixels moved alone it runs
+    // 170 mm along the shaft on frames 0-1 and stops 12-13 mm off on frames 2, 4 and 5, which
+    // verify. Measured as depth and without the pairs, to test the search.
     params.move_mixed_pixels = false;
+    params.free_space_reach_smoothed = 0;
     InstrumentTracker tracker(test::impactor_model(), params);
     const auto slid = [](int, const Eigen::Isometry3d& truth) {
       FrameHints hints;

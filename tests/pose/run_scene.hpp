@@ -88,7 +88,10 @@ void override_from_env(const char* name, T& value) {
 /// TOFNAV_POSE_ANCHOR_SCORE, _MIN_SCORE_SMOOTHED and _CONFIRM_SCORE set the verification's
 /// min_anchor_score, min_score_smoothed and confirm_min_score. TOFNAV_POSE_MIXED=1 moves the
 /// mixed pixels (TrackerParams::move_mixed_pixels), _MIXED_JUMP / _MIXED_CLEAR / _MIXED_FLAT set
-/// MixedPixelParams.
+/// MixedPixelParams. TOFNAV_POSE_FREE_SPACE sets the free-space pairs' reach (px, 0 = off;
+/// free_space_reach_smoothed), _FREE_SPACE_BAND their depth band (IcpParams::free_space_band),
+/// _FREE_SPACE_FLIP=1 takes them into the end-over-end check; TOFNAV_POSE_RAW_VIOLATION sets
+/// max_raw_violation_share (0 = off), TOFNAV_POSE_UNMOVED_FALLBACK=0 turns unmoved_fallback off.
 inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
   if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
     params.detector.seed = std::strtoull(env, nullptr, 10);
@@ -112,6 +115,11 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   override_from_env("TOFNAV_POSE_SILHOUETTE", params.silhouette_cos_smoothed);
   override_from_env("TOFNAV_POSE_SILHOUETTE_REACH", params.icp.silhouette_reach_px);
   override_from_env("TOFNAV_POSE_SILHOUETTE_WIDTH", params.icp.silhouette_min_width_px);
+  override_from_env("TOFNAV_POSE_FREE_SPACE", params.free_space_reach_smoothed);
+  override_from_env("TOFNAV_POSE_FREE_SPACE_BAND", params.icp.free_space_band);
+  override_from_env("TOFNAV_POSE_FREE_SPACE_FLIP", params.free_space_in_flip_check);
+  override_from_env("TOFNAV_POSE_RAW_VIOLATION", params.max_raw_violation_share);
+  override_from_env("TOFNAV_POSE_UNMOVED_FALLBACK", params.unmoved_fallback);
   override_from_env("TOFNAV_POSE_FOCUSED", params.focused_flip_search);
   override_from_env("TOFNAV_POSE_ANCHOR_SCORE", params.min_anchor_score);
   override_from_env("TOFNAV_POSE_MIN_SCORE_SMOOTHED", params.min_score_smoothed);
@@ -173,11 +181,11 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
         std::printf(
             "   tracker's: facing %d supported %d violated %d occluded %d | support %.2f viol "
             "%.3f contour %.2f (%d) spread %.2f mis %.2f anchor %.2f (%d/%d of %d, occluded %d "
-            "near %d)\n",
+            "near %d) raw viol %.3f\n",
             v.facing, v.supported, v.violated, v.occluded, v.support_share, v.violation_share,
             v.contour_share, v.contour, v.normal_spread, v.misaligned_share, v.anchor_score,
             v.anchor_supported, v.anchor_facing, v.anchor_in_view, v.anchor_occluded,
-            v.anchor_occluded_near);
+            v.anchor_occluded_near, v.raw_violation_share);
       }
       const Eigen::Vector3d truth_axis =
           truth->to_camera.linear() * impactor_model()->symmetry_axis.normalized();
