@@ -357,7 +357,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   if (denoised_) raw_icp.free_space_reach_px = params_.free_space_reach_smoothed;
   // The cloud ICP fits, before its mixed pixels were moved (TrackerParams::unmoved_fallback).
   const camera::OrganizedCloud& fit_unmoved =
-      !unmoved.points.empty() ? unmoved : (measured != &raw_cloud ? raw_cloud : fit_cloud);
+      &fit_cloud == &averaged ? (unmoved.points.empty() ? averaged : unmoved)
+                              : (&fit_cloud == &unmixed ? raw_cloud : fit_cloud);
   bool fit_moved = true;
   // `quick`: a few iterations on the verification points (a detection's candidates).
   const auto refine_with = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked,
@@ -435,14 +436,13 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
         rejection(icp, v) == "raw violation") {
       // The fit to the depth with its mixed pixels moved is contradicted by the frame as
       // measured: the fit to the depth as averaged, unmoved, when that verifies.
-      fit_moved = false;
-      const IcpResult unmoved_fit = refine(prediction);
-      fit_moved = true;
       const IcpResult moved_fit = icp;
-      icp = unmoved_fit;
-      const Verification w =
-          jumped_from_prediction() ? Verification{} : verify(icp, cloud, depth_camera);
-      if (w.facing > 0 && accept(icp, w)) {
+      fit_moved = false;
+      icp = refine(prediction);
+      fit_moved = true;
+      if (const Verification w =
+              jumped_from_prediction() ? Verification{} : verify(icp, cloud, depth_camera);
+          !jumped_from_prediction() && accept(icp, w)) {
         v = w;
       } else {
         icp = moved_fit;
