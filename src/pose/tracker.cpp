@@ -118,9 +118,8 @@ std::string_view InstrumentTracker::shape_rejection(const IcpResult& icp,
   if (icp.inliers < params_.icp.min_inliers) return "inliers";
   if (v.support_share < params_.min_support_share) return "support";
   if (v.violation_share > params_.max_violation_share) return "violation";
-  if (v.raw_violation_share > params_.max_raw_violation_share &&
-      params_.max_raw_violation_share > 0)
-    return "raw violation";
+  // Measured (>= 0) only when the test is on.
+  if (v.raw_violation_share > params_.max_raw_violation_share) return "raw violation";
   if (v.contour_share < params_.min_contour_share) return "contour";
   if (v.contour < params_.min_contour_points * v.facing) return "contour points";
   if (v.normal_spread <
@@ -301,7 +300,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
             move_to_front(unmixed, mixed_pixels(unmixed, noise_at, params_.mixed)));
         measured = &unmixed;
       } else {
-        unmoved = averaged;
+        if (params_.unmoved_fallback) unmoved = averaged;
         out.mixed_pixels = static_cast<int>(move_to_front(
             averaged, mixed_pixels(averaged, noise_at, params_.mixed, temporal_.counts())));
       }
