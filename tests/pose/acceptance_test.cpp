@@ -169,6 +169,26 @@ TEST(PoseAcceptance, Occlusion30) {
   EXPECT_LE(r.false_pose_rate, 0.005);
 }
 
+TEST(PoseAcceptance, Occlusion30Corrected) {
+  // Issue 4's "errors within 1.5 x the unoccluded figures", both through the distance
+  // correction: the occlusion scene is the lab scene at 700 mm with a hand moving in front,
+  // compared here with the same lab frames without the hand.
+  sim::SceneRequest request;
+  request.preset = scene_preset();
+  request.distance_mm = 700;
+  request.frames = frames_for(100);
+  const EvaluationReport clear = run_corrected(request);
+  request.scene = "occlusion";
+  request.occlusion = 0.3;
+  const EvaluationReport r = run_corrected(request);
+  test::print_report("lab " + request.preset + " 700 corrected", clear);
+  test::print_report("occlusion 30 % " + request.preset + " 700 corrected", r);
+  EXPECT_GE(r.recognition_rate, 0.98);
+  EXPECT_LE(r.false_pose_rate, 0.005);
+  EXPECT_LE(r.axis_error_deg.rms, 1.5 * clear.axis_error_deg.rms);
+  EXPECT_LE(r.position_error_mm.rms, 1.5 * clear.position_error_mm.rms);
+}
+
 TEST(PoseAcceptance, Handheld) {
   sim::SceneRequest request;
   request.preset = scene_preset();
