@@ -187,7 +187,7 @@ IcpResult refine_icp(const Model& model, const Eigen::Isometry3d& initial,
       }
       if (partner == nullptr) {
         if (params.free_space_reach_px > 0) {
-          const Eigen::Vector3f& m = cloud.points[static_cast<std::size_t>(y) * cloud.width + x];
+          const Eigen::Vector3f& m = cloud.at(x, y);
           if (!camera::OrganizedCloud::valid(m) || m.z() > p.z() + float(gate)) {  // seen through
             const double band =
                 params.free_space_band > 0 ? params.free_space_band * params.min_gate_mm : gate;

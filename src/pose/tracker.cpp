@@ -354,36 +354,39 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   raw_icp.incidence_weight = denoised_ && params_.incidence_weight_smoothed;
   if (denoised_) raw_icp.silhouette_cos = params_.silhouette_cos_smoothed;
   if (denoised_) raw_icp.free_space_reach_px = params_.free_space_reach_smoothed;
-  // The cloud ICP fits, before its mixed pixels were moved (TrackerParams::unmoved_fallback).
-  const camera::OrganizedCloud& fit_unmoved =
-      &fit_cloud == &averaged ? (unmoved.points.empty() ? averaged : unmoved)
-                              : (&fit_cloud == &unmixed ? raw_cloud : fit_cloud);
-  bool fit_moved = true;
+  // The cloud ICP fits, before its mixed pixels were moved (TrackerParams::unmoved_fallback);
+  // nullptr when none were moved in it.
+  const camera::OrganizedCloud* fit_unmoved = nullptr;
+  if (params_.unmoved_fallback) {
+    if (&fit_cloud == &averaged && !unmoved.points.empty()) fit_unmoved = &unmoved;
+    if (&fit_cloud == &unmixed) fit_unmoved = &raw_cloud;
+  }
   // `quick`: a few iterations on the verification points (a detection's candidates).
-  const auto refine_with = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked,
-                               bool quick, bool free_space) {
+  const auto refine_with = [&](const camera::OrganizedCloud& fit, const Eigen::Isometry3d& from,
+                               const Eigen::Vector3d& locked, bool quick, bool free_space) {
     const bool raw = denoised_ && params_.icp_on_raw;
     IcpParams p = raw ? raw_icp : params_.icp;
     if (!free_space) p.free_space_reach_px = params_.icp.free_space_reach_px;
     p.locked_direction = locked;
     if (quick) p.max_iterations = std::min(p.max_iterations, params_.slide_candidate_iterations);
-    IcpResult r = refine_icp(*model_, from, raw ? (fit_moved ? fit_cloud : fit_unmoved) : cloud,
-                             depth_camera, p, nullptr, quick ? &model_->verify_points : nullptr);
+    IcpResult r = refine_icp(*model_, from, raw ? fit : cloud, depth_camera, p, nullptr,
+                             quick ? &model_->verify_points : nullptr);
     if (raw) r.rms_mm *= noise_scale;
     return r;
   };
   const Refine refine = [&](const Eigen::Isometry3d& from) {
-    return refine_with(from, Eigen::Vector3d::Zero(), false, true);
+    return refine_with(fit_cloud, from, Eigen::Vector3d::Zero(), false, true);
   };
   const Refine refine_flip = [&](const Eigen::Isometry3d& from) {
-    return refine_with(from, Eigen::Vector3d::Zero(), false, params_.free_space_in_flip_check);
+    return refine_with(fit_cloud, from, Eigen::Vector3d::Zero(), false,
+                       params_.free_space_in_flip_check);
   };
   const Slide refine_locked = [&](const Eigen::Isometry3d& from, const Eigen::Vector3d& locked) {
-    return refine_with(from, locked, false, true);
+    return refine_with(fit_cloud, from, locked, false, true);
   };
   const Slide refine_locked_quick = [&](const Eigen::Isometry3d& from,
                                         const Eigen::Vector3d& locked) {
-    return refine_with(from, locked, true, true);
+    return refine_with(fit_cloud, from, locked, true, true);
   };
   const bool sliding = denoised_ && params_.slide_search;
   auto finish = [&](const IcpResult& icp, const Verification& v, TrackStatus status,
@@ -431,17 +434,14 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
         v = jumped ? Verification{} : moved->verification;
       }
     }
-    if (!jumped && params_.unmoved_fallback && &fit_unmoved != &fit_cloud &&
-        rejection(icp, v) == "raw violation") {
+    if (!jumped && fit_unmoved != nullptr && rejection(icp, v) == "raw violation") {
       // The fit to the depth with its mixed pixels moved is contradicted by the frame as
       // measured: the fit to the depth as averaged, unmoved, when that verifies.
       const IcpResult moved_fit = icp;
-      fit_moved = false;
-      icp = refine(prediction);
-      fit_moved = true;
-      if (const Verification w =
-              jumped_from_prediction() ? Verification{} : verify(icp, cloud, depth_camera);
-          !jumped_from_prediction() && accept(icp, w)) {
+      icp = refine_with(*fit_unmoved, prediction, Eigen::Vector3d::Zero(), false, true);
+      if (jumped_from_prediction()) {
+        icp = moved_fit;
+      } else if (const Verification w = verify(icp, cloud, depth_camera); accept(icp, w)) {
         v = w;
       } else {
         icp = moved_fit;
