@@ -26,3 +26,16 @@ endif()
 if(TOFNAV_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+
+# OpenIGTLink 1.11 (Debian libopenigtlink-dev): its config sets variables only. Wrapped in our
+# own target; its USE_FILE is not included (it rewrites the global compile flags).
+find_package(OpenIGTLink REQUIRED NO_MODULE PATHS /usr/lib/openigtlink)
+find_library(TOFNAV_OPENIGTLINK_LIBRARY OpenIGTLink HINTS ${OpenIGTLink_LIBRARY_DIRS} REQUIRED)
+add_library(tofnav_openigtlink INTERFACE IMPORTED)
+target_include_directories(tofnav_openigtlink SYSTEM INTERFACE ${OpenIGTLink_INCLUDE_DIRS})
+target_link_libraries(tofnav_openigtlink INTERFACE "${TOFNAV_OPENIGTLINK_LIBRARY}" Threads::Threads)
+
+# cpp-httplib 0.11 (Debian libcpp-httplib-dev), the compiled library: its pkg-config flags
+# (OpenSSL, zlib, brotli support) must match the ones the library was built with.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOFNAV_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
