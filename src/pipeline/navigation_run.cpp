@@ -335,6 +335,31 @@ void NavigationRun::navigate(const FrameResult& r, NavigationFrameReport& report
   }
 }
 
+std::string NavigationRun::next_step() const {
+  const auto name = [](nav::Landmark l) {
+    std::string n(nav::landmark_name(l));
+    std::replace(n.begin(), n.end(), '_', ' ');
+    return n;
+  };
+  if (stage_ == Stage::tools) {
+    if (!seen_reference_) return "show the pelvic DRF to the camera";
+    if (!seen_impactor_) return "show the impactor to the camera";
+    if (options_.setup.use_pointer && !seen_pointer_) return "show the pointer to the camera";
+    if (options_.setup.use_pointer && !pivot_) {
+      return "pivot the pointer tip in the divot, sweeping the shaft";
+    }
+    return "hold the tools in view";
+  }
+  if (stage_ == Stage::digitise) {
+    if (!left_divot_) return "lift the pointer out of the pivot divot";
+    const auto next = acquisition_.current();
+    if (next) return "touch the " + name(*next) + " with the pointer tip and hold it still";
+    return "registering the pelvis";
+  }
+  if (session_.workflow().final_record()) return "the final cup orientation is recorded";
+  return "bring the cup to the planned orientation";
+}
+
 std::string NavigationRun::waiting_for() const {
   if (stage_ == Stage::tools) {
     std::string missing;

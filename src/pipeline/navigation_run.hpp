@@ -103,6 +103,9 @@ class NavigationRun final : public ResultSink {
   /// At the end of the stream: final record, report, summary.
   Result<NavigationSummary> finish();
   const nav::Session& session() const { return session_; }
+  /// What the surgeon must do next, in words ("touch the left ASIS with the pointer tip and
+  /// hold it still"), from the workflow's stage and what it still waits for.
+  std::string next_step() const;
 
  private:
   NavigationRun(nav::Session session, const NavigationRunOptions& options);

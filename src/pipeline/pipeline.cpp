@@ -65,6 +65,9 @@ Pipeline::Pipeline(const sensor::SourceInfo& info, PipelineConfig config)
     if (drf_ && config_.background.enabled) {
       background_ = std::make_unique<segment::ReferenceVoxelBackground>(config_.background.voxels);
     }
+    if (config_.detect_on_worker) {
+      worker_ = std::make_unique<DetectionWorker>(config_.instrument, config_.pose, rig_.depth);
+    }
   }
 }
 
@@ -75,165 +78,214 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
   r.t_ms = frame.t_ms;
   r.truth = frame.truth;
 
-  auto t = std::chrono::steady_clock::now();
+  const auto t = std::chrono::steady_clock::now();
   const camera::OrganizedCloud cloud = camera::backproject(frame.depth, rays_, rig_.depth_unit_mm);
   r.valid_points = static_cast<int>(cloud.valid_count());
   r.times.cloud_ms = ms_since(t);
 
-  if (drf_) {
-    t = std::chrono::steady_clock::now();
-    const bool amplitude =
-        frame.amplitude.width == frame.depth.width && frame.amplitude.height == frame.depth.height;
-    drf::DrfFrameResult d;
-    if (amplitude) {
-      d = config_.use_color_cue && rig_.has_color() && !frame.color.empty()
-              ? drf_->process(frame.amplitude, cloud, frame.color, rig_, frame.t_ms)
-              : drf_->process(frame.amplitude, cloud, frame.t_ms);
-    } else {
-      d = drf_->process_centers({}, frame.t_ms);  // no amplitude: nothing measured, filters age
-    }
-    r.reference_status = d.status;
-    r.reference_to_camera = d.reference_to_camera;
-    r.reference_fre_mm = d.fre_mm;
-    r.reference_markers = d.markers_used;
-    for (const drf::ToolResult& tool : d.tools) {
-      if (tool.name == config_.reference) r.reference_covariance = tool.covariance;
-      r.tools.push_back({tool.name, tool.status, tool.tool_to_camera, tool.markers_used,
-                         tool.fre_mm, tool.covariance});
-    }
-    r.times.drf_ms = ms_since(t);
-  }
-
-  if (instrument_) {
-    const bool reference = drf_ && r.reference_status == TrackStatus::tracking;
-    const Eigen::Isometry3d camera_to_reference = r.reference_to_camera.inverse();
-    // The foreground: what the static scene learnt in the reference frame does not explain.
-    t = std::chrono::steady_clock::now();
-    Image8 foreground;
-    pose::FrameHints hints;
-    if (background_ && background_->frames_learnt() >= config_.background.min_learnt) {
-      if (reference) {
-        foreground = background_->foreground(cloud, camera_to_reference);
-        r.foreground_used = true;
-      } else {
-        foreground = Image8(cloud.width, cloud.height);  // nothing to search: track only
-      }
-      hints.foreground = &foreground.pixels;
-      hints.foreground_only = true;
-    }
-    r.times.background_ms = ms_since(t);
-
-    t = std::chrono::steady_clock::now();
-    r.has_instrument = true;
-    hints.allow_detection = detection_cooldown_ <= 0;
-    if (detection_cooldown_ > 0) --detection_cooldown_;
-    r.instrument = instrument_->process(cloud, rig_.depth, frame.t_ms, hints);
-    r.times.pose_ms = ms_since(t);
-
-    t = std::chrono::steady_clock::now();
-    // A pose the checks below refuse: `unverified`, and the tracker searches afresh
-    // (`keep_average`: it keeps the depth averaged over time).
-    const auto refuse = [&](std::string_view why, bool keep_average) {
-      r.instrument.status = TrackStatus::unverified;
-      r.instrument.rejected = why;
-      if (keep_average) {
-        instrument_->forget_pose();
-      } else {
-        instrument_->reset();
-      }
-    };
-    if (r.foreground_used && r.instrument.status == TrackStatus::tracking) {
-      r.instrument_foreground_share =
-          foreground_share(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth,
-                           foreground, std::max(6.0, 2.5 * r.instrument.inlier_rms_mm));
-      if (r.instrument_foreground_share.value_or(0) < config_.background.min_foreground_share) {
-        refuse("foreground share", false);  // resting on static background: not the instrument
-      }
-    }
-    // The end-over-end check ran in the tracker (pose::TrackerParams::flip_check_every).
-    r.instrument_flip_ratio = r.instrument.flip_ratio;
-    // The instrument axis in the reference frame (in the camera's without one), for the
-    // motion gate and the confirmation.
-    const Eigen::Vector3d axis =
-        (reference ? camera_to_reference.linear() * r.instrument.axis_camera
-                   : r.instrument.axis_camera)
-            .normalized();
-    const auto degrees_from = [&](const Eigen::Vector3d& other) {
-      return geometry::angle_between(axis, other) * 180.0 / M_PI;
-    };
-    // The motion gate against the last accepted axis, in the reference frame.
-    if (r.instrument.status == TrackStatus::tracking && reference &&
-        config_.acquisition.max_turn_rate_deg_s > 0) {
-      if (accepted_axis_reference_) {
-        const double step = degrees_from(*accepted_axis_reference_);
-        r.instrument_axis_step_deg = step;
-        const double allowed = config_.acquisition.gate_margin_deg +
-                               config_.acquisition.max_turn_rate_deg_s *
-                                   std::max(0.0, frame.t_ms - accepted_t_ms_) / 1000.0;
-        if (step > allowed) refuse("turn rate", false);  // no hand turns the cup that fast
-      }
-      if (r.instrument.status == TrackStatus::tracking) {
-        accepted_axis_reference_ = axis;
-        accepted_t_ms_ = frame.t_ms;
-      }
-    }
-    // Confirmation by the previous frame's pose: what a navigation display may show.
-    bool weak_acquisition = false;
-    if (r.instrument.status == TrackStatus::tracking) {
-      const double dt = frame.t_ms - previous_t_ms_;
-      r.instrument_confirmed =
-          config_.acquisition.confirm_step_deg <= 0 ||
-          (previous_axis_ && dt > 0 && dt <= config_.acquisition.confirm_max_gap_ms &&
-           degrees_from(*previous_axis_) <=
-               config_.acquisition.confirm_step_deg +
-                   config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
-      // (A pose the tracker confirmed over frames itself is not weak: the frames before
-      // agreed with it, pose::TrackerParams::confirm_frames.)
-      weak_acquisition = !r.instrument_confirmed && !r.instrument.confirmed &&
-                         r.instrument.score < config_.acquisition.acquire_min_score;
-      if (weak_acquisition) {
-        // Not yet confirmed, and weak: not taken, not tracked on from, and it confirms
-        // nothing (two weak detections of a cup cut by the image border agree on a pose
-        // 10-14 deg off).
-        refuse("acquisition", true);
-        previous_axis_.reset();
-      } else {
-        previous_axis_ = axis;
-        previous_t_ms_ = frame.t_ms;
-      }
-    } else {
-      previous_axis_.reset();
-    }
-    // Pacing: after detections that found nothing to track.
-    if (r.instrument.status == TrackStatus::tracking) {
-      failed_detections_ = 0;
-    } else if (r.instrument.redetected &&
-               ++failed_detections_ >= config_.acquisition.pace_after_failures) {
-      detection_cooldown_ = std::max(0, config_.acquisition.redetect_every - 1);
-    }
-    if (background_ && reference && reference_frames_++ % config_.background.learn_every == 0) {
-      // Not learnt: the pixels around an instrument pose, unless it is a weak acquisition
-      // refused above (a pose on unlearnt static scene would otherwise keep it unlearnt).
-      const bool posed = r.instrument.status == TrackStatus::tracking ||
-                         (r.instrument.status == TrackStatus::unverified && !weak_acquisition);
-      if (posed) {
-        const Image8 exclude =
-            instrument_pixels(*config_.instrument, r.instrument.model_to_camera, rig_.depth,
-                              config_.background.instrument_margin_mm);
-        background_->learn(cloud, rig_.depth, camera_to_reference, &exclude);
-      } else {
-        background_->learn(cloud, rig_.depth, camera_to_reference);
-      }
-    }
-    r.times.background_ms += ms_since(t);
-
-    if (drf_ && r.instrument.status == TrackStatus::tracking &&
-        r.reference_status == TrackStatus::tracking) {
-      r.impactor_to_reference = camera_to_reference * r.instrument.model_to_camera;
-    }
-  }
+  if (drf_) process_drf(frame, cloud, r);
+  if (instrument_) process_instrument(frame, cloud, r);
   r.times.total_ms = ms_since(start);
   return r;
+}
+
+void Pipeline::process_drf(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
+                           FrameResult& r) {
+  const auto t = std::chrono::steady_clock::now();
+  const bool amplitude =
+      frame.amplitude.width == frame.depth.width && frame.amplitude.height == frame.depth.height;
+  drf::DrfFrameResult d;
+  if (amplitude) {
+    d = config_.use_color_cue && rig_.has_color() && !frame.color.empty()
+            ? drf_->process(frame.amplitude, cloud, frame.color, rig_, frame.t_ms)
+            : drf_->process(frame.amplitude, cloud, frame.t_ms);
+  } else {
+    d = drf_->process_centers({}, frame.t_ms);  // no amplitude: nothing measured, filters age
+  }
+  r.reference_status = d.status;
+  r.reference_to_camera = d.reference_to_camera;
+  r.reference_fre_mm = d.fre_mm;
+  r.reference_markers = d.markers_used;
+  for (const drf::ToolResult& tool : d.tools) {
+    if (tool.name == config_.reference) r.reference_covariance = tool.covariance;
+    r.tools.push_back({tool.name, tool.status, tool.tool_to_camera, tool.markers_used, tool.fre_mm,
+                       tool.covariance});
+  }
+  r.times.drf_ms = ms_since(t);
+}
+
+void Pipeline::process_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
+                                  FrameResult& r) {
+  const bool reference = drf_ && r.reference_status == TrackStatus::tracking;
+  const Eigen::Isometry3d camera_to_reference = r.reference_to_camera.inverse();
+  auto t = std::chrono::steady_clock::now();
+  pose::FrameHints hints;
+  const Image8 foreground = foreground_hints(cloud, r, camera_to_reference, hints);
+  r.times.background_ms = ms_since(t);
+
+  t = std::chrono::steady_clock::now();
+  r.has_instrument = true;
+  track_instrument(frame, cloud, foreground, hints, r);
+  r.times.pose_ms = ms_since(t);
+
+  t = std::chrono::steady_clock::now();
+  const bool weak_acquisition =
+      check_instrument(frame, cloud, foreground, reference, camera_to_reference, r);
+  pace_detection(r);
+  if (background_ && reference && reference_frames_++ % config_.background.learn_every == 0) {
+    learn_background(cloud, r, camera_to_reference, weak_acquisition);
+  }
+  r.times.background_ms += ms_since(t);
+  instrument_was_tracking_ = r.instrument.status == TrackStatus::tracking;
+
+  if (drf_ && r.instrument.status == TrackStatus::tracking &&
+      r.reference_status == TrackStatus::tracking) {
+    r.impactor_to_reference = camera_to_reference * r.instrument.model_to_camera;
+  }
+}
+
+Image8 Pipeline::foreground_hints(const camera::OrganizedCloud& cloud, const FrameResult& r,
+                                  const Eigen::Isometry3d& camera_to_reference,
+                                  pose::FrameHints& hints) {
+  // The foreground: what the static scene learnt in the reference frame does not explain.
+  Image8 foreground;
+  if (background_ && background_->frames_learnt() >= config_.background.min_learnt) {
+    if (drf_ && r.reference_status == TrackStatus::tracking) {
+      foreground = background_->foreground(cloud, camera_to_reference);
+    } else {
+      foreground = Image8(cloud.width, cloud.height);  // nothing to search: track only
+    }
+    hints.foreground_only = true;
+  }
+  return foreground;
+}
+
+void Pipeline::track_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
+                                const Image8& foreground, pose::FrameHints hints, FrameResult& r) {
+  if (!foreground.pixels.empty()) hints.foreground = &foreground.pixels;
+  r.foreground_used = hints.foreground && drf_ && r.reference_status == TrackStatus::tracking;
+  const bool may_detect = detection_cooldown_ <= 0;
+  if (detection_cooldown_ > 0) --detection_cooldown_;
+  if (!worker_) {
+    hints.allow_detection = may_detect;
+    r.instrument = instrument_->process(cloud, rig_.depth, frame.t_ms, hints);
+    return;
+  }
+  // Worker mode: the tracker only tracks; a finished detection is its prediction here, when
+  // there is no pose of its own to track from.
+  hints.allow_detection = false;
+  const std::optional<DetectionFound> found = worker_->take();
+  const bool use_found = found && found->found && !instrument_was_tracking_;
+  if (use_found) hints.predicted_model_to_camera = found->model_to_camera;
+  r.instrument = instrument_->process(cloud, rig_.depth, frame.t_ms, hints);
+  if (found) r.instrument.redetected = true;  // the pipeline's pacing counts it as a detection
+  if (r.instrument.status != TrackStatus::tracking && may_detect && !worker_->busy()) {
+    DetectionJob job{frame.index, frame.t_ms, cloud, foreground.pixels, hints.foreground_only};
+    worker_->submit(std::move(job));
+  }
+}
+
+bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
+                                const Image8& foreground, bool reference,
+                                const Eigen::Isometry3d& camera_to_reference, FrameResult& r) {
+  // A pose the checks below refuse: `unverified`, and the tracker searches afresh
+  // (`keep_average`: it keeps the depth averaged over time).
+  const auto refuse = [&](std::string_view why, bool keep_average) {
+    r.instrument.status = TrackStatus::unverified;
+    r.instrument.rejected = why;
+    if (keep_average) {
+      instrument_->forget_pose();
+    } else {
+      instrument_->reset();
+    }
+  };
+  if (r.foreground_used && r.instrument.status == TrackStatus::tracking) {
+    r.instrument_foreground_share =
+        foreground_share(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth,
+                         foreground, std::max(6.0, 2.5 * r.instrument.inlier_rms_mm));
+    if (r.instrument_foreground_share.value_or(0) < config_.background.min_foreground_share) {
+      refuse("foreground share", false);  // resting on static background: not the instrument
+    }
+  }
+  // The end-over-end check ran in the tracker (pose::TrackerParams::flip_check_every).
+  r.instrument_flip_ratio = r.instrument.flip_ratio;
+  // The instrument axis in the reference frame (in the camera's without one), for the
+  // motion gate and the confirmation.
+  const Eigen::Vector3d axis = (reference ? camera_to_reference.linear() * r.instrument.axis_camera
+                                          : r.instrument.axis_camera)
+                                   .normalized();
+  const auto degrees_from = [&](const Eigen::Vector3d& other) {
+    return geometry::angle_between(axis, other) * 180.0 / M_PI;
+  };
+  // The motion gate against the last accepted axis, in the reference frame.
+  if (r.instrument.status == TrackStatus::tracking && reference &&
+      config_.acquisition.max_turn_rate_deg_s > 0) {
+    if (accepted_axis_reference_) {
+      const double step = degrees_from(*accepted_axis_reference_);
+      r.instrument_axis_step_deg = step;
+      const double allowed = config_.acquisition.gate_margin_deg +
+                             config_.acquisition.max_turn_rate_deg_s *
+                                 std::max(0.0, frame.t_ms - accepted_t_ms_) / 1000.0;
+      if (step > allowed) refuse("turn rate", false);  // no hand turns the cup that fast
+    }
+    if (r.instrument.status == TrackStatus::tracking) {
+      accepted_axis_reference_ = axis;
+      accepted_t_ms_ = frame.t_ms;
+    }
+  }
+  // Confirmation by the previous frame's pose: what a navigation display may show.
+  bool weak_acquisition = false;
+  if (r.instrument.status == TrackStatus::tracking) {
+    const double dt = frame.t_ms - previous_t_ms_;
+    r.instrument_confirmed =
+        config_.acquisition.confirm_step_deg <= 0 ||
+        (previous_axis_ && dt > 0 && dt <= config_.acquisition.confirm_max_gap_ms &&
+         degrees_from(*previous_axis_) <= config_.acquisition.confirm_step_deg +
+                                              config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
+    // (A pose the tracker confirmed over frames itself is not weak: the frames before
+    // agreed with it, pose::TrackerParams::confirm_frames.)
+    weak_acquisition = !r.instrument_confirmed && !r.instrument.confirmed &&
+                       r.instrument.score < config_.acquisition.acquire_min_score;
+    if (weak_acquisition) {
+      // Not yet confirmed, and weak: not taken, not tracked on from, and it confirms
+      // nothing (two weak detections of a cup cut by the image border agree on a pose
+      // 10-14 deg off).
+      refuse("acquisition", true);
+      previous_axis_.reset();
+    } else {
+      previous_axis_ = axis;
+      previous_t_ms_ = frame.t_ms;
+    }
+  } else {
+    previous_axis_.reset();
+  }
+  return weak_acquisition;
+}
+
+void Pipeline::pace_detection(FrameResult& r) {
+  // Pacing: after detections that found nothing to track.
+  if (r.instrument.status == TrackStatus::tracking) {
+    failed_detections_ = 0;
+  } else if (r.instrument.redetected &&
+             ++failed_detections_ >= config_.acquisition.pace_after_failures) {
+    detection_cooldown_ = std::max(0, config_.acquisition.redetect_every - 1);
+  }
+}
+
+void Pipeline::learn_background(const camera::OrganizedCloud& cloud, const FrameResult& r,
+                                const Eigen::Isometry3d& camera_to_reference,
+                                bool weak_acquisition) {
+  // Not learnt: the pixels around an instrument pose, unless it is a weak acquisition
+  // refused above (a pose on unlearnt static scene would otherwise keep it unlearnt).
+  const bool posed = r.instrument.status == TrackStatus::tracking ||
+                     (r.instrument.status == TrackStatus::unverified && !weak_acquisition);
+  if (posed) {
+    const Image8 exclude = instrument_pixels(*config_.instrument, r.instrument.model_to_camera,
+                                             rig_.depth, config_.background.instrument_margin_mm);
+    background_->learn(cloud, rig_.depth, camera_to_reference, &exclude);
+  } else {
+    background_->learn(cloud, rig_.depth, camera_to_reference);
+  }
 }
 
 }  // namespace tofnav::pipeline

@@ -24,6 +24,7 @@
 #include "core/track_status.hpp"
 #include "drf/marker_geometry.hpp"
 #include "drf/tracker.hpp"
+#include "pipeline/detection_worker.hpp"
 #include "pose/tracker.hpp"
 #include "segment/voxel_background.hpp"
 #include "sensor/frame_source.hpp"
@@ -160,6 +161,11 @@ struct PipelineConfig {
   pose::TrackerParams pose;
   BackgroundConfig background;
   AcquisitionConfig acquisition;
+  /// Detection from scratch on a worker thread (live sources, `tofnav serve`): no frame waits
+  /// for a detection; the worker's pose is a prediction that the tracker verifies on the frame
+  /// current when it arrives. Off: detection runs inside process(), so that a replay is
+  /// reproducible frame by frame.
+  bool detect_on_worker = false;
 };
 
 class Pipeline {
@@ -169,15 +175,37 @@ class Pipeline {
 
   FrameResult process(const sensor::Frame& frame);
   const PipelineConfig& config() const { return config_; }
+  const camera::Rig& rig() const { return rig_; }
+  /// A detection is running on the worker (PipelineConfig::detect_on_worker).
+  bool detection_running() const { return worker_ && worker_->busy(); }
 
  private:
   Pipeline(const sensor::SourceInfo& info, PipelineConfig config);
+  void process_drf(const sensor::Frame& frame, const camera::OrganizedCloud& cloud, FrameResult& r);
+  void process_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
+                          FrameResult& r);
+  /// The foreground mask and the hints it gives the tracker.
+  Image8 foreground_hints(const camera::OrganizedCloud& cloud, const FrameResult& r,
+                          const Eigen::Isometry3d& camera_to_reference, pose::FrameHints& hints);
+  /// The tracker's pose, with the worker's detection as its prediction in worker mode.
+  void track_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
+                        const Image8& foreground, pose::FrameHints hints, FrameResult& r);
+  /// The pipeline's checks of the tracker's pose: foreground share, motion gate, confirmation;
+  /// true when the pose is a weak acquisition.
+  bool check_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
+                        const Image8& foreground, bool reference,
+                        const Eigen::Isometry3d& camera_to_reference, FrameResult& r);
+  void pace_detection(FrameResult& r);
+  void learn_background(const camera::OrganizedCloud& cloud, const FrameResult& r,
+                        const Eigen::Isometry3d& camera_to_reference, bool weak_acquisition);
   camera::Rig rig_;
   camera::RayTable rays_;
   PipelineConfig config_;
   std::unique_ptr<drf::DrfTracker> drf_;
   std::unique_ptr<pose::InstrumentTracker> instrument_;
   std::unique_ptr<segment::ReferenceVoxelBackground> background_;
+  std::unique_ptr<DetectionWorker> worker_;  ///< with PipelineConfig::detect_on_worker
+  bool instrument_was_tracking_ = false;     ///< the previous frame's pose was `tracking`
   int reference_frames_ = 0;    ///< frames with the reference tracked (learning cadence)
   int detection_cooldown_ = 0;  ///< frames until detection from scratch may run again
   int failed_detections_ = 0;   ///< detections in a row that found nothing to track

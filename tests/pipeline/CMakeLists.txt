@@ -1,5 +1,6 @@
 tofnav_add_test(pipeline_tests
   SOURCES frame_loop_test.cpp navigation_run_test.cpp instrument_checks_test.cpp
+          live_source_test.cpp
   DEPS tofnav::pipeline tofnav::nav_io)
 
 # The confirmation of a first acquisition on a short simulated lab scene (simulator in process).

@@ -3,7 +3,9 @@
 // first frame of each orientation is `tracking` but not yet confirmed, the next one confirmed,
 // and every pose agrees with the scene's truth. A first acquisition below acquire_min_score is
 // held back as `unverified` ("acquisition"), confirms nothing and is not tracked on from.
+#include <chrono>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -24,7 +26,9 @@ struct Seen {
   double axis_deg = 180, centre_mm = 1e9;  ///< against the truth
 };
 
-std::vector<Seen> run_lab(const AcquisitionConfig& acquisition, int frames) {
+/// With `worker`: detection on the pipeline's worker thread; each frame is processed once the
+/// detection started on the frame before has finished (a detection that takes one frame).
+std::vector<Seen> run_lab(const AcquisitionConfig& acquisition, int frames, bool worker = false) {
   sim::SceneRequest req;
   req.scene = "lab";
   req.preset = "azure-nfov";
@@ -40,12 +44,14 @@ std::vector<Seen> run_lab(const AcquisitionConfig& acquisition, int frames) {
   if (!model) return out;
   config.instrument = std::make_shared<const pose::Model>(std::move(*model));
   config.acquisition = acquisition;
+  config.detect_on_worker = worker;
   auto pipe = Pipeline::create((*source)->info(), std::move(config));
   EXPECT_TRUE(pipe) << pipe.error();
   if (!pipe) return out;
   while (auto frame = (*source)->next()) {
     EXPECT_TRUE(*frame) << frame->error();
     if (!*frame) return out;
+    while (pipe->detection_running()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     const FrameResult r = pipe->process(frame->value());
     Seen s;
     s.status = r.instrument.status;
@@ -99,6 +105,27 @@ TEST(PipelineAcquisition, AWeakFirstAcquisitionIsHeldBackAndConfirmsNothing) {
     } else {
       EXPECT_EQ(seen[i].status, TrackStatus::lost);
     }
+  }
+}
+
+TEST(PipelineAcquisition, OnTheWorkerADetectionIsVerifiedOnTheNextFrameBeforeItIsTaken) {
+  const std::vector<Seen> seen = run_lab({}, 20, true);
+  ASSERT_EQ(seen.size(), 20u);
+  for (std::size_t i = 0; i < seen.size(); ++i) {
+    SCOPED_TRACE("frame " + std::to_string(i));
+    // Frames 0 and 10 start an orientation: the frame itself only hands its cloud to the
+    // worker (nothing is tracked from the old pose); the next frame tracks from the worker's
+    // pose, verified on that frame, and the one after confirms it.
+    const std::size_t k = i % 10;
+    if (k == 0) {
+      EXPECT_NE(seen[i].status, TrackStatus::tracking);
+      continue;
+    }
+    EXPECT_EQ(seen[i].status, TrackStatus::tracking) << seen[i].rejected;
+    EXPECT_EQ(seen[i].redetected, k == 1);
+    EXPECT_EQ(seen[i].confirmed, k != 1);
+    EXPECT_LE(seen[i].axis_deg, 5.0);
+    EXPECT_LE(seen[i].centre_mm, 10.0);
   }
 }
 

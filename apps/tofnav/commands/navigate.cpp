@@ -29,7 +29,16 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-/// simulation.json beside a simulated recording: side and target of the scene.
+std::string status_name(TrackStatus s) {
+  return std::string(to_string(s));
+}
+
+}  // namespace
+}  // namespace navigate_command
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
 json simulation_metadata(const fs::path& dir) {
   const fs::path path = dir / "simulation.json";
   if (!fs::exists(path)) return json::object();
@@ -42,11 +51,7 @@ json simulation_metadata(const fs::path& dir) {
   return meta.is_object() ? meta : json::object();
 }
 
-std::string status_name(TrackStatus s) {
-  return std::string(to_string(s));
-}
-
-json angles_json(const nav::CupAngles& a) {
+nlohmann::json cup_angles_json(const nav::CupAngles& a) {
   return {{"radiographic_inclination_deg", nav::degrees(a.radiographic_inclination)},
           {"radiographic_anteversion_deg", nav::degrees(a.radiographic_anteversion)},
           {"operative_inclination_deg", nav::degrees(a.operative_inclination)},
@@ -55,7 +60,8 @@ json angles_json(const nav::CupAngles& a) {
           {"anatomical_anteversion_deg", nav::degrees(a.anatomical_anteversion)}};
 }
 
-json frame_json(const pipeline::NavigationFrameReport& f) {
+nlohmann::json navigation_frame_json(const pipeline::NavigationFrameReport& f) {
+  using namespace navigate_command;
   json j = {{"index", f.index}, {"t_ms", f.t_ms}, {"phase", std::string(nav::to_string(f.phase))}};
   if (f.result) {
     j["reference_status"] = status_name(f.result->reference_status);
@@ -71,6 +77,9 @@ json frame_json(const pipeline::NavigationFrameReport& f) {
     }
     if (f.result->instrument_flip_ratio) {
       j["impactor_flip_ratio"] = *f.result->instrument_flip_ratio;
+    }
+    if (f.result->impactor_to_reference) {
+      j["impactor_to_reference"] = pipeline::row_major(*f.result->impactor_to_reference);
     }
     if (f.result->truth) {
       const auto& objects = f.result->truth->objects;
@@ -96,7 +105,7 @@ json frame_json(const pipeline::NavigationFrameReport& f) {
     if (!f.display->reason.empty()) j["reason"] = f.display->reason;
     j["age_ms"] = f.display->age_ms;
     if (f.display->reading) {
-      j["angles"] = angles_json(f.display->reading->angles);
+      j["angles"] = cup_angles_json(f.display->reading->angles);
       j["in_safe_zone"] = f.display->reading->in_safe_zone;
     }
   }
@@ -113,6 +122,9 @@ json frame_json(const pipeline::NavigationFrameReport& f) {
   }
   return j;
 }
+
+namespace navigate_command {
+namespace {
 
 void print_frame_text(const pipeline::NavigationFrameReport& f) {
   for (const std::string& e : f.events) {
@@ -143,16 +155,12 @@ void print_frame_text(const pipeline::NavigationFrameReport& f) {
 
 int run_navigate(const NavigateOptions& o) {
   const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration);
-  return run_navigate(o, *source,
-                      navigate_command::simulation_metadata(std::filesystem::path(o.dir)));
+  return run_navigate(o, *source, simulation_metadata(std::filesystem::path(o.dir)));
 }
 
-int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
-                 const nlohmann::json& meta) {
-  using namespace navigate_command;
+NavigationSetup prepare_navigation(const NavigateOptions& o, const sensor::SourceInfo& info,
+                                   const nlohmann::json& meta, bool detect_on_worker) {
   const fs::path dir = o.dir;
-  const sensor::SourceInfo& info = source.info();
-
   const fs::path session =
       o.session.empty() ? dir / "navigation" / "session.db" : fs::path(o.session);
   const fs::path report = o.report.empty() ? session.parent_path() / "report" : fs::path(o.report);
@@ -187,47 +195,59 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
   config.tools = load_tools(o.tools, {o.reference, o.pointer});
   config.reference = o.reference;
   config.instrument = load_impactor_model(o.model, info);
+  config.detect_on_worker = detect_on_worker;
 
   auto pipe = pipeline::Pipeline::create(info, std::move(config));
   if (!pipe) throw CommandError{pipe.error()};
   auto nav_run = pipeline::NavigationRun::start(run);
   if (!nav_run) throw CommandError{nav_run.error()};
-  if (!o.quiet) {
-    nav_run->on_frame([&o](const pipeline::NavigationFrameReport& f) {
-      if (o.json) {
-        std::printf("%s\n", frame_json(f).dump().c_str());
-      } else {
-        print_frame_text(f);
-      }
-      std::fflush(stdout);
-    });
-  }
   if (nav_run->session().resume_point().resumed) {
     std::fprintf(stderr, "navigate: resumed session %lld of %s in phase %s\n",
                  static_cast<long long>(nav_run->session().id()), session.string().c_str(),
                  std::string(nav::to_string(nav_run->session().phase())).c_str());
   }
+  return NavigationSetup{std::move(*pipe), std::move(*nav_run), session, report, side};
+}
+
+void print_navigation_frame(const NavigateOptions& o, const pipeline::NavigationFrameReport& f) {
+  if (o.json) {
+    std::printf("%s\n", navigation_frame_json(f).dump().c_str());
+  } else {
+    navigate_command::print_frame_text(f);
+  }
+  std::fflush(stdout);
+}
+
+int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
+                 const nlohmann::json& meta) {
+  NavigationSetup setup = prepare_navigation(o, source.info(), meta, false);
+  pipeline::Pipeline& pipe = setup.pipeline;
+  pipeline::NavigationRun& nav_run = setup.run;
+  if (!o.quiet) {
+    nav_run.on_frame(
+        [&o](const pipeline::NavigationFrameReport& f) { print_navigation_frame(o, f); });
+  }
 
   std::mutex errors_mutex;
   std::vector<std::string> errors;
   const auto start = std::chrono::steady_clock::now();
-  const int total = info.frame_count.value_or(0);
+  const int total = source.info().frame_count.value_or(0);
   pipeline::LoopOptions loop;  // a replay: every frame, in order
   pipeline::run_frame_loop(
       source,
       [&](sensor::Frame&& frame, int) {
         {
           std::lock_guard lock(errors_mutex);
-          for (const std::string& e : errors) nav_run->frame_error(frame.index, e);
+          for (const std::string& e : errors) nav_run.frame_error(frame.index, e);
           errors.clear();
         }
-        const pipeline::FrameResult r = pipe->process(frame);
-        nav_run->consume(r);
+        const pipeline::FrameResult r = pipe.process(frame);
+        nav_run.consume(r);
         if (o.quiet && total > 0 && (r.index % 20 == 0 || r.index + 1 == total)) {
           const double s =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           std::fprintf(stderr, "\rnavigate %d/%d frames, %.1f s, phase %s        ", r.index + 1,
-                       total, s, std::string(nav::to_string(nav_run->session().phase())).c_str());
+                       total, s, std::string(nav::to_string(nav_run.session().phase())).c_str());
         }
       },
       [&](const std::string& message) {
@@ -237,12 +257,20 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
       },
       loop);
   if (o.quiet) std::fprintf(stderr, "\n");
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  print_navigation_summary(o, setup, seconds, json());
+  return 0;
+}
 
-  auto summary = nav_run->finish();
+void print_navigation_summary(const NavigateOptions& o, NavigationSetup& setup, double seconds,
+                              const nlohmann::json& extra) {
+  auto summary = setup.run.finish();
   if (!summary) throw CommandError{summary.error()};
+  const std::string& side = setup.side;
   json out;
   const nav::CupAngles& a = summary->final->reading.angles;
-  out["final"] = angles_json(a);
+  out["final"] = cup_angles_json(a);
   if (summary->final_truth) {
     const nav::CupAngles& t = *summary->final_truth;
     out["final_error_deg"] = {
@@ -250,7 +278,7 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
          nav::degrees(a.radiographic_inclination - t.radiographic_inclination)},
         {"radiographic_anteversion",
          nav::degrees(a.radiographic_anteversion - t.radiographic_anteversion)}};
-    out["final_truth"] = angles_json(t);
+    out["final_truth"] = cup_angles_json(t);
   }
   if (summary->navigation_errors) {
     const auto& e = *summary->navigation_errors;
@@ -267,42 +295,45 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
   out["session"] = summary->journal.string();
   out["session_id"] = summary->session_id;
   out["report"] = summary->report.string();
-  out["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out["seconds"] = seconds;
+  if (extra.is_object()) {
+    for (const auto& [key, value] : extra.items()) out[key] = value;
+  }
   if (o.json) {
     std::printf("%s\n", out.dump().c_str());
-  } else {
-    std::printf("\nfinal cup (%s hip): radiographic inclination %.2f deg, anteversion %.2f deg\n",
-                side.c_str(), nav::degrees(a.radiographic_inclination),
-                nav::degrees(a.radiographic_anteversion));
-    std::printf("           operative %.2f / %.2f deg, anatomical %.2f / %.2f deg\n",
-                nav::degrees(a.operative_inclination), nav::degrees(a.operative_anteversion),
-                nav::degrees(a.anatomical_inclination), nav::degrees(a.anatomical_anteversion));
-    if (summary->final_truth) {
-      const nav::CupAngles& t = *summary->final_truth;
-      std::printf(
-          "truth      radiographic inclination %.2f deg, anteversion %.2f deg -> error "
-          "%+.2f / %+.2f deg\n",
-          nav::degrees(t.radiographic_inclination), nav::degrees(t.radiographic_anteversion),
-          nav::degrees(a.radiographic_inclination - t.radiographic_inclination),
-          nav::degrees(a.radiographic_anteversion - t.radiographic_anteversion));
-    }
-    if (summary->navigation_errors) {
-      const auto& e = *summary->navigation_errors;
-      std::printf(
-          "navigation phase (%d current of %d frames): inclination error RMS %.2f max "
-          "%.2f deg, anteversion RMS %.2f max %.2f deg\n",
-          summary->current_frames, summary->navigation_frames, e.inclination.rms, e.inclination.max,
-          e.anteversion.rms, e.anteversion.max);
-    }
-    if (summary->final_truth) {
-      std::printf("current readings while the impactor was out of view (false poses): %d\n",
-                  summary->false_current_frames);
-    }
-    std::printf("session %s (id %lld)\nreport  %s\n", summary->journal.string().c_str(),
-                static_cast<long long>(summary->session_id), summary->report.string().c_str());
+    std::fflush(stdout);
+    return;
   }
+  std::printf("\nfinal cup (%s hip): radiographic inclination %.2f deg, anteversion %.2f deg\n",
+              side.c_str(), nav::degrees(a.radiographic_inclination),
+              nav::degrees(a.radiographic_anteversion));
+  std::printf("           operative %.2f / %.2f deg, anatomical %.2f / %.2f deg\n",
+              nav::degrees(a.operative_inclination), nav::degrees(a.operative_anteversion),
+              nav::degrees(a.anatomical_inclination), nav::degrees(a.anatomical_anteversion));
+  if (summary->final_truth) {
+    const nav::CupAngles& t = *summary->final_truth;
+    std::printf(
+        "truth      radiographic inclination %.2f deg, anteversion %.2f deg -> error "
+        "%+.2f / %+.2f deg\n",
+        nav::degrees(t.radiographic_inclination), nav::degrees(t.radiographic_anteversion),
+        nav::degrees(a.radiographic_inclination - t.radiographic_inclination),
+        nav::degrees(a.radiographic_anteversion - t.radiographic_anteversion));
+  }
+  if (summary->navigation_errors) {
+    const auto& e = *summary->navigation_errors;
+    std::printf(
+        "navigation phase (%d current of %d frames): inclination error RMS %.2f max "
+        "%.2f deg, anteversion RMS %.2f max %.2f deg\n",
+        summary->current_frames, summary->navigation_frames, e.inclination.rms, e.inclination.max,
+        e.anteversion.rms, e.anteversion.max);
+  }
+  if (summary->final_truth) {
+    std::printf("current readings while the impactor was out of view (false poses): %d\n",
+                summary->false_current_frames);
+  }
+  std::printf("session %s (id %lld)\nreport  %s\n", summary->journal.string().c_str(),
+              static_cast<long long>(summary->session_id), summary->report.string().c_str());
   std::fflush(stdout);
-  return 0;
 }
 
 namespace navigate_command {

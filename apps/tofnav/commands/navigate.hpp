@@ -6,11 +6,18 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
 #include <nlohmann/json_fwd.hpp>
+
+#include "nav/cup_angles.hpp"
+#include "pipeline/navigation_run.hpp"
+#include "pipeline/pipeline.hpp"
 
 namespace tofnav::sensor {
 class FrameSource;
-}
+struct SourceInfo;
+}  // namespace tofnav::sensor
 
 namespace tofnav::app {
 
@@ -41,5 +48,28 @@ int run_navigate(const NavigateOptions& options);
 /// empty object for none).
 int run_navigate(const NavigateOptions& options, sensor::FrameSource& source,
                  const nlohmann::json& metadata);
+
+/// The pipeline and the journaled workflow `navigate` runs, set up from its options (`serve`
+/// runs the same; `detect_on_worker` for a live source).
+struct NavigationSetup {
+  pipeline::Pipeline pipeline;
+  pipeline::NavigationRun run;
+  std::filesystem::path session, report;
+  std::string side;
+};
+NavigationSetup prepare_navigation(const NavigateOptions& options, const sensor::SourceInfo& info,
+                                   const nlohmann::json& metadata, bool detect_on_worker);
+/// One frame's line: JSON (`options.json`) or text.
+void print_navigation_frame(const NavigateOptions& options,
+                            const pipeline::NavigationFrameReport& frame);
+/// Finishes the run (final record, report) and prints the summary; `extra` fields (an object)
+/// are added to the JSON summary. Throws CommandError when the run cannot finish.
+void print_navigation_summary(const NavigateOptions& options, NavigationSetup& setup,
+                              double seconds, const nlohmann::json& extra);
+/// `navigate --json`'s per-frame object and its angle block.
+nlohmann::json navigation_frame_json(const pipeline::NavigationFrameReport& frame);
+nlohmann::json cup_angles_json(const nav::CupAngles& angles);
+/// simulation.json beside a simulated recording: its "metadata" (side, target), {} if none.
+nlohmann::json simulation_metadata(const std::filesystem::path& dir);
 
 }  // namespace tofnav::app
