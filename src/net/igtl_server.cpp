@@ -174,10 +174,9 @@ void IgtlServer::serve_clients(const std::vector<short>& revents) {
     }
     if (keep) kept.push_back(std::move(clients_[i]));
   }
-  if (kept.size() != clients_.size()) {
-    clients_ = std::move(kept);
-    clients_changed_.notify_all();
-  }
+  const bool changed = kept.size() != clients_.size();
+  clients_ = std::move(kept);
+  if (changed) clients_changed_.notify_all();
 }
 
 void IgtlServer::accept_clients() {
