@@ -35,7 +35,9 @@ struct IgtlServerOptions {
   int protocol_version = 2;
   std::string device_name = "tofnav";        ///< device name of the STATUS answer
   std::size_t max_incoming_body = 1u << 20;  ///< a client announcing a larger body is disconnected
-  int send_buffer_bytes = 0;  ///< SO_SNDBUF of client sockets; 0 = the kernel's (autotuned)
+  /// SO_SNDBUF of client sockets (0 = the kernel's, autotuned up to MBs): the kernel buffers this
+  /// much (doubled) beyond the queue before a stalled client shows as behind.
+  int send_buffer_bytes = 32 * 1024;
 };
 
 struct IgtlServerStats {

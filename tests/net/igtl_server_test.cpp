@@ -17,8 +17,10 @@
 
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <optional>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "net/igtl_server.hpp"
@@ -347,6 +349,225 @@ TEST(IgtlServer, TwentyClientsAllReceiveEveryFrameInOrder) {
   EXPECT_EQ(stats.frames_published, kFrames);
   EXPECT_EQ(stats.messages_sent, kClients * kFrames);
   EXPECT_EQ(stats.messages_dropped, 0);
+}
+
+TEST(IgtlServer, AClientThatNeverReadsStallsNeitherPublishNorTheOthers) {
+  constexpr int kFrames = 2000;
+  IgtlServerOptions options;
+  options.max_queue_bytes = 256 * 1024;  // 2000 frames of ~1.1 KB overflow it
+  options.max_backlog_s = 2.0;
+  auto server = start_server(options);
+  ASSERT_TRUE(server);
+  TestClient slow(server->port());  // connects, never reads
+  TestClient fast(server->port());
+  ASSERT_TRUE(slow.connected() && fast.connected());
+  ASSERT_TRUE(wait_clients(*server, 2));
+  std::atomic<int> received{0};
+  std::atomic<bool> in_order{true};
+  std::thread reader([&] {
+    for (int f = 0; f < kFrames; ++f) {
+      auto got = fast.receive();
+      if (!got || index_of(*got) != f) {
+        in_order = false;
+        return;
+      }
+      ++received;
+    }
+  });
+  double slowest_publish_s = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int f = 0; f < kFrames; ++f) {
+    const auto before = std::chrono::steady_clock::now();
+    server->publish(string_frame(f, 1000));
+    const std::chrono::duration<double> took = std::chrono::steady_clock::now() - before;
+    slowest_publish_s = std::max(slowest_publish_s, took.count());
+    // Paces the publisher to the fast reader (the test's pacing, not publish's): the fast
+    // client's own queue must not overflow, while the slow one's does.
+    while (f - received.load() > 100 && in_order.load()) std::this_thread::yield();
+  }
+  const std::chrono::duration<double> publish_s = std::chrono::steady_clock::now() - t0;
+  reader.join();
+  EXPECT_TRUE(in_order.load());
+  EXPECT_EQ(received.load(), kFrames);
+  const IgtlServerStats during = server->stats();
+  // The slow client is behind by more than its queue: its oldest messages went (or it is gone).
+  EXPECT_TRUE(during.messages_dropped > 0 || during.clients_dropped_slow == 1);
+  // After max_backlog_s behind it is disconnected; the fast client stays.
+  ASSERT_TRUE(eventually([&] { return server->stats().clients_dropped_slow == 1; }));
+  EXPECT_TRUE(slow.closed_by_server());
+  const IgtlServerStats after = server->stats();
+  EXPECT_EQ(after.clients, 1);
+  EXPECT_EQ(after.clients_dropped_bad, 0);
+  EXPECT_LT(slowest_publish_s, 1.0);  // generous: a blocking publish would wait for the reader
+  std::printf(
+      "slow client: %d frames published in %.3f s (slowest publish %.3f ms); sent %ld, "
+      "dropped %ld, clients dropped slow %ld\n",
+      kFrames, publish_s.count(), 1e3 * slowest_publish_s, after.messages_sent,
+      after.messages_dropped, after.clients_dropped_slow);
+  server->publish(string_frame(kFrames));
+  auto last = fast.receive();
+  ASSERT_TRUE(last);
+  EXPECT_EQ(index_of(*last), kFrames);
+}
+
+Bytes random_garbage() {
+  std::mt19937 rng(20261224);
+  std::uniform_int_distribution<int> byte(0, 255);
+  Bytes out(4096);
+  for (auto& b : out) b = static_cast<std::uint8_t>(byte(rng));
+  out[0] = 0x7f;  // a header version nobody uses, whatever the seed gives
+  return out;
+}
+
+Bytes huge_body_header() {
+  igtl::GetStatusMessage::Pointer request = igtl::GetStatusMessage::New();
+  request->Pack();
+  const auto* p = static_cast<const std::uint8_t*>(request->GetPackPointer());
+  Bytes out(p, p + request->GetPackSize());
+  be_write(out.data() + 42, std::uint64_t{1} << 63, 8);
+  return out;
+}
+
+Bytes wrong_crc_message() {
+  igtl::StringMessage::Pointer message = igtl::StringMessage::New();
+  message->SetDeviceName("Evil");
+  message->SetString("a string with one byte flipped");
+  message->Pack();
+  const auto* p = static_cast<const std::uint8_t*>(message->GetPackPointer());
+  Bytes out(p, p + message->GetPackSize());
+  out.at(58 + 4 + 3) ^= 0x20;  // a byte of the text
+  return out;
+}
+
+struct Garbage {
+  const char* what;
+  Bytes (*bytes)();
+  const char* error_names;  ///< what the server's reason must mention
+};
+
+class IgtlServerGarbage : public ::testing::TestWithParam<Garbage> {};
+
+TEST_P(IgtlServerGarbage, TheSenderAloneIsDisconnectedAndTheOthersGoOnReceiving) {
+  auto server = start_server();
+  ASSERT_TRUE(server);
+  TestClient good(server->port());
+  TestClient bad(server->port());
+  ASSERT_TRUE(wait_clients(*server, 2));
+  server->publish(string_frame(0));
+  ASSERT_TRUE(bad.send(GetParam().bytes()));
+  ASSERT_TRUE(eventually([&] { return server->stats().clients_dropped_bad == 1; }));
+  EXPECT_TRUE(bad.closed_by_server());
+  const IgtlServerStats stats = server->stats();
+  EXPECT_EQ(stats.clients, 1);
+  EXPECT_NE(stats.last_bad_client_error.find(GetParam().error_names), std::string::npos)
+      << stats.last_bad_client_error;
+  for (int f = 1; f <= 5; ++f) server->publish(string_frame(f));
+  for (int f = 0; f <= 5; ++f) {
+    auto got = good.receive();
+    ASSERT_TRUE(got) << "frame " << f;
+    EXPECT_EQ(index_of(*got), f);
+  }
+  // The server still accepts and serves new clients.
+  TestClient later(server->port());
+  ASSERT_TRUE(wait_clients(*server, 2));
+  server->publish(string_frame(6));
+  auto got = later.receive();
+  ASSERT_TRUE(got);
+  EXPECT_EQ(index_of(*got), 6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Kinds, IgtlServerGarbage,
+                         ::testing::Values(Garbage{"RandomBytes", random_garbage, "version"},
+                                           Garbage{"BodySize2To63", huge_body_header,
+                                                   "body size 9223372036854775808"},
+                                           Garbage{"WrongCrc", wrong_crc_message, "CRC"}),
+                         [](const auto& test) { return std::string(test.param.what); });
+
+TEST(IgtlServer, ListensOn127001OnlyNotOnOtherLocalAddresses) {
+  auto server = start_server();
+  ASSERT_TRUE(server);
+  EXPECT_EQ(server->address(), "127.0.0.1:" + std::to_string(server->port()));
+  // The kernel's table of listening TCP sockets: the port is bound to 127.0.0.1 alone.
+  std::ifstream table("/proc/net/tcp");
+  ASSERT_TRUE(table.good());
+  std::vector<std::string> bound;
+  std::string line;
+  char port_hex[8];
+  std::snprintf(port_hex, sizeof port_hex, ":%04X", server->port());
+  while (std::getline(table, line)) {
+    std::istringstream fields(line);
+    std::string slot, local, remote, state;
+    fields >> slot >> local >> remote >> state;
+    if (state == "0A" && local.size() > 5 && local.substr(local.size() - 5) == port_hex) {
+      bound.push_back(local.substr(0, local.size() - 5));
+    }
+  }
+  EXPECT_EQ(bound, std::vector<std::string>{"0100007F"});  // 127.0.0.1, little-endian hex
+  // Another loopback address of this machine reaches nothing on that port.
+  const int probe = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(probe, 0);
+  sockaddr_in other{};
+  other.sin_family = AF_INET;
+  other.sin_port = htons(static_cast<std::uint16_t>(server->port()));
+  ::inet_pton(AF_INET, "127.0.0.2", &other.sin_addr);
+  EXPECT_NE(::connect(probe, reinterpret_cast<sockaddr*>(&other), sizeof other), 0);
+  ::close(probe);
+}
+
+TEST(IgtlServer, StartOnAPortInUseFailsNamingThePort) {
+  auto first = start_server();
+  ASSERT_TRUE(first);
+  IgtlServerOptions options;
+  options.port = first->port();
+  auto second = IgtlServer::start(options);
+  ASSERT_FALSE(second.ok());
+  EXPECT_NE(second.error().find(":" + std::to_string(first->port())), std::string::npos)
+      << second.error();
+  EXPECT_NE(second.error().find("in use"), std::string::npos) << second.error();
+}
+
+TEST(IgtlServer, BadOptionsAreRefusedNamingTheField) {
+  IgtlServerOptions options;
+  options.port = 0;
+  options.listen = "not-an-address";
+  auto bad_address = IgtlServer::start(options);
+  ASSERT_FALSE(bad_address.ok());
+  EXPECT_NE(bad_address.error().find("not-an-address"), std::string::npos) << bad_address.error();
+  options.listen = "localhost";
+  options.protocol_version = 3;
+  auto bad_version = IgtlServer::start(options);
+  ASSERT_FALSE(bad_version.ok());
+  EXPECT_NE(bad_version.error().find("protocol_version"), std::string::npos);
+  options.protocol_version = 2;
+  auto good = IgtlServer::start(options);
+  ASSERT_TRUE(good.ok()) << good.error();
+  EXPECT_EQ((*good)->address(), "127.0.0.1:" + std::to_string((*good)->port()));
+}
+
+TEST(IgtlServer, ConnectionsBeyondMaxClientsAreClosedAtOnce) {
+  IgtlServerOptions options;
+  options.max_clients = 2;
+  auto server = start_server(options);
+  ASSERT_TRUE(server);
+  TestClient a(server->port());
+  TestClient b(server->port());
+  ASSERT_TRUE(wait_clients(*server, 2));
+  TestClient refused(server->port());
+  EXPECT_TRUE(refused.closed_by_server());
+  EXPECT_EQ(server->stats().clients_refused, 1);
+  EXPECT_EQ(server->client_count(), 2);
+}
+
+TEST(IgtlServer, DestroyingTheServerClosesItsClientsAndItsPort) {
+  auto server = start_server();
+  ASSERT_TRUE(server);
+  const int port = server->port();
+  TestClient client(port);
+  ASSERT_TRUE(wait_clients(*server, 1));
+  server.reset();
+  EXPECT_TRUE(client.closed_by_server());
+  TestClient after(port);
+  EXPECT_FALSE(after.connected());
 }
 
 }  // namespace
