@@ -10,14 +10,14 @@ namespace {
 
 constexpr std::size_t kParserHeaderBytes = 58;
 
-std::uint64_t read_be(const std::uint8_t* p, int width) {
+std::uint64_t igtl_read_be(const std::uint8_t* p, int width) {
   std::uint64_t v = 0;
   for (int i = 0; i < width; ++i) v = (v << 8) | p[i];
   return v;
 }
 
 /// A NUL-padded ASCII field; false when it holds a byte outside 0x20..0x7e before its first NUL.
-bool read_ascii_field(const std::uint8_t* p, std::size_t width, std::string& out) {
+bool igtl_read_ascii_field(const std::uint8_t* p, std::size_t width, std::string& out) {
   out.clear();
   for (std::size_t i = 0; i < width && p[i] != 0; ++i) {
     if (p[i] < 0x20 || p[i] > 0x7e) return false;
@@ -26,7 +26,7 @@ bool read_ascii_field(const std::uint8_t* p, std::size_t width, std::string& out
   return true;
 }
 
-std::string hex64(std::uint64_t v) {
+std::string igtl_hex64(std::uint64_t v) {
   char text[19];
   std::snprintf(text, sizeof text, "0x%016llx", static_cast<unsigned long long>(v));
   return text;
@@ -37,20 +37,20 @@ std::string hex64(std::uint64_t v) {
 Status IgtlInputParser::parse_header() {
   const std::uint8_t* h = header_.data();
   current_ = IgtlIncomingMessage{};
-  const std::uint64_t version = read_be(h, 2);
+  const std::uint64_t version = igtl_read_be(h, 2);
   if (version != 1 && version != 2) {
     return fail("OpenIGTLink header: version " + std::to_string(version) + " (expected 1 or 2)");
   }
   current_.header_version = static_cast<int>(version);
-  if (!read_ascii_field(h + 2, 12, current_.type) || current_.type.empty()) {
+  if (!igtl_read_ascii_field(h + 2, 12, current_.type) || current_.type.empty()) {
     return fail("OpenIGTLink header: type name is empty or not printable ASCII");
   }
-  if (!read_ascii_field(h + 14, 20, current_.device_name)) {
+  if (!igtl_read_ascii_field(h + 14, 20, current_.device_name)) {
     return fail("OpenIGTLink header (" + current_.type + "): device name is not printable ASCII");
   }
-  current_.timestamp = read_be(h + 34, 8);
-  body_size_ = read_be(h + 42, 8);
-  crc_ = read_be(h + 50, 8);
+  current_.timestamp = igtl_read_be(h + 34, 8);
+  body_size_ = igtl_read_be(h + 42, 8);
+  crc_ = igtl_read_be(h + 50, 8);
   if (body_size_ > max_body_bytes_) {
     return fail("OpenIGTLink header (" + current_.type + "): body size " +
                 std::to_string(body_size_) + " exceeds the limit of " +
@@ -62,8 +62,8 @@ Status IgtlInputParser::parse_header() {
 Status IgtlInputParser::check_body() {
   const std::uint64_t crc = crc64(body_.data(), body_.size(), crc64(nullptr, 0, 0));
   if (crc != crc_) {
-    return fail("OpenIGTLink " + current_.type + " message: CRC " + hex64(crc_) +
-                " in the header, " + hex64(crc) + " computed over the " +
+    return fail("OpenIGTLink " + current_.type + " message: CRC " + igtl_hex64(crc_) +
+                " in the header, " + igtl_hex64(crc) + " computed over the " +
                 std::to_string(body_.size()) + "-byte body");
   }
   return ok_status();

@@ -21,7 +21,7 @@ namespace {
 constexpr int kIgtlPollTimeoutMs = 50;   // backlog ages are checked at least this often
 constexpr int kIgtlListenBacklog = 128;  // pending connections the kernel holds
 constexpr std::size_t kIgtlReadChunk = 64 * 1024;
-constexpr int kIgtlReadsPerPass = 16;  // bounds one client's share of a pass
+constexpr int kIgtlReadsPerPass = 4;  // bounds one client's reading in a pass (256 KB)
 
 double igtl_now_epoch_s() {
   using namespace std::chrono;
@@ -140,7 +140,11 @@ void IgtlServer::run() {
         fds.push_back(pollfd{client->fd.get(), events, 0});
       }
     }
-    if (::poll(fds.data(), fds.size(), kIgtlPollTimeoutMs) < 0 && errno != EINTR) break;
+    if (::poll(fds.data(), fds.size(), kIgtlPollTimeoutMs) < 0) {
+      if (errno != EINTR)
+        std::this_thread::sleep_for(std::chrono::milliseconds(kIgtlPollTimeoutMs));
+      continue;  // ENOMEM and the like: tried again; revents are not valid
+    }
     if (fds[0].revents & POLLIN) {
       std::uint64_t count = 0;
       [[maybe_unused]] const ssize_t n = ::read(wake_fd_.get(), &count, sizeof count);
@@ -160,7 +164,7 @@ void IgtlServer::serve_clients(const std::vector<short>& revents) {
   kept.reserve(clients_.size());
   for (std::size_t i = 0; i < clients_.size(); ++i) {
     Client& client = *clients_[i];
-    // Clients accepted after poll() have no revents yet: they are only written to.
+    // clients_ changes only on this thread (here and in accept_clients, after this pass).
     const short events = i < revents.size() ? revents[i] : 0;
     bool keep = true;
     if (events & (POLLIN | POLLHUP | POLLERR)) keep = read_client(client);

@@ -67,7 +67,7 @@ class IgtlServer {
   /// reached.
   bool wait_for_clients(int n, const std::atomic<bool>& stop);
   /// Packs the frame's messages once and queues them to every connected client; never blocks on a
-  /// client.
+  /// client. Throws std::invalid_argument for a STRING over 65535 bytes (the format's limit).
   void publish(const IgtlFrame& frame);
   /// What GET_STATUS is answered with (STATUS message, code per igtl::StatusMessage, e.g.
   /// STATUS_OK = 1).

@@ -8,6 +8,7 @@
 #include <igtl_util.h>
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include "net/igtl_input_parser.hpp"
@@ -168,5 +169,61 @@ TEST(IgtlInputParser, AVersion2MessageOfOurPackerParsesWithItsWholeBody) {
   EXPECT_NEAR(static_cast<double>((*got)[0].timestamp & 0xffffffffu) / 4294967296.0, 0.5, 1e-9);
 }
 
+/// A stream of library-packed messages of assorted types and sizes, and their types in order.
+Bytes a_valid_stream(std::vector<std::string>& types) {
+  Bytes stream;
+  for (int i = 0; i < 30; ++i) {
+    Bytes one = i % 3 == 0   ? get_status_bytes()
+                : i % 3 == 1 ? string_bytes(std::string(static_cast<std::size_t>(i * 37), 'z'))
+                             : custom_message("BLOB", Bytes(static_cast<std::size_t>(i * 11), 7));
+    types.push_back(i % 3 == 0 ? "GET_STATUS" : i % 3 == 1 ? "STRING" : "BLOB");
+    stream.insert(stream.end(), one.begin(), one.end());
+  }
+  return stream;
+}
+
+TEST(IgtlInputParser, AnyChunkingOfAValidStreamGivesTheSameMessagesInOrder) {
+  std::vector<std::string> expected;
+  const Bytes stream = a_valid_stream(expected);
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 200; ++trial) {
+    IgtlInputParser parser(1 << 20);
+    std::vector<std::string> types;
+    std::size_t at = 0;
+    while (at < stream.size()) {
+      const std::size_t n = std::min(stream.size() - at, std::size_t{1} + rng() % 300);
+      auto got = parser.feed(stream.data() + at, n);
+      ASSERT_TRUE(got.ok()) << got.error();
+      for (const auto& message : *got) types.push_back(message.type);
+      at += n;
+    }
+    ASSERT_EQ(types, expected) << "trial " << trial;
+    EXPECT_EQ(parser.pending_bytes(), 0u);
+  }
+}
+
+TEST(IgtlInputParser, MutatedStreamsEndInAnErrorOrMessagesNeverInACrash) {
+  std::vector<std::string> types;
+  const Bytes stream = a_valid_stream(types);
+  std::mt19937 rng(11);
+  int errors = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    Bytes mutated = stream;
+    const int flips = 1 + static_cast<int>(rng() % 4);
+    for (int k = 0; k < flips; ++k) mutated[rng() % mutated.size()] ^= 1u << (rng() % 8);
+    IgtlInputParser parser(4096);
+    auto got = parser.feed(mutated.data(), mutated.size());
+    if (!got.ok()) {
+      ++errors;
+      EXPECT_FALSE(got.error().empty());
+    } else {
+      EXPECT_LE(got->size(), types.size());
+    }
+  }
+  // A flipped bit in a body breaks its CRC; in a header its version, type, size or CRC field.
+  // Only flips in fields nobody checks (device name, timestamp) or that still give a valid
+  // header pass, so most streams must fail.
+  EXPECT_GT(errors, 1000);
+}
 }  // namespace
 }  // namespace tofnav::net

@@ -292,6 +292,29 @@ TEST(IgtlServer, GetStatusIsAnsweredWithAStatusInTheRequestsHeaderVersion) {
   EXPECT_EQ(server->stats().status_answered, 1);
 }
 
+TEST(IgtlServer, AVersion2GetStatusIsAnsweredInVersion2) {
+  auto server = start_server();
+  ASSERT_TRUE(server);
+  TestClient client(server->port());
+  igtl::GetStatusMessage::Pointer request = igtl::GetStatusMessage::New();
+  request->Pack();
+  const auto* p = static_cast<const std::uint8_t*>(request->GetPackPointer());
+  // Protocol 3's empty-bodied GET_STATUS: header version 2, body = extended header + index count.
+  Bytes v2(p, p + request->GetPackSize());
+  const Bytes body = {0, 12, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
+  v2.insert(v2.end(), body.begin(), body.end());
+  be_write(v2.data(), 2, 2);
+  be_write(v2.data() + 42, body.size(), 8);
+  be_write(v2.data() + 50, body_crc(body.data(), body.size()), 8);
+  ASSERT_TRUE(client.send(v2));
+  auto got = client.receive();
+  ASSERT_TRUE(got);
+  EXPECT_EQ(got->type, "STATUS");
+  EXPECT_EQ(got->header_version, 2);
+  EXPECT_EQ(static_cast<igtl::StatusMessage*>(got->message.GetPointer())->GetCode(),
+            igtl::StatusMessage::STATUS_OK);
+}
+
 TEST(IgtlServer, UnknownAndOtherValidIncomingMessagesAreReadPastAndIgnored) {
   auto server = start_server();
   ASSERT_TRUE(server);
