@@ -1,10 +1,10 @@
 // A scripted session for the browser view, until `tofnav serve` drives the real one: starts an
 // HttpServer on a free 127.0.0.1 port, prints its URL as the first stdout line and, once
 // --wait-streams event streams are open, plays at --rate states per second:
-//   current  45 frames  angles that change (RI 36..44, RA 12..18), images with the overlay
-//   stale    15 frames  the last angles, impactor unverified
-//   lost     21 frames  no angles, impactor lost
-//   current  21 frames  found again
+//   current 120 frames  angles that change (RI 36..44, RA 12..18), images with the overlay
+//   stale    60 frames  the last angles, impactor unverified
+//   lost     30 frames  no angles, impactor lost
+//   current  30 frames  found again
 // then stops publishing (a source that blocks: the page's own watchdog must turn it stale, then
 // lost). --loop plays it again after 2 s, for looking at the page by hand. Exits at the end of
 // stdin (the test's pipe closing) or on SIGTERM.
@@ -82,30 +82,51 @@ std::vector<std::pair<double, double>> impactor_outline(int frame) {
 const std::vector<std::pair<double, double>> kMarkers = {
     {470, 380}, {522, 362}, {503, 433}, {452, 450}};
 
-/// A depth-like grey image: a floor gradient, the impactor and the DRF markers bright.
+/// A depth-like grey image: a floor gradient (computed once), the DRF markers and the impactor.
 std::vector<std::uint8_t> grey_image(int frame, bool impactor_visible) {
-  std::vector<std::uint8_t> grey(kWidth * kHeight);
+  static const std::vector<std::uint8_t> background = [] {
+    std::vector<std::uint8_t> grey(kWidth * kHeight);
+    for (int v = 0; v < kHeight; ++v) {
+      for (int u = 0; u < kWidth; ++u) {
+        double value = 40 + 60.0 * v / kHeight + 10 * std::sin(u * 0.02 + v * 0.01);
+        for (auto [mu, mv] : kMarkers) {
+          if ((u - mu) * (u - mu) + (v - mv) * (v - mv) < 36) value = 255;
+        }
+        grey[v * kWidth + u] = static_cast<std::uint8_t>(std::clamp(value, 0.0, 255.0));
+      }
+    }
+    return grey;
+  }();
+  std::vector<std::uint8_t> grey = background;
+  if (!impactor_visible) return grey;
   const auto outline = impactor_outline(frame);
-  double cx = 0, cy = 0;
-  for (auto [u, v] : outline) cx += u, cy += v;
-  cx /= outline.size(), cy /= outline.size();
+  const auto [x0, y0] = outline.front();  // the shaft's start
+  const auto [x1, y1] = outline[1];       // its far end
+  const auto [cx, cy] = outline[4 + 8];   // the middle of the cup's rim
+  auto near_segment = [](double u, double v, double ax, double ay, double bx, double by) {
+    const double t = std::clamp(((u - ax) * (bx - ax) + (v - ay) * (by - ay)) /
+                                    ((bx - ax) * (bx - ax) + (by - ay) * (by - ay)),
+                                0.0, 1.0);
+    return std::hypot(u - ax - t * (bx - ax), v - ay - t * (by - ay));
+  };
+  const double ux = (outline[4].first + outline[20].first) / 2;
+  const double uy = (outline[4].second + outline[20].second) / 2;
+  const double cup = std::hypot(cx - ux, cy - uy);
   for (int v = 0; v < kHeight; ++v) {
     for (int u = 0; u < kWidth; ++u) {
-      double value = 40 + 60.0 * v / kHeight + 10 * std::sin(u * 0.02 + v * 0.01);
-      for (auto [mu, mv] : kMarkers) {
-        if ((u - mu) * (u - mu) + (v - mv) * (v - mv) < 36) value = 255;
-      }
-      if (impactor_visible) {
-        const double d = std::hypot(u - cx, v - cy);
-        if (d < 60) value = std::max(value, 170.0 - d);
-      }
-      grey[v * kWidth + u] = static_cast<std::uint8_t>(std::clamp(value, 0.0, 255.0));
+      const double shaft = near_segment(u, v, x0, y0, x1, y1);
+      const double rim = std::hypot(u - ux, v - uy);
+      double value = 0;
+      if (shaft < 9) value = 150 - 4 * shaft;
+      if (rim < cup) value = std::max(value, 200.0 - 60.0 * rim / cup);
+      if (value > 0) grey[v * kWidth + u] = static_cast<std::uint8_t>(value);
     }
   }
   return grey;
 }
 
-json frame_state(int index, const std::string& validity, const Reading* reading) {
+json frame_state(int index, const std::string& validity, const Reading* reading,
+                 const std::string& reason) {
   const bool lost = validity == "lost";
   json overlay = {{"width", kWidth}, {"height", kHeight}, {"image_index", index}};
   overlay["impactor"] = json::array();
@@ -128,9 +149,7 @@ json frame_state(int index, const std::string& validity, const Reading* reading)
       {"impactor_confirmed", true},
       {"tools", {{"pelvic-drf", "tracking"}, {"pointer", "lost"}}},
       {"validity", validity},
-      {"reason", lost                  ? "impactor not found"
-                 : validity == "stale" ? "impactor not verified since frame 44"
-                                       : ""},
+      {"reason", reason},
       {"target", {{"radiographic_inclination_deg", 40}, {"radiographic_anteversion_deg", 15}}},
       {"stats",
        {{"fps", 30.0},
@@ -147,25 +166,37 @@ json frame_state(int index, const std::string& validity, const Reading* reading)
   return s;
 }
 
+struct Phase {
+  const char* validity;
+  int frames;
+};
+// Long enough for a screenshot in each of the first two (1.5 s each on a loaded 2-core machine).
+constexpr Phase kScript[] = {{"current", 120}, {"stale", 60}, {"lost", 30}, {"current", 30}};
+
 /// One pass of the script; frames are numbered on from `first`. Returns the next frame number.
 int play(tofnav::net::HttpServer& server, const Options& options, int first,
          const std::atomic<bool>& quit) {
-  const auto period = std::chrono::duration<double>(1.0 / options.rate_hz);
+  const auto period = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / options.rate_hz));
   auto next = std::chrono::steady_clock::now();
   Reading last;
   int index = first;
-  for (int k = 0; k < 102 && !quit; ++k, ++index) {
-    const std::string validity = k < 45   ? "current"
-                                 : k < 60 ? "stale"
-                                 : k < 81 ? "lost"
-                                          : "current";
-    if (validity == "current") {
-      last = {40 + 4 * std::sin(index * 0.21), 15 + 3 * std::cos(index * 0.13)};
+  for (const Phase& phase : kScript) {
+    const std::string validity = phase.validity;
+    for (int k = 0; k < phase.frames && !quit; ++k, ++index) {
+      if (validity == "current") {
+        last = {40 + 4 * std::sin(index * 0.21), 15 + 3 * std::cos(index * 0.13)};
+      }
+      const std::string reason =
+          validity == "lost"    ? "impactor not found"
+          : validity == "stale" ? "impactor not verified for " + std::to_string(k + 1) + " frames"
+                                : "";
+      server.publish_image(index, kWidth, kHeight, grey_image(index, validity != "lost"));
+      server.publish_state(
+          frame_state(index, validity, validity == "lost" ? nullptr : &last, reason));
+      next += period;
+      std::this_thread::sleep_until(next);
     }
-    server.publish_image(index, kWidth, kHeight, grey_image(index, validity != "lost"));
-    server.publish_state(frame_state(index, validity, validity == "lost" ? nullptr : &last));
-    next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
-    std::this_thread::sleep_until(next);
   }
   return index;
 }

@@ -14,7 +14,13 @@
     ri: { key: 'radiographic_inclination_deg', min: 0, max: 80, zone: [30, 50] },
     ra: { key: 'radiographic_anteversion_deg', min: -10, max: 50, zone: [5, 25] },
   };
-  const view = { state: null, receivedAt: 0, streamOpen: false, image: null, drawn: '' };
+  const HISTORY = 120;  // states remembered by frame index, to match the (older) polled image
+  const view = {
+    state: null, receivedAt: 0, streamOpen: false, image: null, drawn: '',
+    lastCurrent: null,    // {receivedAt, age_ms} of the last current reading: the angles' age
+    frames: new Map(),    // state index -> {receivedAt, age_ms}: the age of the image's frame
+    overlays: new Map(),  // overlay.image_index -> {overlay, live}: drawn over that image only
+  };
   const $ = (id) => document.getElementById(id);
 
   function setText(id, text) {
@@ -46,6 +52,12 @@
   function ageNow(now) {
     const sent = view.state && view.state.age_ms;
     return typeof sent === 'number' ? sent + (now - view.receivedAt) : NaN;
+  }
+  // How old the shown angles are: since their last current reading (else the state's age).
+  function anglesAge(now) {
+    const last = view.lastCurrent;
+    return last && typeof last.age_ms === 'number' ? last.age_ms + (now - last.receivedAt)
+      : ageNow(now);
   }
 
   function buildGauge(id) {
@@ -160,34 +172,47 @@
     }
   }
 
+  function remember(map, key, value) {
+    map.delete(key);
+    map.set(key, value);
+    while (map.size > HISTORY) map.delete(map.keys().next().value);
+  }
+
+  // The image's age: its frame's age at sending plus the time since, else since it arrived.
+  function imageAge(now) {
+    const frame = view.frames.get(view.image.index);
+    return frame && typeof frame.age_ms === 'number' ? frame.age_ms + (now - frame.receivedAt)
+      : now - view.image.receivedAt;
+  }
+
   function drawImage(validity) {
     const canvas = $('image');
     const frame = canvas.parentElement;
     const image = view.image;
     const now = performance.now();
-    const old = !image || now - image.receivedAt > LOST_MS || validity === 'lost';
+    const age = image ? imageAge(now) : NaN;
+    const old = !image || !(age <= LOST_MS) || validity === 'lost';
     frame.classList.toggle('old', old);
     setText('image-flag', image ? 'IMAGE NOT LIVE' : 'NO IMAGE');
     if (!image) return;
     const stateIndex = view.state ? view.state.index : undefined;
-    setText('image-caption', `image frame ${image.index}` +
-      (typeof stateIndex === 'number' ? ` · state frame ${stateIndex}` : '') +
-      ` · received ${formatAge(now - image.receivedAt)} ago`);
-    const drawn = `${image.index} ${stateIndex} ${validity} ${old}`;  // redraw only on a change
+    setText('image-caption', `image frame ${image.index}, age ${formatAge(age)}` +
+      (typeof stateIndex === 'number' ? ` · angles frame ${stateIndex}` : ''));
+    const drawn = `${image.index} ${validity} ${old}`;  // redraw only on a change
     if (view.drawn === drawn) return;
     view.drawn = drawn;
     if (canvas.width !== image.bitmap.width) canvas.width = image.bitmap.width;
     if (canvas.height !== image.bitmap.height) canvas.height = image.bitmap.height;
     const ctx = canvas.getContext('2d');
     ctx.drawImage(image.bitmap, 0, 0);
-    const overlay = view.state && view.state.overlay;
+    const overlay = view.overlays.get(image.index);
     if (overlay && !old) {
-      drawOverlay(ctx, overlay, validity, canvas.width / (overlay.width || canvas.width));
+      const live = validity === 'current' && overlay.live;
+      drawOverlay(ctx, overlay.overlay, live, canvas.width / (overlay.overlay.width || canvas.width));
     }
   }
 
-  function drawOverlay(ctx, overlay, validity, scale) {
-    const live = validity === 'current';
+  function drawOverlay(ctx, overlay, live, scale) {
     ctx.save();
     ctx.scale(scale, scale);
     ctx.lineWidth = 3 / scale;
@@ -201,7 +226,7 @@
       ctx.stroke();
     }
     ctx.setLineDash([]);
-    ctx.strokeStyle = view.state.reference_status === 'tracking' ? '#3fb950' : '#e3a21a';
+    ctx.strokeStyle = live ? '#3fb950' : '#8796a8';
     for (const [u, v] of Array.isArray(overlay.markers) ? overlay.markers : []) {
       ctx.beginPath();
       ctx.arc(u, v, 9, 0, 2 * Math.PI);
@@ -219,8 +244,8 @@
     setText('validity', label);
     setText('age', formatAge(age));
     setText('stream', view.streamOpen ? 'connected' : 'disconnected');
-    renderAngle('ri', validity, age);
-    renderAngle('ra', validity, age);
+    renderAngle('ri', validity, anglesAge(now));
+    renderAngle('ra', validity, anglesAge(now));
     renderDetails(validity);
     drawImage(validity);
   }
@@ -233,6 +258,17 @@
       try { state = JSON.parse(message.data); } catch (e) { return; }
       view.state = state;
       view.receivedAt = performance.now();
+      if (state.validity === 'current' && state.angles) {
+        view.lastCurrent = { receivedAt: view.receivedAt, age_ms: state.age_ms };
+      }
+      if (typeof state.index === 'number') {
+        remember(view.frames, state.index, { receivedAt: view.receivedAt, age_ms: state.age_ms });
+      }
+      const overlay = state.overlay;
+      if (overlay && typeof overlay.image_index === 'number') {
+        remember(view.overlays, overlay.image_index,
+          { overlay, live: state.validity === 'current' });
+      }
       view.streamOpen = true;
       render();
     };
