@@ -41,6 +41,10 @@ Status check(const HttpServerOptions& o) {
     return fail("http: port " + std::to_string(o.port) + " not in 0..65535");
   if (o.threads < 1)
     return fail("http: threads must be at least 1, got " + std::to_string(o.threads));
+  if (o.max_event_streams < 1 || o.max_event_streams >= o.threads) {
+    return fail("http: max_event_streams must be in 1..threads-1 (" +
+                std::to_string(o.threads - 1) + "), got " + std::to_string(o.max_event_streams));
+  }
   if (!(o.keepalive_ms > 0) || !(o.read_timeout_ms > 0) || !(o.write_timeout_ms > 0) ||
       !(o.idle_keepalive_ms > 0)) {
     return fail(
@@ -98,7 +102,15 @@ void route(HttpServer::Impl& impl) {
   server.Get("/api/events", [&impl](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
     res.set_header("X-Accel-Buffering", "no");
-    ++impl.streams;  // released by the releaser, which runs whatever becomes of the response
+    // Counted until the releaser runs, which it does whatever becomes of the response.
+    if (impl.streams.fetch_add(1) >= impl.options.max_event_streams) {
+      --impl.streams;
+      res.status = 503;
+      res.set_content(error_json("too many event streams (" +
+                                 std::to_string(impl.options.max_event_streams) + ")"),
+                      kJson);
+      return;
+    }
     res.set_chunked_content_provider(
         "text/event-stream",
         [&impl, cursor = std::make_shared<StreamCursor>()](std::size_t, httplib::DataSink& sink) {

@@ -22,18 +22,19 @@ struct HttpServerOptions {
   int port = 8080;                   ///< 0 = a free port
   int threads = 32;                  ///< worker threads (each open event stream holds one)
   double keepalive_ms = 1000;  ///< an event stream with nothing new gets a comment line this often
-  double read_timeout_ms = 5000;    ///< a request that does not arrive in this time is dropped
+  double read_timeout_ms = 5000;    ///< a client silent this long mid-request is dropped
   double write_timeout_ms = 2000;   ///< a client that takes nothing for this long is disconnected
-  double idle_keepalive_ms = 2000;  ///< an idle keep-alive connection is closed after this
+  double idle_keepalive_ms = 2000;  ///< idle keep-alive connections close (whole s, >= 1)
   std::size_t max_body_bytes = 65536;     ///< larger request bodies are refused (413)
   std::size_t send_buffer_bytes = 65536;  ///< per-connection socket buffer (bounds a stuck client)
+  int max_event_streams = 24;  ///< more /api/events get 503; below threads, to keep some workers
 };
 
 class HttpServer {
  public:
   /// Binds options.listen:options.port and starts serving; the error names the address and port.
   static Result<std::unique_ptr<HttpServer>> start(const HttpServerOptions& options);
-  ~HttpServer();  ///< stops, closes every stream
+  ~HttpServer();  ///< stops, closes every stream (a stuck one within write_timeout_ms)
   HttpServer(const HttpServer&) = delete;
   HttpServer& operator=(const HttpServer&) = delete;
 

@@ -82,6 +82,7 @@ class EventReader {
         for (std::string line; std::getline(block, line);) {
           if (line.rfind("data: ", 0) != 0) continue;
           events_.push_back(json::parse(line.substr(6)));
+          events_.back()["received_unix_ms"] = unix_ms();  // the test's clock, for the age
           done = done || enough(events_.back());
         }
       }
@@ -171,9 +172,13 @@ TEST(HttpServer, EventsDeliverStatesInPublicationOrderNeverAnOlderAfterANewer) {
     EXPECT_LT(events[k - 1].at("index").get<int>(), events[k].at("index").get<int>()) << k;
   }
   EXPECT_EQ(events.back().at("index").get<int>(), kStates - 1);
-  EXPECT_GE(events.back().at("age_ms").get<double>(), 0.0);
+  for (const json& e : events) {  // the age at sending: after the capture, before the reception
+    EXPECT_GE(e.at("age_ms").get<double>(), 0.0);
+    EXPECT_LE(e.at("age_ms").get<double>(), e.at("received_unix_ms").get<double>() - capture + 1.0);
+  }
   json last = events.back();
   last.erase("age_ms");
+  last.erase("received_unix_ms");
   EXPECT_EQ(last, state(kStates - 1, capture));
   EXPECT_TRUE(eventually([&] { return server->event_streams() == 0; }));  // reader hung up
 }
@@ -365,6 +370,29 @@ TEST(HttpServer, ASecondServerOnTheSamePortFailsNamingAddressAndPort) {
       << second.error();
   options.port = 70000;
   EXPECT_FALSE(HttpServer::start(options).ok());
+}
+
+TEST(HttpServer, StreamsBeyondTheLimitGet503AndTheOtherRequestsStillWork) {
+  HttpServerOptions options;
+  options.threads = 4;
+  options.max_event_streams = 2;
+  auto server = start_server(options);
+  EventReader first(server->port(), [](const json& e) { return e.at("index") == 9; });
+  EventReader second(server->port(), [](const json& e) { return e.at("index") == 9; });
+  ASSERT_TRUE(eventually([&] { return server->event_streams() == 2; }));
+  httplib::Client client("127.0.0.1", server->port());
+  auto third = client.Get("/api/events");
+  ASSERT_TRUE(third);
+  EXPECT_EQ(third->status, 503);
+  EXPECT_EQ(server->event_streams(), 2);
+  server->publish_state(state(9, unix_ms()));
+  auto res = client.Get("/api/state");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_EQ(first.finish().back().at("index"), 9);
+  EXPECT_EQ(second.finish().back().at("index"), 9);
+  options.max_event_streams = 4;
+  EXPECT_FALSE(HttpServer::start(options).ok());  // no worker left for anything else
 }
 
 TEST(HttpServer, StoppingClosesOpenStreams) {
