@@ -60,6 +60,14 @@
       : ageNow(now);
   }
 
+  // Why the watchdog holds the values back ('' while events arrive).
+  function watchdogCause(now) {
+    if (!view.state) return '';
+    if (!view.streamOpen) return 'disconnected';
+    const since = now - view.receivedAt;
+    return since > STALE_MS ? `no data for ${formatAge(since)}` : '';
+  }
+
   function buildGauge(id) {
     const g = GAUGES[id];
     const gauge = $(`${id}-gauge`);
@@ -79,7 +87,7 @@
     g.at = at;
   }
 
-  function renderAngle(id, validity, age) {
+  function renderAngle(id, validity, age, cause) {
     const g = GAUGES[id];
     const angles = view.state && view.state.angles;
     const value = angles ? angles[g.key] : undefined;
@@ -88,10 +96,11 @@
     let flag = validity === 'waiting' ? 'NO DATA' : 'NO READING';
     if (validity === 'lost') {
       text = 'LOST';
-      flag = 'LOST';
+      flag = cause ? `LOST · ${cause}` : 'LOST';
     } else if (hasNumber) {
       text = value.toFixed(1);
-      flag = validity === 'current' ? '' : `${validity.toUpperCase()} · ${formatAge(age)}`;
+      flag = validity === 'current' ? ''
+        : `${validity.toUpperCase()} · ${formatAge(age)}${cause ? ` · ${cause}` : ''}`;
     }
     setData($(`${id}-card`), 'validity', validity);
     setData($(id), 'validity', validity);
@@ -167,7 +176,7 @@
     setText('latency', `${number(latency.p50)} / ${number(latency.p99)} ms`);
     setText('processed', number(stats.frames_processed, 0));
     setText('dropped', number(stats.frames_dropped, 0));
-    for (const cls of ['.status-panel', '.other-panel', 'footer']) {
+    for (const cls of ['.status-panel', '.other-panel', '.workflow', 'footer']) {
       document.querySelector(cls).classList.toggle('old', !live);
     }
   }
@@ -244,8 +253,9 @@
     setText('validity', label);
     setText('age', formatAge(age));
     setText('stream', view.streamOpen ? 'connected' : 'disconnected');
-    renderAngle('ri', validity, anglesAge(now));
-    renderAngle('ra', validity, anglesAge(now));
+    const cause = watchdogCause(now);
+    renderAngle('ri', validity, anglesAge(now), cause);
+    renderAngle('ra', validity, anglesAge(now), cause);
     renderDetails(validity);
     drawImage(validity);
   }
