@@ -177,30 +177,35 @@ async function run(options, url, context) {
     console.log(`ok 3: published lost at frame ${lostIndex}; the first shown frame at or after ` +
       `it (${first.index}) shows LOST`);
 
-    // 4. A source that stops: the last published state, then STALE, then LOST, same frame.
+    // 4. A source that stops, after the instrument was found again: either nothing more is
+    // published (the harness: the page's own watchdog must act, the frame index stays) or the
+    // server's watchdog publishes stale, then lost states (tofnav serve). Either way the page
+    // shows the last current reading, then STALE with the number kept (greyed), then LOST.
     const recovered = await until('a current state after the lost ones', () =>
       events.seen.find((e) => e.state.index > lostIndex && e.state.validity === 'current'), 15000);
-    await until('the source to stop (no state for 300 ms)', () =>
-      events.seen.length && Date.now() - events.seen[events.seen.length - 1].at > 300, 15000);
-    const lastIndex = String(events.seen[events.seen.length - 1].state.index);
-    await page.waitForFunction(() => document.getElementById('validity').textContent === 'LOST');
+    const after = async () => (await log()).filter((e) => numeric(e.index) &&
+      Number(e.index) >= recovered.state.index);
+    const pattern = (entries) => {
+      const stale = entries.findIndex((e, k) => k > 0 && e.validity === 'STALE');
+      const gone = entries.findIndex((e, k) => k > stale && stale >= 0 && e.validity === 'LOST');
+      const current = entries.slice(0, Math.max(stale, 0)).map((e) => e.riValidity === 'current')
+        .lastIndexOf(true);
+      return stale >= 0 && gone >= 0 && current >= 0 ? { current, stale, gone } : null;
+    };
+    const found = await until('STALE then LOST after the last current frame', async () =>
+      pattern(await after()), 15000);
     await shot('view-stopped.png');
-    const tail = (await log()).filter((e) => e.index === lastIndex);
-    const current = tail.findIndex((e) => e.riValidity === 'current' && numeric(e.ri));
-    const stale = tail.findIndex((e, k) => k > current && e.validity === 'STALE');
-    const gone = tail.findIndex((e, k) => k > stale && e.validity === 'LOST');
-    if (current < 0 || stale < 0 || gone < 0) {
-      throw new Error(`frame ${lastIndex} (the last published) was not shown current, then ` +
-        `STALE, then LOST: ${JSON.stringify(tail)}`);
+    const tail = await after();
+    const [current, stale, gone] = [tail[found.current], tail[found.stale], tail[found.gone]];
+    if (!numeric(stale.ri) || stale.riValidity !== 'stale' || gone.ri !== 'LOST') {
+      throw new Error(`stale must keep the greyed number and lost replace it: ` +
+        `${JSON.stringify([current, stale, gone])}`);
     }
-    if (!numeric(tail[stale].ri) || tail[stale].riValidity !== 'stale' || tail[gone].ri !== 'LOST') {
-      throw new Error(`stale must keep the greyed number and lost replace it: ${JSON.stringify(tail)}`);
-    }
-    const staleAfter = Math.round(tail[stale].t - tail[current].t);
-    const lostAfter = Math.round(tail[gone].t - tail[current].t);
-    console.log(`ok 4: a stopped source (recovered at frame ${recovered.state.index}, last frame ` +
-      `${lastIndex}) turned STALE after ${staleAfter} ms, LOST after ${lostAfter} ms ` +
-      `(page clock; thresholds 150 / 500 ms)`);
+    const by = stale.index === current.index && gone.index === current.index
+      ? "the page's watchdog" : 'published states';
+    console.log(`ok 4: a stopped source (last current frame ${current.index}) turned STALE ` +
+      `after ${Math.round(stale.t - current.t)} ms, LOST after ${Math.round(gone.t - current.t)} ` +
+      `ms (page clock; by ${by}; the watchdog's thresholds 150 / 500 ms)`);
     console.log(`figures: ${events.seen.length} states on the test's stream, ` +
       `${(await log()).length} distinct DOM states`);
   } finally {
