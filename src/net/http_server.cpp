@@ -26,17 +26,17 @@ struct HttpServer::Impl {
 
 namespace {
 
-constexpr const char* kJson = "application/json";
+constexpr const char* kHttpJsonType = "application/json";
 
-std::string error_json(const std::string& message) {
+std::string http_error_json(const std::string& message) {
   return nlohmann::json{{"error", message}}.dump();
 }
 
-std::chrono::microseconds micros(double ms) {
+std::chrono::microseconds http_micros(double ms) {
   return std::chrono::microseconds(static_cast<std::int64_t>(ms * 1000.0));
 }
 
-Status check(const HttpServerOptions& o) {
+Status check_http_options(const HttpServerOptions& o) {
   if (o.port < 0 || o.port > 65535)
     return fail("http: port " + std::to_string(o.port) + " not in 0..65535");
   if (o.threads < 1)
@@ -55,21 +55,21 @@ Status check(const HttpServerOptions& o) {
 }
 
 /// Where one /api/events stream is: the last sequence it sent.
-struct StreamCursor {
+struct HttpStreamCursor {
   std::uint64_t sent = 0;
   bool opened = false;
 };
 
 /// One step of an event stream: the newest state once there is one it has not sent, a comment
 /// line after keepalive_ms without one. False ends the stream (server stopping, write failed).
-bool send_next_event(HttpServer::Impl& impl, StreamCursor& cursor, httplib::DataSink& sink) {
+bool send_next_event(HttpServer::Impl& impl, HttpStreamCursor& cursor, httplib::DataSink& sink) {
   if (!cursor.opened) {
     cursor.opened = true;
     static const std::string hello = "retry: 500\n: tofnav events\n\n";  // quick reconnects
     if (!sink.write(hello.data(), hello.size())) return false;
   }
   const auto wait =
-      std::chrono::duration_cast<std::chrono::milliseconds>(micros(impl.options.keepalive_ms));
+      std::chrono::duration_cast<std::chrono::milliseconds>(http_micros(impl.options.keepalive_ms));
   const StateSnapshot snapshot = impl.states.wait_newer(cursor.sent, wait);
   if (impl.states.closed()) return false;
   std::string message;
@@ -82,7 +82,7 @@ bool send_next_event(HttpServer::Impl& impl, StreamCursor& cursor, httplib::Data
   return sink.write(message.data(), message.size());
 }
 
-void route(HttpServer::Impl& impl) {
+void add_http_routes(HttpServer::Impl& impl) {
   auto& server = impl.server;
   server.Get("/", [](const httplib::Request&, httplib::Response& res) {
     const std::string_view page = view_page();
@@ -94,10 +94,10 @@ void route(HttpServer::Impl& impl) {
     const StateSnapshot snapshot = impl.states.latest();
     if (snapshot.sequence == 0) {
       res.status = 503;
-      res.set_content(error_json("no state published yet"), kJson);
+      res.set_content(http_error_json("no state published yet"), kHttpJsonType);
       return;
     }
-    res.set_content(json_with_age(snapshot, unix_now_ms()), kJson);
+    res.set_content(json_with_age(snapshot, unix_now_ms()), kHttpJsonType);
   });
   server.Get("/api/events", [&impl](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
@@ -106,16 +106,15 @@ void route(HttpServer::Impl& impl) {
     if (impl.streams.fetch_add(1) >= impl.options.max_event_streams) {
       --impl.streams;
       res.status = 503;
-      res.set_content(error_json("too many event streams (" +
-                                 std::to_string(impl.options.max_event_streams) + ")"),
-                      kJson);
+      res.set_content(http_error_json("too many event streams (" +
+                                      std::to_string(impl.options.max_event_streams) + ")"),
+                      kHttpJsonType);
       return;
     }
     res.set_chunked_content_provider(
         "text/event-stream",
-        [&impl, cursor = std::make_shared<StreamCursor>()](std::size_t, httplib::DataSink& sink) {
-          return send_next_event(impl, *cursor, sink);
-        },
+        [&impl, cursor = std::make_shared<HttpStreamCursor>()](
+            std::size_t, httplib::DataSink& sink) { return send_next_event(impl, *cursor, sink); },
         [&impl](bool) { --impl.streams; });
   });
   server.Get("/api/image.png", [&impl](const httplib::Request&, httplib::Response& res) {
@@ -123,7 +122,7 @@ void route(HttpServer::Impl& impl) {
     auto image = impl.images.png();
     if (!image) {
       res.status = 503;
-      res.set_content(error_json(image.error()), kJson);
+      res.set_content(http_error_json(image.error()), kHttpJsonType);
       return;
     }
     res.set_header("X-Frame-Index", std::to_string(image->index));
@@ -134,17 +133,17 @@ void route(HttpServer::Impl& impl) {
     if (!res.body.empty()) return;
     const std::string what =
         res.status == 404 ? "not found: " + req.path : "HTTP " + std::to_string(res.status);
-    res.set_content(error_json(what), kJson);
+    res.set_content(http_error_json(what), kHttpJsonType);
   });
 }
 
-void configure(HttpServer::Impl& impl) {
+void configure_http(HttpServer::Impl& impl) {
   const HttpServerOptions& o = impl.options;
   auto& server = impl.server;
   const auto threads = static_cast<std::size_t>(o.threads);
   server.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-  server.set_read_timeout(micros(o.read_timeout_ms));
-  server.set_write_timeout(micros(o.write_timeout_ms));
+  server.set_read_timeout(http_micros(o.read_timeout_ms));
+  server.set_write_timeout(http_micros(o.write_timeout_ms));
   server.set_keep_alive_timeout(
       std::max<time_t>(1, static_cast<time_t>(o.idle_keepalive_ms / 1000.0 + 0.5)));
   server.set_keep_alive_max_count(1000);  // the view polls images on one connection
@@ -164,11 +163,11 @@ void configure(HttpServer::Impl& impl) {
 }  // namespace
 
 Result<std::unique_ptr<HttpServer>> HttpServer::start(const HttpServerOptions& options) {
-  if (auto valid = check(options); !valid) return valid.take_error();
+  if (auto valid = check_http_options(options); !valid) return valid.take_error();
   auto impl = std::make_unique<Impl>();
   impl->options = options;
-  configure(*impl);
-  route(*impl);
+  configure_http(*impl);
+  add_http_routes(*impl);
   const std::string where = options.listen + ":" + std::to_string(options.port);
   if (options.port == 0) {
     impl->port = impl->server.bind_to_any_port(options.listen);
