@@ -29,8 +29,8 @@ double igtl_now_epoch_s() {
 }
 
 Status check_igtl_options(const IgtlServerOptions& o) {
-  if (o.protocol_version != 1 && o.protocol_version != 2) {
-    return fail("OpenIGTLink server: protocol_version " + std::to_string(o.protocol_version) +
+  if (o.header_version != 1 && o.header_version != 2) {
+    return fail("OpenIGTLink server: header_version " + std::to_string(o.header_version) +
                 " (expected 1 or 2)");
   }
   if (o.max_clients < 1) return fail("OpenIGTLink server: max_clients must be at least 1");
@@ -96,7 +96,7 @@ bool IgtlServer::wait_for_clients(int n, const std::atomic<bool>& stop) {
 }
 
 void IgtlServer::publish(const IgtlFrame& frame) {
-  const std::vector<IgtlPacked> messages = pack_igtl_frame(frame, options_.protocol_version);
+  const std::vector<IgtlPacked> messages = pack_igtl_frame(frame, options_.header_version);
   const auto now = IgtlSendQueue::Clock::now();
   {
     std::lock_guard lock(mutex_);

@@ -29,10 +29,11 @@ struct IgtlServerOptions {
   std::size_t max_queue_bytes = 4u
                                 << 20;  ///< per client; beyond it the oldest messages are dropped
   double max_backlog_s = 2.0;  ///< a client whose oldest unsent message is older is disconnected
-  /// OpenIGTLink header version of the messages sent: 1 = protocols 1 and 2 (what libopenigtlink
-  /// 1.11 writes), 2 = protocol 3's extended header (what Slicer's OpenIGTLinkIF sends; it reads
-  /// both). STATUS answers use the request's header version.
-  int protocol_version = 2;
+  /// OpenIGTLink header version of the messages sent: 1 = protocol version 2 (and 1), what
+  /// libopenigtlink 1.11 writes and every receiver reads, Slicer's OpenIGTLinkIF included;
+  /// 2 = protocol 3's extended header (a 1.11 client misreads it). STATUS answers use the
+  /// request's header version.
+  int header_version = 1;
   std::string device_name = "tofnav";        ///< device name of the STATUS answer
   std::size_t max_incoming_body = 1u << 20;  ///< a client announcing a larger body is disconnected
   /// SO_SNDBUF of client sockets (0 = the kernel's, autotuned up to MBs): the kernel buffers this

@@ -198,7 +198,7 @@ class IgtlServerVersions : public ::testing::TestWithParam<int> {};
 
 TEST_P(IgtlServerVersions, AClientReceivesTheTransformsExactMatrixNameAndTimestamp) {
   IgtlServerOptions options;
-  options.protocol_version = GetParam();
+  options.header_version = GetParam();
   auto server = start_server(options);
   ASSERT_TRUE(server);
   TestClient client(server->port());
@@ -225,7 +225,7 @@ TEST_P(IgtlServerVersions, AClientReceivesTheTransformsExactMatrixNameAndTimesta
 
 TEST_P(IgtlServerVersions, StringTextRoundTripsIncludingA2KbJson) {
   IgtlServerOptions options;
-  options.protocol_version = GetParam();
+  options.header_version = GetParam();
   auto server = start_server(options);
   ASSERT_TRUE(server);
   TestClient client(server->port());
@@ -557,11 +557,11 @@ TEST(IgtlServer, BadOptionsAreRefusedNamingTheField) {
   ASSERT_FALSE(bad_address.ok());
   EXPECT_NE(bad_address.error().find("not-an-address"), std::string::npos) << bad_address.error();
   options.listen = "localhost";
-  options.protocol_version = 3;
+  options.header_version = 3;
   auto bad_version = IgtlServer::start(options);
   ASSERT_FALSE(bad_version.ok());
-  EXPECT_NE(bad_version.error().find("protocol_version"), std::string::npos);
-  options.protocol_version = 2;
+  EXPECT_NE(bad_version.error().find("header_version"), std::string::npos);
+  options.header_version = 2;
   auto good = IgtlServer::start(options);
   ASSERT_TRUE(good.ok()) << good.error();
   EXPECT_EQ((*good)->address(), "127.0.0.1:" + std::to_string((*good)->port()));

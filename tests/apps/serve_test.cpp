@@ -1,0 +1,210 @@
+// `tofnav serve --speed 0` on a short simulated recording, its OpenIGTLink output read by the
+// real library's igtl::ClientSocket: the ImpactorToReference transforms are `navigate --json`'s
+// poses of the same frames, nothing is sent for a frame whose impactor is not tracked,
+// CupAngles arrives on every frame, 20 clients at once, and a client sending random bytes is
+// dropped while the others go on.
+#include <igtlClientSocket.h>
+#include <igtlMessageHeader.h>
+#include <igtlStringMessage.h>
+#include <igtlTransformMessage.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/child_process.hpp"
+#include "support/data.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+const std::string kExe = TOFNAV_EXE;
+
+/// What one client received from one frame (all messages with one timestamp).
+struct FrameMessages {
+  std::map<std::string, std::array<double, 16>> transforms;  ///< name -> row-major
+  std::optional<json> cup_angles;  ///< the frame's own (the first with its timestamp)
+  int watchdog_messages = 0;       ///< later CupAngles of the watchdog (stale / lost)
+  int messages = 0;
+};
+
+/// A client on the real library: reads every message until the server closes.
+struct Client {
+  igtl::ClientSocket::Pointer socket = igtl::ClientSocket::New();
+  std::map<double, FrameMessages> frames;  ///< by timestamp
+  std::vector<double> order;               ///< timestamps in arrival order
+  std::string problem;
+
+  bool connect(int port) { return socket->ConnectToServer("127.0.0.1", port) == 0; }
+
+  void receive_all() {
+    for (;;) {
+      igtl::MessageHeader::Pointer h = igtl::MessageHeader::New();
+      h->InitPack();
+      if (socket->Receive(h->GetPackPointer(), h->GetPackSize()) != h->GetPackSize()) return;
+      if (h->Unpack() == 0) {
+        problem = "header does not unpack";
+        return;
+      }
+      igtl::TimeStamp::Pointer ts = igtl::TimeStamp::New();
+      h->GetTimeStamp(ts);
+      const double t = ts->GetTimeStamp();
+      if (frames.find(t) == frames.end()) order.push_back(t);
+      FrameMessages& f = frames[t];
+      ++f.messages;
+      const std::string type = h->GetDeviceType();
+      if (type == "TRANSFORM") {
+        igtl::TransformMessage::Pointer m = igtl::TransformMessage::New();
+        m->SetMessageHeader(h);
+        m->AllocatePack();
+        if (socket->Receive(m->GetPackBodyPointer(), m->GetPackBodySize()) != m->GetPackBodySize())
+          return;
+        if (!(m->Unpack(1) & igtl::MessageHeader::UNPACK_BODY)) problem = "TRANSFORM CRC";
+        igtl::Matrix4x4 mat;
+        m->GetMatrix(mat);
+        std::array<double, 16> rm{};
+        for (int r = 0; r < 4; ++r)
+          for (int c = 0; c < 4; ++c) rm[static_cast<std::size_t>(4 * r + c)] = mat[r][c];
+        f.transforms[h->GetDeviceName()] = rm;
+      } else if (type == "STRING") {
+        igtl::StringMessage::Pointer m = igtl::StringMessage::New();
+        m->SetMessageHeader(h);
+        m->AllocatePack();
+        if (socket->Receive(m->GetPackBodyPointer(), m->GetPackBodySize()) != m->GetPackBodySize())
+          return;
+        if (!(m->Unpack(1) & igtl::MessageHeader::UNPACK_BODY)) problem = "STRING CRC";
+        if (std::string(h->GetDeviceName()) == "CupAngles") {
+          if (f.cup_angles) {
+            ++f.watchdog_messages;  // a frame that took long: its values sent again, stale
+          } else {
+            f.cup_angles = json::parse(m->GetString(), nullptr, false);
+          }
+        }
+      } else {
+        socket->Skip(h->GetBodySizeToRead(), 0);
+      }
+    }
+  }
+};
+
+class Serve : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = tofnav::test::scratch_dir("serve");
+    rec_ = dir_ / "thr";
+    // The start of the thr scene: the impactor shown for the tool check, then taken away.
+    const std::string simulate = kExe +
+                                 " simulate --scene thr --frames 60 --supersampling 1 "
+                                 "--no-color --overwrite -o " +
+                                 rec_.string() + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(simulate.c_str()), 0) << simulate;
+    // The reference: navigate's per-frame lines (its exit code is 1: the short recording
+    // ends before the navigation phase).
+    tofnav::test::ChildProcess nav(
+        {kExe, "navigate", rec_.string(), "--json", "--session", (dir_ / "navigate.db").string()});
+    nav.wait_exit(10min);
+    for (const std::string& line : nav.lines()) {
+      const json j = json::parse(line, nullptr, false);
+      if (j.is_object() && j.contains("index")) navigate_[j["index"].get<int>()] = j;
+    }
+  }
+  static fs::path dir_, rec_;
+  static std::map<int, json> navigate_;
+};
+fs::path Serve::dir_, Serve::rec_;
+std::map<int, json> Serve::navigate_;
+
+TEST_F(Serve, TwentyClientsGetNavigatesPosesAndCupAnglesOnEveryFrameAndGarbageIsDropped) {
+  ASSERT_EQ(navigate_.size(), 60u) << "navigate printed its frames";
+  tofnav::test::ChildProcess serve({kExe, "serve", rec_.string(), "--speed", "0", "--igtl-port",
+                                    "0", "--http-port", "0", "--wait-clients", "20", "--json",
+                                    "--session", (dir_ / "serve.db").string()});
+  const auto first = serve.wait_line(120s);
+  ASSERT_TRUE(first) << serve.err();
+  const json ports = json::parse(*first, nullptr, false);
+  ASSERT_TRUE(ports.is_object() && ports.contains("igtl") && ports.contains("http")) << *first;
+  const std::string igtl = ports["igtl"];
+  ASSERT_EQ(igtl.rfind("127.0.0.1:", 0), 0u) << igtl;
+  const int port = std::stoi(igtl.substr(igtl.find(':') + 1));
+  EXPECT_EQ(ports["http"].get<std::string>().rfind("http://127.0.0.1:", 0), 0u);
+
+  // A misbehaving client first: connected, then random bytes.
+  Client bad;
+  ASSERT_TRUE(bad.connect(port));
+  std::vector<Client> clients(20);
+  for (Client& c : clients) ASSERT_TRUE(c.connect(port));
+  std::vector<std::thread> readers;
+  for (Client& c : clients) readers.emplace_back([&c] { c.receive_all(); });
+  std::mt19937 rng(7);
+  std::vector<unsigned char> junk(4096);
+  for (auto& b : junk) b = static_cast<unsigned char>(rng());
+  bad.socket->Send(junk.data(), static_cast<int>(junk.size()));
+  bad.receive_all();  // returns when the server closes it (or at the end of the stream)
+
+  const int code = serve.wait_exit(10min);
+  for (std::thread& t : readers) t.join();
+  // The short recording ends before navigation: serve says so and exits 1, as navigate does.
+  EXPECT_EQ(code, 1) << serve.err();
+
+  for (const std::string& line : serve.lines()) {
+    json j = json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("index")) {
+      json want = navigate_.at(j["index"].get<int>());
+      j.erase("ms");  // timings aside
+      want.erase("ms");
+      EXPECT_EQ(j, want) << "serve --speed 0 prints navigate's lines";
+    }
+  }
+  EXPECT_NE(serve.err().find("\"clients_dropped_bad\":1"), std::string::npos) << serve.err();
+
+  for (std::size_t k = 0; k < clients.size(); ++k) {
+    SCOPED_TRACE("client " + std::to_string(k));
+    const Client& c = clients[k];
+    EXPECT_TRUE(c.problem.empty()) << c.problem;
+    ASSERT_EQ(c.frames.size(), navigate_.size()) << "one timestamp per frame";
+    int tracked = 0, untracked = 0;
+    for (const double t : c.order) {
+      const FrameMessages& f = c.frames.at(t);
+      ASSERT_TRUE(f.cup_angles && f.cup_angles->is_object()) << "CupAngles on every frame";
+      const int index = (*f.cup_angles)["index"];
+      const json& nav = navigate_.at(index);
+      EXPECT_EQ((*f.cup_angles)["phase"], nav["phase"]);
+      EXPECT_EQ((*f.cup_angles)["validity"], nav.value("validity", std::string("none")));
+      const auto it = f.transforms.find("ImpactorToReference");
+      if (nav.contains("impactor_to_reference")) {
+        ++tracked;
+        ASSERT_NE(it, f.transforms.end()) << "frame " << index;
+        for (std::size_t i = 0; i < 16; ++i) {
+          const double want = nav["impactor_to_reference"][i];
+          EXPECT_NEAR(it->second[i], want, 1e-5 * std::max(1.0, std::abs(want)));  // float
+        }
+      } else {
+        ++untracked;
+        EXPECT_EQ(it, f.transforms.end()) << "nothing sent for frame " << index;
+      }
+      const bool impactor = nav["impactor_status"] == "tracking";
+      EXPECT_EQ(f.transforms.count("ImpactorToTracker"), impactor ? 1u : 0u) << index;
+      EXPECT_EQ(f.transforms.count("ReferenceToTracker"),
+                nav["reference_status"] == "tracking" ? 1u : 0u);
+    }
+    EXPECT_GT(tracked, 0);
+    EXPECT_GT(untracked, 0);
+    if (k == 0) std::printf("frames with ImpactorToReference %d, without %d\n", tracked, untracked);
+    // The frames in order: timestamps grow with the frames' t_ms.
+    for (std::size_t i = 1; i < c.order.size(); ++i) EXPECT_GT(c.order[i], c.order[i - 1]);
+  }
+}
+
+}  // namespace
