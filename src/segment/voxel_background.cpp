@@ -39,11 +39,14 @@ void ReferenceVoxelBackground::learn(const camera::OrganizedCloud& cloud,
         if (v.hits < 65535) ++v.hits;
       }
     }
+  // (Every voxel is visited below, after all of this frame's hits: its static state is
+  // settled there, once its counts for the frame are final.)
   // Seen: the voxel is in view and the measured surface along its ray is not nearer than it.
   const Eigen::Isometry3d reference_to_camera = camera_to_reference.inverse();
   for (auto& [k, v] : voxels_) {
     if (v.last_hit_frame == frames_) {
       if (v.seen < 65535) ++v.seen;
+      update_cover(k, v);
       continue;
     }
     const Eigen::Vector3d c = reference_to_camera * center(k);
@@ -56,40 +59,56 @@ void ReferenceVoxelBackground::learn(const camera::OrganizedCloud& cloud,
     const Eigen::Vector3f& m = cloud.points[i];
     if (!camera::OrganizedCloud::valid(m)) continue;
     // Measured surface clearly behind the voxel: the voxel is empty now (seen, no hit).
-    if (m.z() > c.z() + params_.voxel_mm && v.seen < 65535) ++v.seen;
+    if (m.z() > c.z() + params_.voxel_mm && v.seen < 65535) {
+      ++v.seen;
+      update_cover(k, v);
+    }
   }
   ++frames_;
-  dirty_ = true;
 }
 
-void ReferenceVoxelBackground::rebuild_background() const {
-  background_.clear();
-  for (const auto& [k, v] : voxels_) {
-    if (v.hits < params_.min_hits || v.hits < params_.min_hit_ratio * v.seen) continue;
-    const Eigen::Vector3d c = center(k);
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx)
-          background_.insert(key(c + params_.voxel_mm * Eigen::Vector3d(dx, dy, dz)));
-  }
-  dirty_ = false;
+bool ReferenceVoxelBackground::is_background(const Voxel& v) const {
+  return v.hits >= params_.min_hits && v.hits >= params_.min_hit_ratio * v.seen;
+}
+
+void ReferenceVoxelBackground::update_cover(std::int64_t k, Voxel& v) {
+  const bool now = is_background(v);
+  if (now == v.background) return;
+  v.background = now;
+  const Eigen::Vector3d c = center(k);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const std::int64_t n = key(c + params_.voxel_mm * Eigen::Vector3d(dx, dy, dz));
+        if (now) {
+          ++cover_[n];
+        } else if (const auto it = cover_.find(n); it != cover_.end() && --it->second == 0) {
+          cover_.erase(it);
+        }
+      }
 }
 
 std::size_t ReferenceVoxelBackground::background_voxel_count() const {
   std::size_t n = 0;
-  for (const auto& [k, v] : voxels_)
-    n += v.hits >= params_.min_hits && v.hits >= params_.min_hit_ratio * v.seen;
+  for (const auto& [k, v] : voxels_) n += v.background;
   return n;
 }
 
 Image8 ReferenceVoxelBackground::foreground(const camera::OrganizedCloud& cloud,
                                             const Eigen::Isometry3d& camera_to_reference) const {
-  if (dirty_) rebuild_background();
   Image8 mask(cloud.width, cloud.height);
+  // Neighbouring pixels mostly fall into the same voxel: the last key's answer is reused.
+  std::int64_t last_key = -1;
+  bool last_static = false;
   for (std::size_t i = 0; i < cloud.points.size(); ++i) {
     const Eigen::Vector3f& p = cloud.points[i];
     if (!camera::OrganizedCloud::valid(p)) continue;
-    if (!background_.count(key(camera_to_reference * p.cast<double>()))) mask.pixels[i] = 255;
+    const std::int64_t k = key(camera_to_reference * p.cast<double>());
+    if (k != last_key) {
+      last_key = k;
+      last_static = cover_.count(k) > 0;
+    }
+    if (!last_static) mask.pixels[i] = 255;
   }
   return mask;
 }

@@ -7,7 +7,6 @@
 
 #include <cstdint>
 #include <unordered_map>
-#include <unordered_set>
 
 #include <Eigen/Geometry>
 
@@ -45,16 +44,22 @@ class ReferenceVoxelBackground {
   struct Voxel {
     std::uint16_t hits = 0, seen = 0;
     std::int32_t last_hit_frame = -1;
+    bool background = false;  ///< static: hit in enough of the frames that saw it
   };
   std::int64_t key(const Eigen::Vector3d& p) const;
   Eigen::Vector3d center(std::int64_t key) const;
-  void rebuild_background() const;
+  bool is_background(const Voxel& v) const;
+  /// After a voxel's counts changed: when it became static (or stopped being), its 3 x 3 x 3
+  /// neighbourhood's cover counts follow.
+  void update_cover(std::int64_t key, Voxel& v);
 
   VoxelBackgroundParams params_;
   std::unordered_map<std::int64_t, Voxel> voxels_;
   int frames_ = 0;
-  mutable std::unordered_set<std::int64_t> background_;  ///< static voxels, dilated by one
-  mutable bool dirty_ = true;
+  /// Per voxel, how many static voxels have it in their 3 x 3 x 3 neighbourhood (only voxels
+  /// with a count): the static background dilated by one voxel, kept up to date as it is
+  /// learnt instead of rebuilt for every mask.
+  std::unordered_map<std::int64_t, std::uint32_t> cover_;
 };
 
 }  // namespace tofnav::segment

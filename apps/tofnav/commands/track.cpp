@@ -127,6 +127,9 @@ int run(const Options& o) {
       }
       line["tools"] = std::move(tool_lines);
       line["drf_ms"] = f.times.drf_ms;
+      line["cloud_ms"] = f.times.cloud_ms;
+      line["pose_ms"] = f.times.pose_ms;
+      line["background_ms"] = f.times.background_ms;
       // The pipeline's checks of the instrument pose, when they ran (see pipeline::FrameResult).
       line["foreground_used"] = f.foreground_used;
       if (f.instrument_foreground_share) line["foreground_share"] = *f.instrument_foreground_share;
