@@ -1,14 +1,21 @@
 #include "pipeline/detection_worker.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <utility>
 
 namespace tofnav::pipeline {
 
 DetectionWorker::DetectionWorker(std::shared_ptr<const pose::Model> model,
                                  const pose::TrackerParams& params,
-                                 const camera::PinholeCamera& depth_camera)
+                                 const camera::PinholeCamera& depth_camera, int nice)
     : tracker_(std::move(model), params), camera_(depth_camera) {
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this, nice] {
+    // Linux nice values are per thread: this one alone yields to the frames' processing.
+    if (nice != 0) setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice);
+    run();
+  });
 }
 
 DetectionWorker::~DetectionWorker() {

@@ -43,8 +43,9 @@ struct DetectionFound {
 
 class DetectionWorker {
  public:
+  /// `nice`: the worker thread's nice value (Linux; 0 = as the caller).
   DetectionWorker(std::shared_ptr<const pose::Model> model, const pose::TrackerParams& params,
-                  const camera::PinholeCamera& depth_camera);
+                  const camera::PinholeCamera& depth_camera, int nice = 0);
   ~DetectionWorker();
   DetectionWorker(const DetectionWorker&) = delete;
   DetectionWorker& operator=(const DetectionWorker&) = delete;

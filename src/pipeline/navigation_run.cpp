@@ -336,10 +336,20 @@ void NavigationRun::navigate(const FrameResult& r, NavigationFrameReport& report
 }
 
 std::string NavigationRun::next_step() const {
-  const auto name = [](nav::Landmark l) {
-    std::string n(nav::landmark_name(l));
-    std::replace(n.begin(), n.end(), '_', ' ');
-    return n;
+  const auto name = [](nav::Landmark l) -> std::string {
+    switch (l) {
+      case nav::Landmark::asis_right:
+        return "right ASIS";
+      case nav::Landmark::asis_left:
+        return "left ASIS";
+      case nav::Landmark::pubic_tubercle_right:
+        return "right pubic tubercle";
+      case nav::Landmark::pubic_tubercle_left:
+        return "left pubic tubercle";
+      case nav::Landmark::symphysis:
+        return "pubic symphysis";
+    }
+    return std::string(nav::landmark_name(l));
   };
   if (stage_ == Stage::tools) {
     if (!seen_reference_) return "show the pelvic DRF to the camera";

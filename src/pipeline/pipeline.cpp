@@ -66,7 +66,8 @@ Pipeline::Pipeline(const sensor::SourceInfo& info, PipelineConfig config)
       background_ = std::make_unique<segment::ReferenceVoxelBackground>(config_.background.voxels);
     }
     if (config_.detect_on_worker) {
-      worker_ = std::make_unique<DetectionWorker>(config_.instrument, config_.pose, rig_.depth);
+      worker_ = std::make_unique<DetectionWorker>(config_.instrument, config_.pose, rig_.depth,
+                                                  config_.detection_worker_nice);
     }
   }
 }

@@ -15,6 +15,7 @@
 
 #include "command.hpp"
 #include "commands/navigate.hpp"
+#include "commands/serve.hpp"
 #include "sim/record.hpp"
 #include "sim/simulator.hpp"
 
@@ -31,7 +32,51 @@ struct Options {
   bool color = false;
   int supersampling = 3;
   bool json = false;
+  bool serve = false;
+  int http_port = 8080, igtl_port = 18944;
 };
+
+/// --serve: the demo's recording (simulated first when absent) served live, in a loop.
+int serve_demo(const Options& o, const fs::path& recording) {
+  if (!fs::exists(recording / "recording.json")) {
+    sim::SceneRequest req;
+    req.scene = "thr";
+    req.preset = o.preset;
+    req.frames = o.frames;
+    req.seed = o.seed;
+    req.color = o.color;
+    req.supersampling = o.supersampling;
+    auto source = sim::make_simulated_source(req);
+    if (!source) throw CommandError{source.error()};
+    sim::RecordOptions ro;
+    ro.overwrite = true;
+    ro.generator = "tofnav demo";
+    auto recorded = sim::make_recording_source(std::move(*source), recording, ro);
+    if (!recorded) throw CommandError{recorded.error()};
+    std::fprintf(stderr, "demo: simulating %s into %s first\n", req.scene.c_str(),
+                 recording.string().c_str());
+    while (auto frame = (*recorded)->next()) {
+      if (!*frame) throw CommandError{frame->error()};
+    }
+  }
+  ServeOptions so;
+  so.nav.dir = recording.string();
+  const fs::path out = o.out;
+  std::error_code ec;
+  for (const char* suffix : {"", "-wal", "-shm"})
+    fs::remove((out / "serve-session.db").string() + suffix, ec);
+  so.nav.session = (out / "serve-session.db").string();
+  so.nav.report = (out / "serve-report").string();
+  so.nav.quiet = true;
+  so.loop = true;
+  so.http_port = o.http_port;
+  so.igtl_port = o.igtl_port;
+  std::fprintf(stderr,
+               "demo: serving %s in a loop; open the browser view at the URL below, connect 3D "
+               "Slicer's OpenIGTLinkIF to the OpenIGTLink port; Ctrl-C to stop\n",
+               recording.string().c_str());
+  return run_serve(so);
+}
 
 int run(const Options& o) {
   const auto start = std::chrono::steady_clock::now();
@@ -40,6 +85,7 @@ int run(const Options& o) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw CommandError{out.string() + ": cannot create: " + ec.message()};
+  if (o.serve) return serve_demo(o, recording);
 
   sim::SceneRequest req;
   req.scene = "thr";
@@ -98,6 +144,13 @@ const bool registered = register_command(
        cmd.add_flag("--color", o->color,
                     "Also render the colour camera (the DRF's second cue; +40 % simulation time)");
        cmd.add_flag("--json", o->json, "Print the final summary as one JSON object");
+       cmd.add_flag("--serve", o->serve,
+                    "Serve the demo's recording live in a loop (tofnav serve): browser view and "
+                    "OpenIGTLink; simulated first if absent");
+       cmd.add_option("--http-port", o->http_port, "With --serve: browser view port")
+           ->capture_default_str();
+       cmd.add_option("--igtl-port", o->igtl_port, "With --serve: OpenIGTLink port")
+           ->capture_default_str();
        return [o] { return run(*o); };
      }});
 

@@ -15,6 +15,7 @@
 
 #include "command.hpp"
 #include "commands/navigate.hpp"
+#include "commands/serve.hpp"
 #include "commands/serve_outputs.hpp"
 #include "commands/tool_setup.hpp"
 #include "net/http_server.hpp"
@@ -29,18 +30,7 @@ namespace {
 using nlohmann::json;
 using clock = std::chrono::steady_clock;
 
-struct Options {
-  NavigateOptions nav;  ///< SOURCE (nav.dir), session, report, tools, model, plan, side, json
-  double speed = 1.0;
-  bool loop = false;
-  std::string listen = "127.0.0.1";
-  int igtl_port = 18944;
-  int http_port = 8080;
-  double duration_s = 0;
-  int wait_clients = 0;
-  double linger_s = 0;
-  int image_every = 2;
-};
+using Options = ServeOptions;
 
 std::atomic<bool> g_stop{false};
 extern "C" void on_stop_signal(int) {
@@ -181,7 +171,63 @@ Servers start_servers(const Options& o) {
   return {std::move(*igtl), std::move(*http)};
 }
 
-int run(const Options& o) {
+const bool registered = register_command(
+    {"serve", "Run the navigation live: OpenIGTLink server and browser view", 45,
+     [](CLI::App& cmd) {
+       auto o = std::make_shared<Options>();
+       cmd.add_option("SOURCE", o->nav.dir, "Recording folder (replayed at its own rate)")
+           ->required();
+       cmd.add_option("--speed", o->speed,
+                      "Replay speed: 1 = the recording's rate, 0 = every frame as fast as "
+                      "possible (the same results as navigate)")
+           ->capture_default_str();
+       cmd.add_flag("--loop", o->loop, "Replay the recording forever");
+       cmd.add_option("--listen", o->listen, "Address both servers listen on")
+           ->capture_default_str();
+       cmd.add_option("--igtl-port", o->igtl_port, "OpenIGTLink port (0 = a free one)")
+           ->capture_default_str();
+       cmd.add_option("--http-port", o->http_port, "HTTP port of the browser view (0 = a free one)")
+           ->capture_default_str();
+       cmd.add_option("--session", o->nav.session,
+                      "Session journal (SQLite); default SOURCE/navigation/session.db");
+       cmd.add_option("--report", o->nav.report, "Report folder; default beside the journal");
+       cmd.add_option("--calibration", o->nav.calibration,
+                      "Rig calibration JSON: replaces the recording's rig, corrects the depth");
+       cmd.add_option("--tools", o->nav.tools,
+                      "Marker geometry files (JSON or Atracsys .ini); default the built-ins");
+       cmd.add_option("--reference", o->nav.reference, "Name of the pelvic DRF among the tools")
+           ->capture_default_str();
+       cmd.add_option("--pointer", o->nav.pointer, "Name of the digitising pointer")
+           ->capture_default_str();
+       cmd.add_option("--model", o->nav.model, "Impactor mesh (PLY/STL); default the recording's");
+       cmd.add_option("--plan", o->nav.plan, "Landmarks from a plan JSON instead of the pointer");
+       cmd.add_option("--side", o->nav.side,
+                      "Operated hip: right or left (default the recording's)");
+       cmd.add_option("--target-inclination", o->nav.target_inclination,
+                      "Planned radiographic inclination, deg");
+       cmd.add_option("--target-anteversion", o->nav.target_anteversion,
+                      "Planned radiographic anteversion, deg");
+       cmd.add_option("--duration", o->duration_s, "Stop after this many seconds (0 = no limit)");
+       cmd.add_option("--wait-clients", o->wait_clients,
+                      "Hold the source until this many OpenIGTLink clients are connected");
+       cmd.add_option("--linger", o->linger_s,
+                      "Keep serving this many seconds after the source ends (values turn stale, "
+                      "then lost)");
+       cmd.add_option("--image-every", o->image_every,
+                      "Send every n-th frame's image to the browser view (0 = none)")
+           ->capture_default_str();
+       cmd.add_flag("--json", o->nav.json, "One JSON object per frame; the last line the summary");
+       cmd.add_flag("--resume", o->nav.resume, "Continue the journal's unfinished session");
+       return [o] { return run_serve(*o); };
+     }});
+
+}  // namespace
+}  // namespace tofnav::app::serve_command
+
+namespace tofnav::app {
+
+int run_serve(const ServeOptions& o) {
+  using namespace serve_command;
   if (!(o.speed >= 0)) throw CommandError{"--speed: must be >= 0 (0 = as fast as possible)"};
   if (o.wait_clients < 0) throw CommandError{"--wait-clients: must be >= 0"};
   const std::unique_ptr<sensor::FrameSource> recording = open_source(o);
@@ -193,6 +239,8 @@ int run(const Options& o) {
       "%s\n",
       json{{"igtl", servers.igtl->address()}, {"http", servers.http->url()}}.dump().c_str());
   std::fflush(stdout);
+  std::fprintf(stderr, "serve: browser view %s, OpenIGTLink %s\n", servers.http->url().c_str(),
+               servers.igtl->address().c_str());
 
   g_stop.store(false);
   std::signal(SIGINT, on_stop_signal);
@@ -274,55 +322,4 @@ int run(const Options& o) {
   return 0;
 }
 
-const bool registered = register_command(
-    {"serve", "Run the navigation live: OpenIGTLink server and browser view", 45,
-     [](CLI::App& cmd) {
-       auto o = std::make_shared<Options>();
-       cmd.add_option("SOURCE", o->nav.dir, "Recording folder (replayed at its own rate)")
-           ->required();
-       cmd.add_option("--speed", o->speed,
-                      "Replay speed: 1 = the recording's rate, 0 = every frame as fast as "
-                      "possible (the same results as navigate)")
-           ->capture_default_str();
-       cmd.add_flag("--loop", o->loop, "Replay the recording forever");
-       cmd.add_option("--listen", o->listen, "Address both servers listen on")
-           ->capture_default_str();
-       cmd.add_option("--igtl-port", o->igtl_port, "OpenIGTLink port (0 = a free one)")
-           ->capture_default_str();
-       cmd.add_option("--http-port", o->http_port, "HTTP port of the browser view (0 = a free one)")
-           ->capture_default_str();
-       cmd.add_option("--session", o->nav.session,
-                      "Session journal (SQLite); default SOURCE/navigation/session.db");
-       cmd.add_option("--report", o->nav.report, "Report folder; default beside the journal");
-       cmd.add_option("--calibration", o->nav.calibration,
-                      "Rig calibration JSON: replaces the recording's rig, corrects the depth");
-       cmd.add_option("--tools", o->nav.tools,
-                      "Marker geometry files (JSON or Atracsys .ini); default the built-ins");
-       cmd.add_option("--reference", o->nav.reference, "Name of the pelvic DRF among the tools")
-           ->capture_default_str();
-       cmd.add_option("--pointer", o->nav.pointer, "Name of the digitising pointer")
-           ->capture_default_str();
-       cmd.add_option("--model", o->nav.model, "Impactor mesh (PLY/STL); default the recording's");
-       cmd.add_option("--plan", o->nav.plan, "Landmarks from a plan JSON instead of the pointer");
-       cmd.add_option("--side", o->nav.side,
-                      "Operated hip: right or left (default the recording's)");
-       cmd.add_option("--target-inclination", o->nav.target_inclination,
-                      "Planned radiographic inclination, deg");
-       cmd.add_option("--target-anteversion", o->nav.target_anteversion,
-                      "Planned radiographic anteversion, deg");
-       cmd.add_option("--duration", o->duration_s, "Stop after this many seconds (0 = no limit)");
-       cmd.add_option("--wait-clients", o->wait_clients,
-                      "Hold the source until this many OpenIGTLink clients are connected");
-       cmd.add_option("--linger", o->linger_s,
-                      "Keep serving this many seconds after the source ends (values turn stale, "
-                      "then lost)");
-       cmd.add_option("--image-every", o->image_every,
-                      "Send every n-th frame's image to the browser view (0 = none)")
-           ->capture_default_str();
-       cmd.add_flag("--json", o->nav.json, "One JSON object per frame; the last line the summary");
-       cmd.add_flag("--resume", o->nav.resume, "Continue the journal's unfinished session");
-       return [o] { return run(*o); };
-     }});
-
-}  // namespace
-}  // namespace tofnav::app::serve_command
+}  // namespace tofnav::app

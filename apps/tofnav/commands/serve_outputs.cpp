@@ -170,10 +170,17 @@ std::vector<std::uint8_t> view_image(const sensor::Frame& frame, int& width, int
   std::nth_element(sample.begin(), sample.begin() + static_cast<long>(sample.size() * 99 / 100),
                    sample.end());
   const double top = std::max<double>(1.0, sample[sample.size() * 99 / 100]);
+  // A table over 1024 levels of the scaled value instead of a square root per pixel.
+  std::array<std::uint8_t, 1025> table{};
+  for (std::size_t l = 0; l < table.size(); ++l) {
+    const double v = static_cast<double>(l) / 1024.0;
+    table[l] = static_cast<std::uint8_t>(std::lround(255.0 * (amplitude ? std::sqrt(v) : 1.0 - v)));
+  }
+  const double to_level = 1024.0 / top;
   for (std::size_t i = 0; i < n; ++i) {
-    const double v = std::min(1.0, pixels[i] / top);
-    grey[i] = static_cast<std::uint8_t>(std::lround(255.0 * (amplitude ? std::sqrt(v) : 1.0 - v)));
-    if (!amplitude && pixels[i] == 0) grey[i] = 0;
+    const std::size_t level = std::min<std::size_t>(
+        1024, static_cast<std::size_t>(static_cast<double>(pixels[i]) * to_level));
+    grey[i] = (!amplitude && pixels[i] == 0) ? 0 : table[level];
   }
   return grey;
 }

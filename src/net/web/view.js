@@ -145,7 +145,7 @@
   function renderDetails(validity) {
     const s = view.state || {};
     const live = validity === 'current';
-    setText('phase', s.phase || '—');
+    setText('phase', s.phase ? s.phase.replace(/_/g, ' ') : '—');
     setText('next-step', s.next_step || '—');
     setText('frame-index', typeof s.index === 'number' ? String(s.index) : '—');
     setText('source', s.source || '—');
