@@ -74,6 +74,10 @@ void DetectionWorker::run() {
     found.model_to_camera = r.model_to_camera;
     found.score = r.score;
     found.ms = r.ms;
+    if (!found.found) {
+      found.cloud = std::move(job.cloud);
+      found.camera_to_reference = job.camera_to_reference;
+    }
     std::lock_guard lock(mutex_);
     running_ = false;
     done_ = found;

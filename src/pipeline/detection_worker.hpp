@@ -30,6 +30,8 @@ struct DetectionJob {
   camera::OrganizedCloud cloud;
   std::vector<std::uint8_t> foreground;  ///< empty = no segmentation
   bool foreground_only = false;
+  /// The camera's pose in the reference frame on that frame, when the reference was tracked.
+  std::optional<Eigen::Isometry3d> camera_to_reference;
 };
 
 struct DetectionFound {
@@ -39,6 +41,10 @@ struct DetectionFound {
   Eigen::Isometry3d model_to_camera = Eigen::Isometry3d::Identity();
   double score = 0;
   double ms = 0;  ///< time the detection took
+  /// Without a pose: the frame's cloud and camera pose (when the reference was tracked), a
+  /// frame known to hold no instrument, for the background to learn.
+  camera::OrganizedCloud cloud;
+  std::optional<Eigen::Isometry3d> camera_to_reference;
 };
 
 class DetectionWorker {

@@ -126,14 +126,18 @@ void Pipeline::process_instrument(const sensor::Frame& frame, const camera::Orga
 
   t = std::chrono::steady_clock::now();
   r.has_instrument = true;
-  track_instrument(frame, cloud, foreground, hints, r);
+  std::optional<DetectionFound> found =
+      track_instrument(frame, cloud, foreground, hints, camera_to_reference, r);
   r.times.pose_ms = ms_since(t);
 
   t = std::chrono::steady_clock::now();
   const bool weak_acquisition =
       check_instrument(frame, cloud, foreground, reference, camera_to_reference, r);
   pace_detection(r);
-  if (background_ && reference && reference_frames_++ % config_.background.learn_every == 0) {
+  if (worker_) {
+    learn_background_worker(cloud, r, camera_to_reference, weak_acquisition, reference, found);
+  } else if (background_ && reference &&
+             reference_frames_++ % config_.background.learn_every == 0) {
     learn_background(cloud, r, camera_to_reference, weak_acquisition);
   }
   r.times.background_ms += ms_since(t);
@@ -161,8 +165,9 @@ Image8 Pipeline::foreground_hints(const camera::OrganizedCloud& cloud, const Fra
   return foreground;
 }
 
-void Pipeline::track_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
-                                const Image8& foreground, pose::FrameHints hints, FrameResult& r) {
+std::optional<DetectionFound> Pipeline::track_instrument(
+    const sensor::Frame& frame, const camera::OrganizedCloud& cloud, const Image8& foreground,
+    pose::FrameHints hints, const Eigen::Isometry3d& camera_to_reference, FrameResult& r) {
   if (!foreground.pixels.empty()) hints.foreground = &foreground.pixels;
   r.foreground_used = hints.foreground && drf_ && r.reference_status == TrackStatus::tracking;
   const bool may_detect = detection_cooldown_ <= 0;
@@ -170,20 +175,28 @@ void Pipeline::track_instrument(const sensor::Frame& frame, const camera::Organi
   if (!worker_) {
     hints.allow_detection = may_detect;
     r.instrument = instrument_->process(cloud, rig_.depth, frame.t_ms, hints);
-    return;
+    return std::nullopt;
   }
   // Worker mode: the tracker only tracks; a finished detection is its prediction here, when
   // there is no pose of its own to track from.
   hints.allow_detection = false;
-  const std::optional<DetectionFound> found = worker_->take();
+  std::optional<DetectionFound> found = worker_->take();
   const bool use_found = found && found->found && !instrument_was_tracking_;
-  if (use_found) hints.predicted_model_to_camera = found->model_to_camera;
+  if (use_found) {
+    hints.predicted_model_to_camera = found->model_to_camera;
+    hints.report_prediction = true;  // a pose that does not hold here says why (`unverified`)
+  }
   r.instrument = instrument_->process(cloud, rig_.depth, frame.t_ms, hints);
   if (found) r.instrument.redetected = true;  // the pipeline's pacing counts it as a detection
   if (r.instrument.status != TrackStatus::tracking && may_detect && !worker_->busy()) {
-    DetectionJob job{frame.index, frame.t_ms, cloud, foreground.pixels, hints.foreground_only};
+    DetectionJob job{frame.index,           frame.t_ms,  cloud, foreground.pixels,
+                     hints.foreground_only, std::nullopt};
+    if (drf_ && r.reference_status == TrackStatus::tracking) {
+      job.camera_to_reference = camera_to_reference;
+    }
     worker_->submit(std::move(job));
   }
+  return found;
 }
 
 bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
@@ -270,6 +283,21 @@ void Pipeline::pace_detection(FrameResult& r) {
   } else if (r.instrument.redetected &&
              ++failed_detections_ >= config_.acquisition.pace_after_failures) {
     detection_cooldown_ = std::max(0, config_.acquisition.redetect_every - 1);
+  }
+}
+
+void Pipeline::learn_background_worker(const camera::OrganizedCloud& cloud, const FrameResult& r,
+                                       const Eigen::Isometry3d& camera_to_reference,
+                                       bool weak_acquisition, bool reference,
+                                       std::optional<DetectionFound>& found) {
+  if (!background_) return;
+  const bool posed = r.instrument.status == TrackStatus::tracking ||
+                     (r.instrument.status == TrackStatus::unverified && !weak_acquisition);
+  if (posed && reference && reference_frames_++ % config_.background.learn_every == 0) {
+    learn_background(cloud, r, camera_to_reference, weak_acquisition);
+  }
+  if (found && !found->found && found->camera_to_reference) {
+    background_->learn(found->cloud, rig_.depth, *found->camera_to_reference);
   }
 }
 

@@ -190,9 +190,13 @@ class Pipeline {
   /// The foreground mask and the hints it gives the tracker.
   Image8 foreground_hints(const camera::OrganizedCloud& cloud, const FrameResult& r,
                           const Eigen::Isometry3d& camera_to_reference, pose::FrameHints& hints);
-  /// The tracker's pose, with the worker's detection as its prediction in worker mode.
-  void track_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
-                        const Image8& foreground, pose::FrameHints hints, FrameResult& r);
+  /// The tracker's pose, with the worker's detection as its prediction in worker mode; the
+  /// worker's outcome taken this frame, if any.
+  std::optional<DetectionFound> track_instrument(const sensor::Frame& frame,
+                                                 const camera::OrganizedCloud& cloud,
+                                                 const Image8& foreground, pose::FrameHints hints,
+                                                 const Eigen::Isometry3d& camera_to_reference,
+                                                 FrameResult& r);
   /// The pipeline's checks of the tracker's pose: foreground share, motion gate, confirmation;
   /// true when the pose is a weak acquisition.
   bool check_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
@@ -201,6 +205,12 @@ class Pipeline {
   void pace_detection(FrameResult& r);
   void learn_background(const camera::OrganizedCloud& cloud, const FrameResult& r,
                         const Eigen::Isometry3d& camera_to_reference, bool weak_acquisition);
+  /// Worker mode: a frame whose instrument is not known yet (its detection is pending) is not
+  /// learnt, or a still instrument would be learnt as static scene before it is ever found;
+  /// a frame the worker found empty is learnt when its outcome arrives.
+  void learn_background_worker(const camera::OrganizedCloud& cloud, const FrameResult& r,
+                               const Eigen::Isometry3d& camera_to_reference, bool weak_acquisition,
+                               bool reference, std::optional<DetectionFound>& found);
   camera::Rig rig_;
   camera::RayTable rays_;
   PipelineConfig config_;

@@ -22,10 +22,12 @@ import readline from 'node:readline';
 
 const CHROMIUM = '/usr/bin/chromium';
 const SKIP = 77;
-const OVERALL_MS = 45000;
+let OVERALL_MS = 45000;
+let PATIENCE_MS = 15000;  // the longest wait for one expected state
 
 function usage() {
-  console.error('usage: node view_test.mjs [--artefacts DIR] (URL | -- COMMAND [ARGS...])');
+  console.error('usage: node view_test.mjs [--artefacts DIR] [--patience-ms MS] [--overall-ms MS] ' +
+    '(URL | -- COMMAND [ARGS...])');
   process.exit(2);
 }
 
@@ -33,6 +35,8 @@ function parseArgs(argv) {
   const options = { artefacts: process.cwd(), url: null, command: null };
   for (let i = 0; i < argv.length; ++i) {
     if (argv[i] === '--artefacts' && i + 1 < argv.length) options.artefacts = argv[++i];
+    else if (argv[i] === '--patience-ms' && i + 1 < argv.length) PATIENCE_MS = Number(argv[++i]);
+    else if (argv[i] === '--overall-ms' && i + 1 < argv.length) OVERALL_MS = Number(argv[++i]);
     else if (argv[i] === '--') { options.command = argv.slice(i + 1); break; }
     else if (!options.url && /^https?:/.test(argv[i])) options.url = argv[i];
     else usage();
@@ -151,7 +155,7 @@ async function run(options, url, context) {
       const shown = new Set((await log()).filter((e) => e.riValidity === 'current' && numeric(e.ri))
         .map((e) => e.ri));
       return shown.size >= 2 ? [...shown] : null;
-    }, 15000);
+    }, PATIENCE_MS);
     console.log(`ok 2: the angles update (RI shown: ${values.slice(0, 5).join(', ')} ...)`);
     await page.waitForFunction(() =>
       document.getElementById('image-caption').textContent.startsWith('image frame'));
@@ -159,14 +163,14 @@ async function run(options, url, context) {
 
     // (A server-sent stale state, for its screenshot: greyed numbers labelled STALE.)
     const staleState = await until('a published stale state', () =>
-      events.seen.find((e) => e.state.validity === 'stale'), 15000);
+      events.seen.find((e) => e.state.validity === 'stale'), PATIENCE_MS);
     await page.waitForFunction((index) =>
       Number(document.getElementById('frame-index').textContent) >= index &&
       document.getElementById('validity').textContent === 'STALE', staleState.state.index);
     await shot('view-stale.png');
 
     // 3. Lost within one frame: the first shown state at or after the first lost one says LOST.
-    const lost = await until('a published lost state', () => firstLost(events.seen), 15000);
+    const lost = await until('a published lost state', () => firstLost(events.seen), PATIENCE_MS);
     const lostIndex = lost.state.index;
     const first = await until(`the page at frame ${lostIndex}`, async () =>
       (await log()).find((e) => numeric(e.index) && Number(e.index) >= lostIndex), 5000);
@@ -182,7 +186,7 @@ async function run(options, url, context) {
     // server's watchdog publishes stale, then lost states (tofnav serve). Either way the page
     // shows the last current reading, then STALE with the number kept (greyed), then LOST.
     const recovered = await until('a current state after the lost ones', () =>
-      events.seen.find((e) => e.state.index > lostIndex && e.state.validity === 'current'), 15000);
+      events.seen.find((e) => e.state.index > lostIndex && e.state.validity === 'current'), PATIENCE_MS);
     const after = async () => (await log()).filter((e) => numeric(e.index) &&
       Number(e.index) >= recovered.state.index);
     const pattern = (entries) => {
@@ -193,7 +197,7 @@ async function run(options, url, context) {
       return stale >= 0 && gone >= 0 && current >= 0 ? { current, stale, gone } : null;
     };
     const found = await until('STALE then LOST after the last current frame', async () =>
-      pattern(await after()), 15000);
+      pattern(await after()), PATIENCE_MS);
     await shot('view-stopped.png');
     const tail = await after();
     const [current, stale, gone] = [tail[found.current], tail[found.stale], tail[found.gone]];
