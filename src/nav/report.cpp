@@ -219,11 +219,13 @@ Result<std::vector<fs::path>> draw_plots(const SessionRecord& rec, const Summary
   const double ra_hi = degrees(nav.zone.anteversion + nav.zone.anteversion_tolerance);
   const bool has_current = !current.str().empty(), has_other = !other.str().empty();
   const bool has_truth = !truth.str().empty(), has_final = s.final_reading.has_value();
-  const std::string d = data.string() + "/";
+  // gnuplot runs in `dir`: every path in the script is a fixed relative name, so nothing from
+  // the folder's name (which comes from the recording's) is ever parsed as gnuplot commands.
+  const std::string d = "plot-data/";
   std::ostringstream gp;
   gp << "set terminal pngcairo size 760,600 font 'sans,11'\n"
      << "set datafile missing 'nan'\n"
-     << "set output '" << (dir / "lewinnek.png").string() << "'\n"
+     << "set output 'lewinnek.png'\n"
      << "set title 'Lewinnek diagram: radiographic angles'\n"
      << "set xlabel 'inclination (deg)'\nset ylabel 'anteversion (deg)'\nset grid\n"
      << "set xrange [0:70]\nset yrange [-15:45]\nset key top left\n"
@@ -243,7 +245,7 @@ Result<std::vector<fs::path>> draw_plots(const SessionRecord& rec, const Summary
     gp << ", '" << d << "final.dat' u 1:2 w p pt 3 ps 3 lw 2 lc rgb '#d62728' title 'final'";
   gp << "\nunset object 1\n";
   gp << "set terminal pngcairo size 900,420 font 'sans,11'\n"
-     << "set output '" << (dir / "angles.png").string() << "'\n"
+     << "set output 'angles.png'\n"
      << "set title 'Radiographic angles over time'\nset xlabel 'time (s)'\nset ylabel 'deg'\n"
      << "set autoscale\nset key outside right\nplot NaN notitle";
   if (has_current) {
@@ -260,7 +262,7 @@ Result<std::vector<fs::path>> draw_plots(const SessionRecord& rec, const Summary
   }
   gp << "\n";
   gp << "set terminal pngcairo size 900,480 font 'sans,11'\n"
-     << "set output '" << (dir / "tracking.png").string() << "'\n"
+     << "set output 'tracking.png'\n"
      << "set multiplot layout 2,1 title 'Tracking status (green tracking/current, orange "
         "unverified/stale, red lost)'\n"
      << "set title ''\nset xlabel ''\nset ylabel ''\nset yrange [0.5:3.5]\nset ytics ('display' 1, "
@@ -274,8 +276,16 @@ Result<std::vector<fs::path>> draw_plots(const SessionRecord& rec, const Summary
      << " w l dt 2 lc rgb '#d62728'\nunset multiplot\n";
   const fs::path script = data / "plots.gp";
   if (Status st = write_text(script, gp.str()); !st) return st.take_error();
-  const ProcessResult run = run_process({options.gnuplot, script.string()}, data / "gnuplot.log");
+  ProcessOptions process;
+  process.cwd = fs::absolute(dir);
+  process.timeout_s = options.gnuplot_timeout_s;
+  std::string program = options.gnuplot;
+  if (program.find('/') != std::string::npos) program = fs::absolute(program).string();
+  const ProcessResult run =
+      run_process({program, "plot-data/plots.gp"}, fs::absolute(data / "gnuplot.log"), process);
   if (!run.started) return fail("gnuplot could not run (" + run.error + ")");
+  if (run.timed_out)
+    return fail("gnuplot stopped after " + std::to_string(options.gnuplot_timeout_s) + " s");
   if (run.exit_code != 0) {
     if (run.exit_code == 127) return fail("gnuplot not found (" + options.gnuplot + ")");
     return fail("gnuplot failed (exit " + std::to_string(run.exit_code) + "; see " +

@@ -17,6 +17,7 @@ namespace tofnav::nav {
 
 struct ReportOptions {
   std::string gnuplot = "gnuplot";  ///< executable (PATH lookup); empty = no plots
+  double gnuplot_timeout_s = 30.0;  ///< gnuplot is killed after this long (s)
   std::string title = "tofnav: hip navigation report";
 };
 

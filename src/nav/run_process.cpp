@@ -1,17 +1,50 @@
 #include "nav/run_process.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
+#include <thread>
 
 extern char** environ;
 
 namespace tofnav::nav {
+namespace {
 
-ProcessResult run_process(const std::vector<std::string>& argv, const std::filesystem::path& log) {
+// Waits for `pid`, polling so that a child running past `timeout_s` can be killed.
+void wait_for(pid_t pid, double timeout_s, ProcessResult& out) {
+  using clock = std::chrono::steady_clock;
+  const auto deadline = clock::now() + std::chrono::duration<double>(timeout_s);
+  auto pause = std::chrono::milliseconds(1);
+  int status = 0;
+  for (;;) {
+    const pid_t got = waitpid(pid, &status, timeout_s > 0 ? WNOHANG : 0);
+    if (got == pid) break;
+    if (got < 0 && errno != EINTR) {
+      out.error = std::string("waitpid: ") + std::strerror(errno);
+      return;
+    }
+    if (got == 0 && clock::now() >= deadline && !out.timed_out) {
+      out.timed_out = true;
+      kill(pid, SIGKILL);
+    }
+    if (got == 0) {
+      std::this_thread::sleep_for(pause);
+      pause = std::min(pause * 2, std::chrono::milliseconds(50));
+    }
+  }
+  if (WIFEXITED(status)) out.exit_code = WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) out.signal = WTERMSIG(status);
+}
+
+}  // namespace
+
+ProcessResult run_process(const std::vector<std::string>& argv, const std::filesystem::path& log,
+                          const ProcessOptions& options) {
   ProcessResult out;
   if (argv.empty() || argv.front().empty()) {
     out.error = "no program given";
@@ -22,6 +55,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::files
   args.push_back(nullptr);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
+  if (!options.cwd.empty()) posix_spawn_file_actions_addchdir_np(&actions, options.cwd.c_str());
   posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, 1, 2);
@@ -33,15 +67,7 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::files
     return out;
   }
   out.started = true;
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) {
-      out.error = std::string("waitpid: ") + std::strerror(errno);
-      return out;
-    }
-  }
-  if (WIFEXITED(status)) out.exit_code = WEXITSTATUS(status);
-  if (WIFSIGNALED(status)) out.signal = WTERMSIG(status);
+  wait_for(pid, options.timeout_s, out);
   return out;
 }
 

@@ -1,4 +1,5 @@
 #include "nav/report.hpp"
+#include "nav/gnuplot.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -69,6 +70,60 @@ TEST(Report, WithoutGnuplotTheReportStillRendersWithANote) {
   EXPECT_NE(html.find("Plots are not available"), std::string::npos);
   EXPECT_NE(html.find("RI "), std::string::npos);
   EXPECT_EQ(html.find("data:image/png"), std::string::npos);
+}
+
+// Issue 21: the report folder's name (it comes from the recording's folder) reached gnuplot's
+// script in single quotes, so a quote in it ended the string and the rest ran as gnuplot
+// commands, `system` included.
+TEST(Report, AFolderNameWithGnuplotCommandsRunsNothingAndStillPlots) {
+  const fs::path dir = tofnav::test::scratch_dir("report");
+  const SessionRecord rec = finished_session(dir / "s.db");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);  // gnuplot's `system` runs in its working folder: look there too
+  const fs::path hostile = dir / "x'; system \"touch owned\"; print '";
+  const Result<ReportOutput> out = write_report(rec, hostile);
+  fs::current_path(cwd);
+  ASSERT_TRUE(out.ok()) << out.error();
+  EXPECT_TRUE(out->plots_ok) << out->note;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir))
+    EXPECT_NE(e.path().filename(), "owned") << e.path();
+  for (const char* png : {"lewinnek.png", "angles.png", "tracking.png"})
+    EXPECT_GT(fs::file_size(hostile / png), 1000u) << png;
+}
+
+// calibrate's --plot: the PNG's name is the user's; it never reaches the script.
+TEST(Gnuplot, APlotNameWithGnuplotCommandsRunsNothingAndStillPlots) {
+  const fs::path dir = tofnav::test::scratch_dir("gnuplot");
+  GnuplotJob job;
+  job.files = {{"line.dat", "0 0\n1 2\n2 1\n"}};
+  job.script = "set terminal pngcairo size 300,200\nset output 'plot.png'\nplot 'line.dat' w l\n";
+  const fs::path cwd = fs::current_path();
+  fs::current_path(dir);
+  const fs::path png = dir / "x'; system \"touch owned\"; print '.png";
+  const Status s = plot_png(job, png);
+  fs::current_path(cwd);
+  ASSERT_TRUE(s.ok()) << s.error();
+  EXPECT_GT(fs::file_size(png), 500u);
+  std::size_t entries = 0;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir)) {
+    EXPECT_NE(e.path().filename(), "owned") << e.path();
+    ++entries;
+  }
+  EXPECT_EQ(entries, 1u);  // the plot only: the work folder is gone
+}
+
+TEST(Gnuplot, AGnuplotThatHangsIsKilledAfterItsTimeout) {
+  const fs::path dir = tofnav::test::scratch_dir("gnuplot");
+  const fs::path fake = dir / "slow-gnuplot";
+  std::ofstream(fake) << "#!/bin/sh\nexec sleep 600\n";
+  fs::permissions(fake, fs::perms::owner_all);
+  GnuplotJob job;
+  job.program = fake.string();
+  job.timeout_s = 0.2;
+  const Status s = plot_png(job, dir / "p.png");
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().find("gnuplot stopped after"), std::string::npos) << s.error();
+  EXPECT_FALSE(fs::exists(dir / "p.png"));
 }
 
 TEST(Report, AnUnwritableFolderIsAnError) {

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@
 #include "calib/stereo.hpp"
 #include "command.hpp"
 #include "core/stats.hpp"
+#include "nav/gnuplot.hpp"
 #include "sensor/recording.hpp"
 
 namespace tofnav::app::calibrate_command {
@@ -297,23 +299,19 @@ RecordingViews read_recording(const std::string& dir, const calib::Board* board,
   return out;
 }
 
-// The error curve as a PNG through gnuplot (DEPENDENCIES.md: gnuplot-nox, run as a process).
+// The error curve as a PNG through gnuplot (DEPENDENCIES.md: gnuplot-nox, run as a process
+// without a shell, in a work folder where the script names its files by fixed names).
 void plot_curve(const calib::DistanceCorrection& c, const std::string& png) {
-  const std::string data = png + ".dat", script = png + ".gp";
-  {
-    std::ofstream d(data);
-    for (double x = c.min_mm(); x <= c.max_mm() + 1e-9; x += 2) {
-      d << x << " " << c.error_mm(x) << "\n";
-    }
-    std::ofstream g(script);
-    g << "set terminal pngcairo size 900,500\nset output '" << png << "'\n"
-      << "set xlabel 'true radial distance (mm)'\nset ylabel 'measured - true (mm)'\n"
-      << "set grid\nplot '" << data << "' with lines lw 2 title 'ToF distance error e(d)'\n";
-  }
-  const int rc = std::system(("gnuplot '" + script + "'").c_str());
-  std::filesystem::remove(data);
-  std::filesystem::remove(script);
-  if (rc != 0) throw CommandError{png + ": gnuplot failed (is gnuplot installed?)"};
+  nav::GnuplotJob job;
+  std::ostringstream d;
+  for (double x = c.min_mm(); x <= c.max_mm() + 1e-9; x += 2)
+    d << x << " " << c.error_mm(x) << "\n";
+  job.files = {{"curve.dat", d.str()}};
+  job.script =
+      "set terminal pngcairo size 900,500\nset output 'plot.png'\n"
+      "set xlabel 'true radial distance (mm)'\nset ylabel 'measured - true (mm)'\n"
+      "set grid\nplot 'curve.dat' with lines lw 2 title 'ToF distance error e(d)'\n";
+  if (Status s = nav::plot_png(job, png); !s) throw CommandError{s.error()};
   std::fprintf(stderr, "calibrate: wrote the error curve plot %s\n", png.c_str());
 }
 
