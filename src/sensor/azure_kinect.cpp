@@ -251,11 +251,13 @@ Result<AzureCameraFit> fit_azure_depth_camera(const AzureIntrinsics& raw, int wi
   fit.camera.cy = p.cy + q[7];
   fit.camera.distortion = {q[1] / q[0], q[2] / q[0], q[4] / q[0], q[5] / q[0], q[3] / q[0]};
 
-  // Residuals over every pixel of the mode inside the metric radius: projection, and the ray
-  // that back-projection uses (PinholeCamera::ray, i.e. Brown-Conrady inverted by Newton).
+  // Residuals over every pixel of the mode inside the metric radius (every k-th pixel of modes
+  // larger than 1024: the cost stays bounded): projection, and the ray that back-projection
+  // uses (PinholeCamera::ray, i.e. Brown-Conrady inverted by Newton).
   double sum2 = 0, ray_sum2 = 0;
-  for (int v = 0; v < height; ++v)
-    for (int u = 0; u < width; ++u) {
+  const int every = std::max(1, std::max(width, height) / 1024);
+  for (int v = 0; v < height; v += every)
+    for (int u = 0; u < width; u += every) {
       Eigen::Vector2d xy;
       const Eigen::Vector2d pixel(u, v);
       if (!mode->unproject(pixel, xy)) continue;

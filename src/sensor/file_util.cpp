@@ -1,5 +1,10 @@
 #include "sensor/file_util.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -19,33 +24,75 @@ std::string reason() {
   return std::strerror(errno);
 }
 
-}  // namespace
+struct Fd {
+  int fd = -1;
+  ~Fd() {
+    if (fd >= 0) ::close(fd);
+  }
+};
 
-Result<std::vector<std::uint8_t>> read_file(const std::filesystem::path& path,
-                                            std::size_t max_bytes) {
-  std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (!std::filesystem::exists(status)) return fail(path.string() + ": missing file");
-  if (std::filesystem::is_directory(status))
-    return fail(path.string() + ": is a folder, not a file");
-  File f(std::fopen(path.c_str(), "rb"));
-  if (!f) return fail(path.string() + ": cannot open (" + reason() + ")");
+/// Opens `path` for reading without blocking (a FIFO opens at once) and checks, on the opened
+/// file, that it is a regular file; its size in `size`.
+Status open_regular(const std::filesystem::path& path, Fd& file, std::size_t& size) {
+  file.fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (file.fd < 0) {
+    if (errno == ENOENT) return fail(path.string() + ": missing file");
+    return fail(path.string() + ": cannot open (" + reason() + ")");
+  }
+  struct stat st {};
+  if (::fstat(file.fd, &st) != 0) return fail(path.string() + ": cannot read (" + reason() + ")");
+  if (S_ISDIR(st.st_mode)) return fail(path.string() + ": is a folder, not a file");
+  if (!S_ISREG(st.st_mode))
+    return fail(path.string() + ": not a regular file (a device, FIFO or socket)");
+  size = static_cast<std::size_t>(st.st_size);
+  return ok_status();
+}
+
+/// Reads up to `max_bytes` from the opened file.
+Result<std::vector<std::uint8_t>> read_up_to(const std::filesystem::path& path, const Fd& file,
+                                             std::size_t size_hint, std::size_t max_bytes) {
   std::vector<std::uint8_t> bytes;
+  bytes.reserve(std::min(size_hint, max_bytes));
   std::uint8_t chunk[65536];
   while (bytes.size() < max_bytes) {
     const std::size_t want = std::min(sizeof chunk, max_bytes - bytes.size());
-    const std::size_t got = std::fread(chunk, 1, want, f.get());
+    const ssize_t got = ::read(file.fd, chunk, want);
+    if (got < 0 && errno == EINTR) continue;
+    if (got < 0) return fail(path.string() + ": read error (" + reason() + ")");
+    if (got == 0) break;
     bytes.insert(bytes.end(), chunk, chunk + got);
-    if (got < want) {
-      if (std::ferror(f.get())) return fail(path.string() + ": read error (" + reason() + ")");
-      break;
-    }
   }
   return bytes;
 }
 
-Result<std::string> read_text_file(const std::filesystem::path& path) {
-  auto bytes = read_file(path);
+}  // namespace
+
+Result<std::vector<std::uint8_t>> read_file(const std::filesystem::path& path,
+                                            std::size_t max_bytes) {
+  Fd file;
+  std::size_t size = 0;
+  if (Status s = open_regular(path, file, size); !s) return s.take_error();
+  return read_up_to(path, file, size, max_bytes);
+}
+
+Result<std::vector<std::uint8_t>> read_whole_file(const std::filesystem::path& path,
+                                                  std::size_t limit_bytes,
+                                                  const std::string& what) {
+  Fd file;
+  std::size_t size = 0;
+  if (Status s = open_regular(path, file, size); !s) return s.take_error();
+  const auto too_big = [&](std::size_t n) {
+    return fail(path.string() + ": " + std::to_string(n) + " bytes, larger than " + what +
+                " can be (" + std::to_string(limit_bytes) + " bytes)");
+  };
+  if (size > limit_bytes) return too_big(size);
+  auto bytes = read_up_to(path, file, size, limit_bytes + 1);  // +1: a file that grew
+  if (bytes && bytes->size() > limit_bytes) return too_big(bytes->size());
+  return bytes;
+}
+
+Result<std::string> read_text_file(const std::filesystem::path& path, std::size_t limit_bytes) {
+  auto bytes = read_whole_file(path, limit_bytes, "a text file here");
   if (!bytes) return bytes.take_error();
   return std::string(bytes->begin(), bytes->end());
 }

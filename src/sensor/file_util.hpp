@@ -13,11 +13,18 @@
 
 namespace tofnav::sensor {
 
-/// The file's bytes (at most `max_bytes`); "missing", "is a folder", "cannot read" errors.
+/// The first `max_bytes` of a regular file (symlinks followed); "missing", "is a folder", "not
+/// a regular file" (devices, FIFOs: never opened in a way that waits), "cannot read" errors.
 Result<std::vector<std::uint8_t>> read_file(
     const std::filesystem::path& path,
     std::size_t max_bytes = std::numeric_limits<std::size_t>::max());
-Result<std::string> read_text_file(const std::filesystem::path& path);
+/// The whole of a regular file, refused when it holds more than `limit_bytes` ("larger than
+/// `what` can be").
+Result<std::vector<std::uint8_t>> read_whole_file(const std::filesystem::path& path,
+                                                  std::size_t limit_bytes, const std::string& what);
+/// A text file of at most `limit_bytes` (default 256 MiB).
+Result<std::string> read_text_file(const std::filesystem::path& path,
+                                   std::size_t limit_bytes = std::size_t{256} << 20);
 
 Status write_file(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 /// Writes `path.tmp` then renames it over `path`: readers see the old or the new file, whole.

@@ -1,5 +1,6 @@
 #include "sensor/image_io.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <fstream>
 #include <new>
@@ -31,6 +32,18 @@ const char* color_type_name(int color_type) {
   }
 }
 
+// Deflate expands at most ~1032:1, so a header promising far more pixels than the file can hold
+// is corrupt: refuse it before allocating or sizing anything by it.
+Status check_claim(std::uint32_t width, std::uint32_t height, int bits_per_pixel,
+                   std::size_t file_bytes, const std::string& name) {
+  const double raw_bytes =
+      (static_cast<double>(width) * bits_per_pixel / 8.0 + 1) * static_cast<double>(height);
+  if (raw_bytes <= 1100.0 * static_cast<double>(file_bytes) + 65536.0) return ok_status();
+  return fail(name + ": header says " + std::to_string(width) + "x" + std::to_string(height) +
+              " pixels, more than a " + std::to_string(file_bytes) +
+              "-byte file can hold (corrupt or truncated)");
+}
+
 template <class Pixel>
 std::uint8_t* allocate_pixels(void* context, std::size_t bytes) {
   auto* image = static_cast<Image<Pixel>*>(context);
@@ -53,13 +66,9 @@ Result<Image<Pixel>> decode_png(std::span<const std::uint8_t> bytes, const std::
   }
   // Deflate expands at most ~1032:1, so a header promising far more pixels than the file can
   // hold is corrupt: refuse it before allocating (a flipped IHDR bit could ask for 512 MB).
-  const double raw_bytes = (static_cast<double>(header.width) * channels * (bit_depth / 8) + 1) *
-                           static_cast<double>(header.height);
-  if (raw_bytes > 1100.0 * static_cast<double>(bytes.size()) + 65536.0) {
-    return fail(name + ": header says " + std::to_string(header.width) + "x" +
-                std::to_string(header.height) + " pixels, more than a " +
-                std::to_string(bytes.size()) + "-byte file can hold (corrupt or truncated)");
-  }
+  if (Status s = check_claim(header.width, header.height, channels * bit_depth, bytes.size(), name);
+      !s)
+    return s.take_error();
   Image<Pixel> image;
   try {
     image = Image<Pixel>(static_cast<int>(header.width), static_cast<int>(header.height));
@@ -170,6 +179,16 @@ Result<ImageRgb> decode_jpeg(std::span<const std::uint8_t> bytes, const std::str
 
 }  // namespace
 
+ReadLimit frame_read_limit(int width, int height, int bytes_per_pixel) {
+  ReadLimit limit;
+  limit.bytes = 2 * static_cast<std::size_t>(std::max(width, 0)) *
+                    static_cast<std::size_t>(std::max(height, 0)) *
+                    static_cast<std::size_t>(std::max(bytes_per_pixel, 1)) +
+                (std::size_t{1} << 20);
+  limit.what = "a " + std::to_string(width) + "x" + std::to_string(height) + " frame";
+  return limit;
+}
+
 Result<PngHeader> read_png_header(const std::filesystem::path& path) {
   auto bytes = read_file(path, 64);
   if (!bytes) return bytes.take_error();
@@ -178,12 +197,23 @@ Result<PngHeader> read_png_header(const std::filesystem::path& path) {
   job.size = bytes->size();
   job.header_only = true;
   if (!detail::png_read_job(&job)) return fail(path.string() + ": " + job.message);
+  std::error_code ec;
+  const auto file_bytes = std::filesystem::file_size(path, ec);
+  if (ec) return fail(path.string() + ": " + ec.message());
+  const int channels = job.color_type == 0   ? 1
+                       : job.color_type == 4 ? 2
+                       : job.color_type == 6 ? 4
+                                             : 3;
+  if (Status s =
+          check_claim(job.width, job.height, channels * job.bit_depth, file_bytes, path.string());
+      !s)
+    return s.take_error();
   PngHeader h;
   h.width = static_cast<int>(job.width);
   h.height = static_cast<int>(job.height);
   h.bit_depth = job.bit_depth;
   h.palette = job.color_type == 3;
-  h.channels = job.color_type == 0 ? 1 : job.color_type == 4 ? 2 : job.color_type == 6 ? 4 : 3;
+  h.channels = channels;
   return h;
 }
 
@@ -201,20 +231,20 @@ Result<ImageRgb> decode_rgb(std::span<const std::uint8_t> bytes, const std::stri
   return decode_png<Rgb8>(bytes, name, 8, 3, "8-bit RGB");
 }
 
-Result<Image16> read_png16(const std::filesystem::path& path) {
-  auto bytes = read_file(path);
+Result<Image16> read_png16(const std::filesystem::path& path, const ReadLimit& limit) {
+  auto bytes = read_whole_file(path, limit.bytes, limit.what);
   if (!bytes) return bytes.take_error();
   return decode_png16(*bytes, path.string());
 }
 
-Result<Image8> read_png8(const std::filesystem::path& path) {
-  auto bytes = read_file(path);
+Result<Image8> read_png8(const std::filesystem::path& path, const ReadLimit& limit) {
+  auto bytes = read_whole_file(path, limit.bytes, limit.what);
   if (!bytes) return bytes.take_error();
   return decode_png8(*bytes, path.string());
 }
 
-Result<ImageRgb> read_rgb(const std::filesystem::path& path) {
-  auto bytes = read_file(path);
+Result<ImageRgb> read_rgb(const std::filesystem::path& path, const ReadLimit& limit) {
+  auto bytes = read_whole_file(path, limit.bytes, limit.what);
   if (!bytes) return bytes.take_error();
   return decode_rgb(*bytes, path.string());
 }

@@ -24,20 +24,30 @@ struct PngHeader {
   bool palette = false;
 };
 
-/// Reads only the header (first 33 bytes), e.g. to learn a frame size without decoding.
+/// The most bytes an image file may hold before it is refused unread, and what it is.
+struct ReadLimit {
+  std::size_t bytes = std::size_t{1} << 30;  ///< bytes
+  std::string what = "an image file";        ///< named in the error
+};
+/// The limit for a width x height frame of `bytes_per_pixel`: twice its raw pixels (PNG's
+/// stored blocks and filter bytes add under 1 %) plus 1 MiB for other chunks.
+ReadLimit frame_read_limit(int width, int height, int bytes_per_pixel);
+
+/// Reads only the header (first 33 bytes), e.g. to learn a frame size without decoding; refuses
+/// a header claiming more pixels than the whole file could hold compressed.
 Result<PngHeader> read_png_header(const std::filesystem::path& path);
 
 /// 16-bit single-channel PNG (depth, amplitude).
-Result<Image16> read_png16(const std::filesystem::path& path);
+Result<Image16> read_png16(const std::filesystem::path& path, const ReadLimit& limit = {});
 Status write_png16(const std::filesystem::path& path, const Image16& image);
 
 /// 8-bit single-channel PNG (object-id masks, 8-bit IR).
-Result<Image8> read_png8(const std::filesystem::path& path);
+Result<Image8> read_png8(const std::filesystem::path& path, const ReadLimit& limit = {});
 Status write_png8(const std::filesystem::path& path, const Image8& image);
 
 /// Colour: 8-bit RGB PNG (libpng) or JPEG (.jpg/.jpeg, OpenCV), chosen by the file's
 /// signature, not its name.
-Result<ImageRgb> read_rgb(const std::filesystem::path& path);
+Result<ImageRgb> read_rgb(const std::filesystem::path& path, const ReadLimit& limit = {});
 Status write_rgb_png(const std::filesystem::path& path, const ImageRgb& image);
 
 /// The same decoders on bytes in memory; `name` is used in error messages.

@@ -47,7 +47,8 @@ Result<Frame> read_frame(const RecordingIndex& index, const FrameEntry& entry) {
   frame.index = entry.index;
   frame.t_ms = entry.t_ms;
 
-  auto depth = read_png16(entry.depth);
+  const int w = rig.depth.width, h = rig.depth.height;
+  auto depth = read_png16(entry.depth, frame_read_limit(w, h, 2));
   if (!depth) return depth.take_error();
   if (auto s = check_size(*depth, entry.depth, rig.depth.width, rig.depth.height, "depth_camera");
       !s)
@@ -55,7 +56,7 @@ Result<Frame> read_frame(const RecordingIndex& index, const FrameEntry& entry) {
   frame.depth = std::move(*depth);
 
   if (!entry.amplitude.empty()) {
-    auto amplitude = read_png16(entry.amplitude);
+    auto amplitude = read_png16(entry.amplitude, frame_read_limit(w, h, 2));
     if (!amplitude) return amplitude.take_error();
     if (auto s = check_size(*amplitude, entry.amplitude, rig.depth.width, rig.depth.height,
                             "depth_camera");
@@ -67,7 +68,7 @@ Result<Frame> read_frame(const RecordingIndex& index, const FrameEntry& entry) {
   if (!entry.color.empty()) {
     if (!rig.has_color())
       return fail(entry.color.string() + ": colour image, but the recording has no color_camera");
-    auto color = read_rgb(entry.color);
+    auto color = read_rgb(entry.color, frame_read_limit(rig.color.width, rig.color.height, 3));
     if (!color) return color.take_error();
     if (auto s = check_size(*color, entry.color, rig.color.width, rig.color.height, "color_camera");
         !s)
@@ -79,7 +80,7 @@ Result<Frame> read_frame(const RecordingIndex& index, const FrameEntry& entry) {
     FrameTruth truth;
     if (entry.objects) truth.objects = *entry.objects;
     if (!entry.mask.empty()) {
-      auto mask = read_png8(entry.mask);
+      auto mask = read_png8(entry.mask, frame_read_limit(w, h, 1));
       if (!mask) return mask.take_error();
       if (auto s = check_size(*mask, entry.mask, rig.depth.width, rig.depth.height, "depth_camera");
           !s)
