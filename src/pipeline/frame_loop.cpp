@@ -1,6 +1,7 @@
 #include "pipeline/frame_loop.hpp"
 
 #include <chrono>
+#include <exception>
 #include <thread>
 
 namespace tofnav::pipeline {
@@ -66,27 +67,44 @@ LoopStats run_frame_loop(sensor::FrameSource& source, const FrameHandler& handle
   Mailbox mailbox(options.drop_when_behind);
   const auto stopped = [&] { return stop && stop->load(); };
 
+  std::exception_ptr handler_error;  // thrown by on_error: rethrown on the caller's thread
   std::thread acquisition([&] {
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     std::optional<double> first_t;
-    while (!stopped()) {
-      auto next = source.next();
-      if (!next) break;
-      if (!*next) {
-        ++stats.frames_damaged;
-        if (on_error) on_error(next->error());
-        continue;
+    try {
+      while (!stopped()) {
+        std::optional<Result<sensor::Frame>> next;
+        try {
+          next = source.next();
+        } catch (const std::exception& e) {
+          stats.source_error = std::string("frame source failed: ") + e.what();
+        } catch (...) {
+          stats.source_error = "frame source failed (unknown exception)";
+        }
+        if (!stats.source_error.empty()) {
+          ++stats.frames_damaged;
+          if (on_error) on_error(stats.source_error);
+          break;
+        }
+        if (!next) break;
+        if (!*next) {
+          ++stats.frames_damaged;
+          if (on_error) on_error(next->error());
+          continue;
+        }
+        sensor::Frame frame = std::move(next->value());
+        if (options.realtime) {
+          if (!first_t) first_t = frame.t_ms;
+          const double due_ms = (frame.t_ms - *first_t) / std::max(options.speed, 1e-6);
+          std::this_thread::sleep_until(
+              start + std::chrono::microseconds(static_cast<long long>(due_ms * 1000.0)));
+        }
+        ++stats.frames_read;
+        if (!mailbox.put(std::move(frame), stats)) break;
       }
-      sensor::Frame frame = std::move(next->value());
-      if (options.realtime) {
-        if (!first_t) first_t = frame.t_ms;
-        const double due_ms = (frame.t_ms - *first_t) / std::max(options.speed, 1e-6);
-        std::this_thread::sleep_until(
-            start + std::chrono::microseconds(static_cast<long long>(due_ms * 1000.0)));
-      }
-      ++stats.frames_read;
-      if (!mailbox.put(std::move(frame), stats)) break;
+    } catch (...) {
+      handler_error = std::current_exception();
     }
     mailbox.finish();
   });
@@ -109,6 +127,7 @@ LoopStats run_frame_loop(sensor::FrameSource& source, const FrameHandler& handle
   while (mailbox.take()) {
   }
   acquisition.join();
+  if (handler_error) std::rethrow_exception(handler_error);
   return stats;
 }
 

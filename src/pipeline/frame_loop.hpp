@@ -30,12 +30,15 @@ struct LoopStats {
   int frames_processed = 0;
   int frames_dropped = 0;
   int frames_damaged = 0;  ///< reported by the source and skipped
+  /// Not empty when the source threw: the loop reported it as a damaged frame and stopped.
+  std::string source_error;
 };
 
 /// Called on the processing thread for every frame taken; `dropped_before` counts the frames
 /// dropped since the previous call.
 using FrameHandler = std::function<void(sensor::Frame&& frame, int dropped_before)>;
-/// Called (on the acquisition thread) for each damaged frame the source reports.
+/// Called (on the acquisition thread) for each damaged frame the source reports; an exception
+/// from it stops the loop and is rethrown to the caller of run_frame_loop.
 using ErrorHandler = std::function<void(const std::string& message)>;
 
 /// Runs until the source ends or `stop` becomes true.

@@ -33,6 +33,46 @@ class CountingSource : public sensor::FrameSource {
   int n_, damaged_every_, sleep_us_, i_ = 0;
 };
 
+// A source whose next() throws at frame `throw_at` (a reader bug, bad_alloc, a device error):
+// issue 21 found this aborting navigate through std::terminate on the acquisition thread.
+class ThrowingSource : public CountingSource {
+ public:
+  ThrowingSource(int n, int throw_at) : CountingSource(n), throw_at_(throw_at) {}
+  std::optional<Result<sensor::Frame>> next() override {
+    if (calls_++ == throw_at_) throw std::runtime_error("disk on fire");
+    return CountingSource::next();
+  }
+
+ private:
+  int throw_at_, calls_ = 0;
+};
+
+TEST(FrameLoop, ASourceThatThrowsIsReportedAndStopsTheLoopCleanly) {
+  ThrowingSource source(50, 10);
+  std::vector<int> seen;
+  std::vector<std::string> errors;
+  const LoopStats stats = run_frame_loop(
+      source, [&](sensor::Frame&& f, int) { seen.push_back(f.index); },
+      [&](const std::string& e) { errors.push_back(e); }, LoopOptions{});
+  ASSERT_EQ(seen.size(), 10u);  // the frames before it, all processed
+  EXPECT_EQ(seen.back(), 9);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_NE(errors[0].find("disk on fire"), std::string::npos) << errors[0];
+  EXPECT_EQ(stats.frames_damaged, 1);
+  EXPECT_NE(stats.source_error.find("disk on fire"), std::string::npos) << stats.source_error;
+}
+
+TEST(FrameLoop, AnErrorHandlerThatThrowsStopsTheLoopAndTheErrorReachesTheCaller) {
+  CountingSource source(50, 5);  // frame 4 is damaged
+  int processed = 0;
+  EXPECT_THROW(
+      run_frame_loop(
+          source, [&](sensor::Frame&&, int) { ++processed; },
+          [&](const std::string&) { throw std::runtime_error("journal full"); }, LoopOptions{}),
+      std::runtime_error);
+  EXPECT_LE(processed, 4);
+}
+
 TEST(FrameLoop, WithoutDroppingEveryGoodFrameIsProcessedInOrder) {
   CountingSource source(200, 7);
   std::vector<int> seen, errors_at;
