@@ -8,7 +8,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+
+#include <sys/wait.h>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -91,6 +94,33 @@ TEST(TrackCommand, ReportsTheReferenceAndTheImpactorRelativeToIt) {
   EXPECT_LE(r["reference_rotation_error_deg"]["rms"].get<double>(), 0.3);
   EXPECT_LE(r["reference_translation_error_mm"]["rms"].get<double>(), 1.0);
   EXPECT_GE(r["reference_tracking_frames"].get<int>(), 6);
+}
+
+// Issue 21: track exited 0 when every frame was damaged (nothing tracked, nothing said by the
+// exit code).
+TEST(TrackCommand, ExitsNonZeroWhenNoFrameCouldBeRead) {
+  const fs::path dir = test::scratch_dir("track");
+  const std::string exe = TOFNAV_EXE;
+  const fs::path rec = dir / "rec";
+  const std::string simulate = exe + " simulate --scene handheld --preset pmd-224 --frames 3 " +
+                               "--no-noise --no-color --seed 3 -o " + rec.string() +
+                               " > /dev/null 2>&1";
+  ASSERT_EQ(std::system(simulate.c_str()), 0) << simulate;
+  int damaged = 0;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(rec)) {
+    if (e.path().parent_path().filename() != "depth") continue;
+    std::ofstream(e.path(), std::ios::trunc) << "not a png";
+    ++damaged;
+  }
+  ASSERT_EQ(damaged, 3);
+  const std::string track =
+      exe + " track " + rec.string() + " > /dev/null 2> " + (dir / "err").string();
+  const int status = std::system(track.c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_NE(WEXITSTATUS(status), 0);
+  std::ifstream err(dir / "err");
+  const std::string text((std::istreambuf_iterator<char>(err)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("no frame could be read (3 damaged)"), std::string::npos) << text;
 }
 
 // `track --calibration RIG.json`: calibrate the distance error as docs/calibration.md says

@@ -158,6 +158,9 @@ int run(const Options& o) {
   const pose::EvaluationReport rep = evaluation.report();
   std::fprintf(stderr, "track: %d frames (%d damaged), %d verified, median %.1f ms/frame\n", frames,
                damaged, rep.verified, rep.ms_median);
+  if (frames == 0)
+    throw CommandError{o.dir + ": no frame could be read (" + std::to_string(damaged) +
+                       " damaged)"};
   if (!o.report.empty()) {
     if (!any_truth) {
       throw CommandError{o.dir + ": no ground truth for \"impactor\" in the recording; no report"};
