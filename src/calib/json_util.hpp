@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_parse.hpp"
 #include "core/result.hpp"
 
 namespace tofnav::calib::detail {
@@ -53,6 +54,9 @@ inline int get_int(const nlohmann::json& v, const std::string& where, int min, i
     field_error(where, std::string("expected an integer, got ") + v.type_name());
   }
   const long long x = v.get<long long>();
+  if (v.is_number_unsigned() && v.get<unsigned long long>() > static_cast<unsigned long long>(max))
+    field_error(where, "must be in [" + std::to_string(min) + ", " + std::to_string(max) +
+                           "], got " + v.dump());
   if (x < min || x > max) {
     field_error(where, "must be in [" + std::to_string(min) + ", " + std::to_string(max) +
                            "], got " + std::to_string(x));
@@ -70,9 +74,8 @@ inline std::string get_string(const nlohmann::json& v, const std::string& where)
 template <class T, class Parse>
 Result<T> parse_json_text(std::string_view text, const std::string& origin, Parse&& parse) {
   nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  if (JsonParseError e; !parse_json_named(text, j, e)) {
+    if (e.out_of_range) return fail(origin + ": " + e.message());
     return fail(origin + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
   }
   try {

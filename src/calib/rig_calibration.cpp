@@ -172,11 +172,13 @@ std::string camera_json(const camera::PinholeCamera& camera) {
 }
 
 Result<camera::PinholeCamera> parse_camera(std::string_view text, const std::string& origin) {
-  try {
-    const auto j = nlohmann::json::parse(text);
-    return get_camera(j.contains("camera") ? j["camera"] : j, j.contains("camera") ? "camera" : "");
-  } catch (const nlohmann::json::parse_error& e) {
+  nlohmann::json j;
+  if (JsonParseError e; !parse_json_named(text, j, e)) {
+    if (e.out_of_range) return fail(origin + ": " + e.message());
     return fail(origin + ": not valid JSON (byte " + std::to_string(e.byte) + ")");
+  }
+  try {
+    return get_camera(j.contains("camera") ? j["camera"] : j, j.contains("camera") ? "camera" : "");
   } catch (const detail::FieldError& e) {
     return fail(origin + ": " + e.message);
   }

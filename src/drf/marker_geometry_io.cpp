@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_parse.hpp"
+
 namespace tofnav::drf {
 namespace {
 
@@ -54,10 +56,9 @@ bool parse_double(std::string_view text, double& out) {
 Result<MarkerGeometry> parse_marker_geometry_json(std::string_view text,
                                                   const std::string& source) {
   json doc;
-  try {
-    doc = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    return fail(source + ": byte " + std::to_string(e.byte) + ": invalid JSON (" + e.what() + ")");
+  if (JsonParseError e; !parse_json_named(text, doc, e)) {
+    if (e.out_of_range) return fail(source + ": " + e.message());
+    return fail(source + ": byte " + std::to_string(e.byte) + ": invalid JSON (" + e.problem + ")");
   }
   if (!doc.is_object()) return fail(source + ": expected a JSON object");
   MarkerGeometry g;

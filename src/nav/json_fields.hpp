@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "core/json_parse.hpp"
 #include "core/result.hpp"
 
 namespace tofnav::nav::json_fields {
@@ -51,6 +52,8 @@ inline double number(const json& v, const std::string& field) {
 
 inline long long integer(const json& v, const std::string& field) {
   if (!v.is_number_integer()) throw FieldError{field, "expected an integer"};
+  if (v.is_number_unsigned() && v.get<unsigned long long>() > 9223372036854775807ull)
+    throw FieldError{field, "integer out of range"};
   return v.get<long long>();
 }
 
@@ -85,11 +88,12 @@ inline double number_or(const json& v, const std::string& parent, const std::str
 
 /// Parses `text`; a syntax error names the byte offset.
 inline json parse(const std::string& text) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw FieldError{"", "invalid JSON at byte " + std::to_string(e.byte)};
-  }
+  json root;
+  JsonParseError e;
+  if (parse_json_named(text, root, e)) return root;
+  if (e.out_of_range)
+    throw FieldError{e.field, e.problem + " (byte " + std::to_string(e.byte) + ")"};
+  throw FieldError{"", "invalid JSON at byte " + std::to_string(e.byte)};
 }
 
 /// "<where>: field <f>: <problem>" or "<where>: <problem>" for whole-document problems.

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include "core/json_parse.hpp"
 #include "geometry/rigid.hpp"
 
 namespace tofnav::sensor::detail {
@@ -18,18 +19,10 @@ std::string join(const std::string& where, std::string_view key) {
 }
 
 json parse_json(std::string_view text) {
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // e.what() is "[json.exception.parse_error.101] parse error at line L, column C: ...".
-    std::string what = e.what();
-    if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw FieldError{"byte " + std::to_string(e.byte) + ": " + what};
-  } catch (const json::exception& e) {  // e.g. out_of_range.406, a number overflow
-    std::string what = e.what();
-    if (const auto p = what.find("] "); p != std::string::npos) what = what.substr(p + 2);
-    throw FieldError{what};
-  }
+  json root;
+  JsonParseError error;
+  if (!parse_json_named(text, root, error)) throw FieldError{error.message()};
+  return root;
 }
 
 const json& require(const json& object, std::string_view key, const std::string& where) {

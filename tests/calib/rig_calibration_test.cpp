@@ -123,5 +123,26 @@ TEST(CalibratedSource, ReplacesTheRigAndCorrectsDepth) {
   EXPECT_NE(bad.error().find("32x48"), std::string::npos) << bad.error();
 }
 
+// Issue 21: 1e999 escaped nlohmann's parser as out_of_range ("internal error" in the app); an
+// integer beyond long long read back as a negative number.
+TEST(RigCalibration, NumbersOutOfRangeAreErrorsNamingTheirField) {
+  const std::string good = rig_calibration_json(sample());
+  const struct {
+    std::string from, to, expected;
+  } cases[] = {
+      {"\"fx\": 50", "\"fx\": 1e999", "rig.json: field depth.fx: number 1e999 is out of range"},
+      {"\"width\": 128", "\"width\": 18446744073709551615", "rig.json: color.width: must be in"}};
+  for (const auto& c : cases) {
+    std::string text = good;
+    const auto at = text.find(c.from);
+    ASSERT_NE(at, std::string::npos) << c.from;
+    text.replace(at, c.from.size(), c.to);
+    const auto r = parse_rig_calibration(text, "rig.json");
+    ASSERT_FALSE(r.ok()) << c.to;
+    EXPECT_NE(r.error().find(c.expected), std::string::npos) << r.error();
+    EXPECT_EQ(r.error().find("got -1"), std::string::npos) << r.error();
+  }
+}
+
 }  // namespace
 }  // namespace tofnav::calib

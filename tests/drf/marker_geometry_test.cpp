@@ -217,5 +217,25 @@ TEST(MarkerGeometryFuzz, TruncatedAndBitFlipped) {
   }
 }
 
+// Issue 21: 1e999 escaped nlohmann's parser as out_of_range ("internal error" in the app).
+TEST(MarkerGeometry, ANumberOutOfRangeIsAnErrorNamingItsField) {
+  const std::string good =
+      R"({"name": "t", "sphere_diameter_mm": 11.5, "markers": [[0, 0, 0], [50, 0, 0], [0, 60, 0]]})";
+  ASSERT_TRUE(parse_marker_geometry_json(good, "t.json").ok());
+  const struct {
+    std::string from, to, field;
+  } cases[] = {{"11.5", "1e999", "sphere_diameter_mm"},
+               {"[50, 0, 0]", "[50, -1e999, 0]", "markers[1][1]"}};
+  for (const auto& c : cases) {
+    std::string text = good;
+    text.replace(text.find(c.from), c.from.size(), c.to);
+    const auto r = parse_marker_geometry_json(text, "t.json");
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_NE(r.error().find("t.json: field " + c.field + ": number "), std::string::npos)
+        << r.error();
+    EXPECT_NE(r.error().find("is out of range"), std::string::npos) << r.error();
+  }
+}
+
 }  // namespace
 }  // namespace tofnav::drf

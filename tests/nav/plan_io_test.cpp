@@ -2,6 +2,7 @@
 
 #include <fstream>
 #include <random>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -117,6 +118,22 @@ TEST(Plan, TruncatedAndBitFlippedPlansNeverCrash) {
     }
   }
   EXPECT_GT(errors, 100);
+}
+
+// Issue 21: 1e999 escaped nlohmann's parser as out_of_range ("internal error" in the app).
+TEST(Plan, ANumberOutOfRangeIsAnErrorNamingItsField) {
+  for (const auto& [from, to, field] :
+       {std::tuple<std::string, std::string, std::string>{"42", "1e999",
+                                                          "target.radiographic_inclination_deg"},
+        {"[-80, -30, -75]", "[-80, -30, -1e400]", "hip_centre[2]"}}) {
+    std::string text = kPlan;
+    text.replace(text.find(from), from.size(), to);
+    const auto p = parse_plan(text, "p.json");
+    ASSERT_FALSE(p.ok()) << text;
+    EXPECT_NE(p.error().find("p.json: field " + field + ": number "), std::string::npos)
+        << p.error();
+    EXPECT_NE(p.error().find("is out of range"), std::string::npos) << p.error();
+  }
 }
 
 }  // namespace

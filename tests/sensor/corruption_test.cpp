@@ -279,5 +279,17 @@ TEST(Corruption, MissingModelIsNotedNotFatal) {
   EXPECT_TRUE((*source)->read(0));
 }
 
+// Issue 21: 1e999 gave nlohmann's "number overflow" without saying where.
+TEST(Corruption, ANumberOutOfRangeIsAnOpenErrorNamingItsField) {
+  const auto dir = make_recording("r");
+  std::string text = test::file_text(dir / "recording.json");
+  json j = json::parse(text);
+  j["frames"][1]["t_ms"] = 12345.5;
+  text = j.dump(1);
+  text.replace(text.find("12345.5"), 7, "1e999");
+  test::put_text(dir / "recording.json", text);
+  expect_open_error(dir, {"recording.json: field frames[1].t_ms: number 1e999 is out of range"});
+}
+
 }  // namespace
 }  // namespace tofnav::sensor
