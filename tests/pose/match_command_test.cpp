@@ -57,5 +57,20 @@ TEST(MatchCommand, HelpAndFailures) {
   EXPECT_NE(bad_unit.out.find("unit"), std::string::npos) << bad_unit.out;
 }
 
+// Issue 21: --inlier-mm nan and --iterations -5 were taken as given.
+TEST(MatchCommand, OptionsOutOfTheirRangeAreRefusedNamingTheOption) {
+  const auto model = test::data_file("pcl-milk-recognition/milk.pcd").string();
+  for (const auto& [args, option] :
+       {std::pair<std::string, std::string>{"--inlier-mm nan", "--inlier-mm"},
+        {"--inlier-mm -1", "--inlier-mm"},
+        {"--inlier-mm inf", "--inlier-mm"},
+        {"--iterations -5", "--iterations"},
+        {"--viewpoint 0 nan 0", "--viewpoint"}}) {
+    const CommandRun r = run_match(model + " " + model + " " + args);
+    EXPECT_EQ(r.exit_code, 1) << args << ": " << r.out;
+    EXPECT_NE(r.out.find(option + " must be"), std::string::npos) << args << ": " << r.out;
+  }
+}
+
 }  // namespace
 }  // namespace tofnav

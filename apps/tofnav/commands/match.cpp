@@ -81,7 +81,20 @@ geometry::Mesh load(const std::string& path) {
   return std::move(*m);
 }
 
+// Options out of their range, refused before any file is read.
+void check_options(const Options& o) {
+  if (!(std::isfinite(o.inlier_mm) && o.inlier_mm > 0))
+    throw CommandError{"--inlier-mm must be a positive number of mm (got " +
+                       std::to_string(o.inlier_mm) + ")"};
+  if (o.iterations < 0)
+    throw CommandError{"--iterations must be 0 (the default) or more (got " +
+                       std::to_string(o.iterations) + ")"};
+  for (double v : o.viewpoint)
+    if (!std::isfinite(v)) throw CommandError{"--viewpoint must be three finite numbers"};
+}
+
 int run(const Options& o) {
+  check_options(o);
   std::optional<Eigen::Isometry3d> truth;  // in the files' units; checked before the work
   if (!o.truth.empty()) truth = parse_truth(o.truth);
   const geometry::Mesh model = load(o.model);
