@@ -9,6 +9,6 @@ tofnav_add_module(nav
 # nav_io: the edge of nav -- session journal (SQLite), sessions, plan import, export, report.
 tofnav_add_module(nav_io
   SOURCES journal.cpp journal_codec.cpp session.cpp plan_io.cpp session_export.cpp report.cpp
-          run_process.cpp gnuplot.cpp
+          run_process.cpp gnuplot.cpp journal_check.cpp
   DEPS tofnav::nav
   PRIVATE_DEPS SQLite::SQLite3 nlohmann_json::nlohmann_json)

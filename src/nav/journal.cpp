@@ -1,5 +1,7 @@
 #include "nav/journal.hpp"
 
+#include "nav/journal_check.hpp"
+
 #include <sqlite3.h>
 
 #include <chrono>
@@ -221,6 +223,13 @@ Result<Journal> Journal::open(const std::filesystem::path& path, Mode mode) {
   }
   if (std::filesystem::is_directory(path, ec))
     return fail(j.where("is a directory, not a journal"));
+  // Another application's file is recognised through a read-only connection first: nothing
+  // (WAL switch, schema) is written to a file that is not a tofnav journal.
+  if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0) {
+    const detail::JournalIdentity ours{kApplicationId, kJournalSchemaVersion, kSchema};
+    if (Status s = detail::check_journal_file(path, ours, mode == Mode::write); !s)
+      return s.take_error();
+  }
   const int flags = SQLITE_OPEN_READWRITE | (mode == Mode::write ? SQLITE_OPEN_CREATE : 0);
   int rc = sqlite3_open_v2(path.c_str(), &j.db_, flags, nullptr);
   if (rc != SQLITE_OK) return fail(j.where(describe(j.db_, rc)));

@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -155,6 +156,46 @@ TEST(Journal, WrongFilesGiveClearErrors) {
   EXPECT_NE(Journal::open(dir / "empty.db", Journal::Mode::read).error().find("empty file"),
             std::string::npos);
   EXPECT_TRUE(Journal::open(dir / "empty.db", Journal::Mode::write).ok());
+}
+
+std::string bytes_of(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Issue 21: opening another application's SQLite file switched it to WAL (and so rewrote its
+// header) before refusing it. Nothing is written to a file that is not ours.
+TEST(Journal, AForeignDatabaseIsRefusedAndLeftByteForByteUnchanged) {
+  const fs::path dir = tofnav::test::scratch_dir("journal");
+  const struct {
+    const char* name;
+    const char* sql;
+    const char* expected;
+  } foreign[] = {
+      {"other.db", "CREATE TABLE t(x); INSERT INTO t VALUES(1); PRAGMA application_id=42;",
+       "application_id 0x0000002a"},
+      {"plain.db", "CREATE TABLE notes(id INTEGER PRIMARY KEY, text TEXT);",
+       "application_id 0x00000000"},
+      // Our id and version, another application's tables.
+      {"lookalike.db",
+       "CREATE TABLE sessions(x); PRAGMA application_id=1952869994; PRAGMA user_version=1;",
+       "not the tofnav journal schema"},
+  };
+  for (const auto& f : foreign) {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open((dir / f.name).c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, f.sql, nullptr, nullptr, nullptr), SQLITE_OK) << f.name;
+    sqlite3_close(db);
+    const std::string before = bytes_of(dir / f.name);
+    for (auto mode : {Journal::Mode::write, Journal::Mode::read}) {
+      const auto r = Journal::open(dir / f.name, mode);
+      ASSERT_FALSE(r.ok()) << f.name;
+      EXPECT_NE(r.error().find(f.expected), std::string::npos) << r.error();
+    }
+    EXPECT_EQ(bytes_of(dir / f.name), before) << f.name << " was changed";
+    EXPECT_FALSE(fs::exists(dir / (std::string(f.name) + "-wal"))) << f.name;
+    EXPECT_FALSE(fs::exists(dir / (std::string(f.name) + "-shm"))) << f.name;
+  }
 }
 
 /// Reads everything; returns the error or "".
