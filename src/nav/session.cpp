@@ -31,7 +31,19 @@ Result<Session> Session::create(const std::filesystem::path& path, const Session
   return s;
 }
 
-Result<Session> Session::resume(const std::filesystem::path& path, std::optional<std::int64_t> id) {
+std::string source_with_content(const std::string& description, const std::string& content_id) {
+  return content_id.empty() ? description : description + " [content " + content_id + "]";
+}
+
+std::string content_of_source(const std::string& source) {
+  const std::string open = " [content ";
+  const auto at = source.rfind(open);
+  if (at == std::string::npos || source.back() != ']') return "";
+  return source.substr(at + open.size(), source.size() - 1 - at - open.size());
+}
+
+Result<Session> Session::resume(const std::filesystem::path& path, std::optional<std::int64_t> id,
+                                const std::string& content_id) {
   Result<Journal> journal = Journal::open(path, Journal::Mode::write);
   if (!journal) return journal.take_error();
   Result<std::vector<SessionInfo>> sessions = journal->sessions();
@@ -48,6 +60,13 @@ Result<Session> Session::resume(const std::filesystem::path& path, std::optional
   if (chosen->finished_utc) {
     return fail(path.string() + ": session " + std::to_string(chosen->id) + " is finished (at " +
                 *chosen->finished_utc + ")");
+  }
+  if (!content_id.empty() && content_of_source(chosen->source) != content_id) {
+    const std::string recorded = content_of_source(chosen->source);
+    return fail(path.string() + ": session " + std::to_string(chosen->id) +
+                " was recorded from another source (" +
+                (recorded.empty() ? "no content id" : "content " + recorded) + ", this one " +
+                content_id + "): start a new session instead of resuming it");
   }
   Result<SessionRecord> record = journal->read_session(chosen->id);
   if (!record) return record.take_error();

@@ -58,14 +58,23 @@ struct ResumePoint {
   Phase phase = Phase::setup;
 };
 
+/// A session's source as journaled: the description, and the content id when there is one
+/// ("recording /data/x [content 0123456789abcdef]").
+std::string source_with_content(const std::string& description, const std::string& content_id);
+/// The content id in a journaled source, or "".
+std::string content_of_source(const std::string& source);
+
 class Session {
  public:
   /// A new session in `journal` (the file is created if missing).
   static Result<Session> create(const std::filesystem::path& journal, const SessionSetup& setup,
                                 const std::string& source);
-  /// The last unfinished session in `journal`, or session `id`.
+  /// The last unfinished session in `journal`, or session `id`. With `content_id` (the
+  /// source's sensor::SourceInfo::content_id) a session recorded from another source, or from
+  /// one without a content id, is refused: the journal's frames would not be these.
   static Result<Session> resume(const std::filesystem::path& journal,
-                                std::optional<std::int64_t> id = std::nullopt);
+                                std::optional<std::int64_t> id = std::nullopt,
+                                const std::string& content_id = "");
 
   Session(Session&&) = default;
   Session& operator=(Session&&) = default;

@@ -68,8 +68,10 @@ Result<NavigationRun> NavigationRun::start(const NavigationRunOptions& given) {
     }
   }
   Result<nav::Session> session =
-      options.resume ? nav::Session::resume(options.journal)
-                     : nav::Session::create(options.journal, options.setup, options.source);
+      options.resume
+          ? nav::Session::resume(options.journal, std::nullopt, options.source_content)
+          : nav::Session::create(options.journal, options.setup,
+                                 nav::source_with_content(options.source, options.source_content));
   if (!session) return session.take_error();
   return NavigationRun(std::move(*session), options);
 }

@@ -45,7 +45,10 @@ struct NavigationRunOptions {
   bool resume = false;               ///< continue the journal's unfinished session
   nav::SessionSetup setup;           ///< side, target, checks (new sessions)
   std::string source;                ///< description journaled with a new session
-  std::string pointer = "pointer";   ///< marker tool that digitises
+  /// The source's sensor::SourceInfo::content_id: journaled with a new session; resume
+  /// refuses a session journaled with another.
+  std::string source_content;
+  std::string pointer = "pointer";  ///< marker tool that digitises
   /// Landmarks imported from a plan (reference-frame coordinates) instead of digitised: no
   /// pointer is needed (setup.use_pointer is set false).
   std::optional<nav::Plan> plan;

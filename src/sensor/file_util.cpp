@@ -97,6 +97,17 @@ Result<std::string> read_text_file(const std::filesystem::path& path, std::size_
   return std::string(bytes->begin(), bytes->end());
 }
 
+std::uint64_t fnv1a64(std::span<const std::uint8_t> bytes, std::uint64_t hash) {
+  for (std::uint8_t b : bytes) hash = (hash ^ b) * 0x100000001b3ull;
+  return hash;
+}
+
+std::string hex64(std::uint64_t v) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(v));
+  return text;
+}
+
 Status write_file(const std::filesystem::path& path, std::span<const std::uint8_t> bytes) {
   File f(std::fopen(path.c_str(), "wb"));
   if (!f) return fail(path.string() + ": cannot create (" + reason() + ")");

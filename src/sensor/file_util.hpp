@@ -26,6 +26,11 @@ Result<std::vector<std::uint8_t>> read_whole_file(const std::filesystem::path& p
 Result<std::string> read_text_file(const std::filesystem::path& path,
                                    std::size_t limit_bytes = std::size_t{256} << 20);
 
+/// FNV-1a 64 of `bytes`, continuing from `hash` (start: kFnvOffset); content ids of recordings.
+constexpr std::uint64_t kFnvOffset = 0xcbf29ce484222325ull;
+std::uint64_t fnv1a64(std::span<const std::uint8_t> bytes, std::uint64_t hash = kFnvOffset);
+std::string hex64(std::uint64_t v);
+
 Status write_file(const std::filesystem::path& path, std::span<const std::uint8_t> bytes);
 /// Writes `path.tmp` then renames it over `path`: readers see the old or the new file, whole.
 Status write_file_atomic(const std::filesystem::path& path, std::string_view text);

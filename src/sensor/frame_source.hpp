@@ -18,6 +18,9 @@ struct SourceInfo {
   std::map<int, std::string> mask_ids;  ///< mask pixel value -> object name
   std::optional<int> frame_count;       ///< when known in advance
   std::string description;              ///< e.g. "recording /data/lab-700", "simulator: lab"
+  /// Identifies a recording by its content, not its path: FNV-1a 64 of recording.json and the
+  /// first frame's depth file, as 16 hex digits ("" for sources that have none).
+  std::string content_id;
   /// Meshes of the objects in view, by object name ("impactor" -> ".../models/impactor.ply").
   /// A recording reader gives absolute paths; a writer copies each file into the recording.
   std::map<std::string, std::filesystem::path> models;

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "sensor/file_util.hpp"
+#include "sensor/image_io.hpp"
 #include "sensor/json_fields.hpp"
 #include "sensor/recording.hpp"
 #include "sensor/recording_index.hpp"
@@ -249,6 +250,21 @@ void note_missing_files(RecordingIndex& index) {
   }
 }
 
+/// recording.json's text and the first readable frame's depth file (its bytes, not its name).
+std::string content_id(const std::string& header_text, const RecordingIndex& index) {
+  const auto* text = reinterpret_cast<const std::uint8_t*>(header_text.data());
+  std::uint64_t hash = fnv1a64({text, header_text.size()});
+  for (const FrameEntry& e : index.frames) {
+    if (!e.problem.empty()) continue;
+    const auto& cam = index.info.rig.depth;
+    const ReadLimit limit = frame_read_limit(cam.width, cam.height, 2);
+    if (auto bytes = read_whole_file(e.depth, limit.bytes, limit.what))
+      hash = fnv1a64(*bytes, hash);
+    break;
+  }
+  return hex64(hash);
+}
+
 }  // namespace
 
 Result<std::unique_ptr<RecordingSource>> open_recording(const std::filesystem::path& dir) {
@@ -272,6 +288,7 @@ Result<std::unique_ptr<RecordingSource>> open_recording(const std::filesystem::p
     return fail((dir / "groundtruth.jsonl").string() + ": " + error.what());
   }
   note_missing_files(*index);
+  index->info.content_id = content_id(*text, *index);
   return std::make_unique<RecordingSource>(std::move(index));
 }
 

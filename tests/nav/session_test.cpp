@@ -116,6 +116,35 @@ TEST(Session, ResumeReplaysThePhaseAndShowsTheLastReadingAsStale) {
   ASSERT_TRUE(r->finish(dir / "report", no_plots).ok());
 }
 
+// Issue 21: --resume continued a session over frames of another recording. The recording is
+// identified by its content (sensor::SourceInfo::content_id), not its path.
+TEST(Session, ResumeRefusesASessionRecordedFromAnotherSource) {
+  const fs::path dir = tofnav::test::scratch_dir("session");
+  {
+    Result<Session> s = Session::create(dir / "s.db", writer::setup(),
+                                        source_with_content("recording /a", "00000000000000aa"));
+    ASSERT_TRUE(s.ok()) << s.error();
+    EXPECT_EQ(s->source(), "recording /a [content 00000000000000aa]");
+  }
+  const Result<Session> other = Session::resume(dir / "s.db", std::nullopt, "00000000000000bb");
+  ASSERT_FALSE(other.ok());
+  EXPECT_NE(other.error().find("recorded from another source (content 00000000000000aa, this one "
+                               "00000000000000bb)"),
+            std::string::npos)
+      << other.error();
+  const Result<Session> same = Session::resume(dir / "s.db", std::nullopt, "00000000000000aa");
+  EXPECT_TRUE(same.ok()) << same.error();
+}
+
+TEST(Session, ResumeWithAContentIdRefusesASessionJournaledWithoutOne) {
+  const fs::path dir = tofnav::test::scratch_dir("session");
+  { Session s = navigating(dir / "s.db", 3); }
+  const Result<Session> r = Session::resume(dir / "s.db", std::nullopt, "00000000000000aa");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().find("(no content id, this one 00000000000000aa)"), std::string::npos)
+      << r.error();
+}
+
 TEST(Session, RefusalsAreJournaledAndReturned) {
   const fs::path dir = tofnav::test::scratch_dir("session");
   Result<Session> s = Session::create(dir / "s.db", writer::setup(), "refusals");

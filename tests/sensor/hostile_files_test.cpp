@@ -156,5 +156,29 @@ TEST(HostileFiles, APngFolderWhoseSmallFileClaimsAHugeFrameIsRefusedBeforeTheLen
       << source.error();
 }
 
+// --resume identifies the recording by its content: the same bytes in another folder are the
+// same recording; another first frame (or another recording.json) is not.
+TEST(HostileFiles, ARecordingIsIdentifiedByItsContentNotItsPath) {
+  const auto a = make_recording("content-a");
+  const auto moved = test::scratch_dir("content-moved");
+  fs::remove_all(moved);
+  fs::copy(a, moved, fs::copy_options::recursive);
+  const auto b = make_recording("content-b");
+  {
+    auto bytes = test::file_bytes(b / "depth/000000.png");  // same size, one pixel changed
+    Image16 depth = *decode_png16(bytes, "d");
+    depth(3, 3) ^= 1;
+    ASSERT_TRUE(write_png16(b / "depth/000000.png", depth));
+  }
+  const auto id = [](const fs::path& dir) {
+    auto s = open_recording(dir);
+    EXPECT_TRUE(s) << s.error();
+    return s ? (*s)->info().content_id : std::string();
+  };
+  EXPECT_EQ(id(a).size(), 16u);
+  EXPECT_EQ(id(a), id(moved));
+  EXPECT_NE(id(a), id(b));
+}
+
 }  // namespace
 }  // namespace tofnav::sensor
