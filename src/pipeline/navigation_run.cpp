@@ -109,6 +109,7 @@ void NavigationRun::frame_error(int index, const std::string& message) {
   const nlohmann::json detail = {{"message", message}};
   if (Result<std::int64_t> r = session_.note("frame_error", detail.dump(), index); !r) {
     error_ = r.error();
+    stop_->store(true);
   }
 }
 
@@ -124,6 +125,10 @@ void NavigationRun::consume(const FrameResult& r) {
   if (stage_ == Stage::digitise) digitise(r, report);
   if (stage_ == Stage::navigate && session_.phase() == Phase::navigation) navigate(r, report);
   report.phase = session_.phase();
+  if (error_) {  // failed in this frame: say so now, and stop
+    report.journal_error = *error_;
+    stop_->store(true);
+  }
   if (on_frame_) on_frame_(report);
 }
 

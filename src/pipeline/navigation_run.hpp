@@ -21,11 +21,13 @@
 // the trackers, and every step the journal already holds (tool check, captures, registration,
 // measurements up to ResumePoint::last_frame) is skipped instead of journaled twice.
 
+#include <atomic>
 #include <cstdint>
 #include <deque>
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,6 +72,10 @@ struct NavigationFrameReport {
   std::vector<std::pair<std::int64_t, std::string>> acks;
   std::optional<nav::CupAngles> truth;  ///< true angles of the impactor, when known
   const FrameResult* result = nullptr;
+  /// Set in the frame whose journal write failed (`acks` lists what was journaled before the
+  /// failure): the run has stopped (NavigationRun::error(), stop_flag()) and reports no further
+  /// frames.
+  std::string journal_error;
 };
 
 struct AngleErrors {
@@ -100,6 +106,9 @@ class NavigationRun final : public ResultSink {
   void frame_error(int index, const std::string& message) override;
   /// The first journal error (a run cannot go on without its journal).
   const std::optional<std::string>& error() const { return error_; }
+  /// True from the first journal error on: pass it to run_frame_loop as its stop flag so that
+  /// the stream ends at once.
+  const std::atomic<bool>* stop_flag() const { return stop_.get(); }
   void on_frame(std::function<void(const NavigationFrameReport&)> callback) {
     on_frame_ = std::move(callback);
   }
@@ -122,6 +131,7 @@ class NavigationRun final : public ResultSink {
   nav::Session session_;
   NavigationRunOptions options_;
   std::optional<std::string> error_;
+  std::unique_ptr<std::atomic<bool>> stop_ = std::make_unique<std::atomic<bool>>(false);
   Stage stage_ = Stage::tools;
   std::function<void(const NavigationFrameReport&)> on_frame_;
   // Tool check.

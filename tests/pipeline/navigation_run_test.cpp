@@ -4,6 +4,9 @@
 // once (also across a resume), and give the cup angles of the truth.
 #include "pipeline/navigation_run.hpp"
 
+#include <sys/resource.h>
+
+#include <csignal>
 #include <filesystem>
 #include <numbers>
 
@@ -197,6 +200,63 @@ TEST(NavigationRun, GoesThroughTheWorkflowAndMeasuresTheTrueAngles) {
   EXPECT_EQ(j.events.at("navigation_started"), 1);
   EXPECT_EQ(j.events.at("final_recorded"), 1);
   EXPECT_TRUE(fs::exists(report));
+}
+
+// Lowers the file size limit (as `ulimit -f` does) to 1 byte while it lives: every write that
+// extends the journal fails with EFBIG (SIGXFSZ ignored meanwhile).
+class FileSizeLimit {
+ public:
+  FileSizeLimit() {
+    getrlimit(RLIMIT_FSIZE, &saved_);
+    old_handler_ = std::signal(SIGXFSZ, SIG_IGN);
+    rlimit tight = saved_;
+    tight.rlim_cur = 1;
+    setrlimit(RLIMIT_FSIZE, &tight);
+  }
+  ~FileSizeLimit() {
+    setrlimit(RLIMIT_FSIZE, &saved_);
+    std::signal(SIGXFSZ, old_handler_);
+  }
+
+ private:
+  rlimit saved_{};
+  void (*old_handler_)(int) = nullptr;
+};
+
+// Issue 21: after a journal write error the run emitted nothing more and said so only when the
+// stream ended. The frame whose write failed says so, and the stop flag ends the stream.
+TEST(NavigationRun, AJournalWriteErrorSurfacesInItsFrameAndStopsTheRun) {
+  const Scene scene;
+  const fs::path dir = fresh_dir("journal-error");
+  auto run = NavigationRun::start(options(dir));
+  ASSERT_TRUE(run) << run.error();
+  std::vector<NavigationFrameReport> reports;
+  run->on_frame([&](const NavigationFrameReport& f) { reports.push_back(f); });
+  ASSERT_NE(run->stop_flag(), nullptr);
+  std::size_t k = 0;
+  for (; k < scene.frames.size() && run->session().phase() != nav::Phase::navigation; ++k)
+    run->consume(scene.frames[k]);
+  ASSERT_EQ(run->session().phase(), nav::Phase::navigation);
+  ASSERT_TRUE(reports.back().journal_error.empty());
+  EXPECT_FALSE(run->stop_flag()->load());
+  const std::size_t before = reports.size();
+  {
+    const FileSizeLimit full;
+    run->consume(scene.frames[k]);
+  }
+  ASSERT_EQ(reports.size(), before + 1) << "the failing frame is reported";
+  const NavigationFrameReport& failed = reports.back();
+  EXPECT_EQ(failed.index, scene.frames[k].index);
+  EXPECT_NE(failed.journal_error.find("session.db"), std::string::npos) << failed.journal_error;
+  EXPECT_EQ(failed.seq, 0);  // nothing acknowledged
+  ASSERT_TRUE(run->error());
+  EXPECT_EQ(*run->error(), failed.journal_error);
+  EXPECT_TRUE(run->stop_flag()->load());
+  run->consume(scene.frames[k + 1]);  // a frame the loop still had: not journaled, not shown
+  EXPECT_EQ(reports.size(), before + 1);
+  const auto summary = run->finish();
+  ASSERT_FALSE(summary);
+  EXPECT_NE(summary.error().find("session.db"), std::string::npos) << summary.error();
 }
 
 TEST(NavigationRun, ResumeAfterAStopAnywhereJournalsEachStepOnce) {
