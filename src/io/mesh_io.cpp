@@ -15,6 +15,9 @@ Result<std::string> read_file_bytes(const std::filesystem::path& path) {
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) return fail(name + ": no such file");
   if (!std::filesystem::is_regular_file(status)) return fail(name + ": not a regular file");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxMeshFileBytes)
+    return fail(name + ": " + std::to_string(size) + " bytes, larger than the " +
+                std::to_string(kMaxMeshFileBytes >> 20) + " MiB a mesh file may be");
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(name.c_str(), "rb"),
                                                        &std::fclose);
   if (!file) return fail(name + ": cannot open for reading");

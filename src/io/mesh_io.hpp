@@ -23,6 +23,7 @@
 //   the zero padding PCL writes).
 
 #include <array>
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -69,6 +70,10 @@ Result<geometry::Mesh> parse_vtk(std::string_view bytes, std::string_view name);
 Result<PcdCloud> parse_pcd(std::string_view bytes, std::string_view name);
 
 /// The whole file, or an error naming it.
+/// Mesh and cloud files above this size are refused unread (bytes): 1 GiB, ten times the
+/// largest scan in data/.
+constexpr std::uintmax_t kMaxMeshFileBytes = std::uintmax_t{1} << 30;
+
 Result<std::string> read_file_bytes(const std::filesystem::path& path);
 
 enum class PlyFormat { ascii, binary_little_endian, binary_big_endian };

@@ -1,4 +1,5 @@
 // PLY reader: ascii, binary_little_endian, binary_big_endian (header in ply_header.cpp).
+#include <algorithm>
 #include <array>
 #include <limits>
 #include <string>
@@ -257,8 +258,13 @@ Status read_vertices(Values& in, const PlyElement& e, const VertexLayout& layout
 
 template <class Values>
 Status read_faces(Values& in, const PlyElement& e, int index_property, std::uint64_t vertex_count,
-                  geometry::Mesh& mesh) {
-  mesh.faces.reserve(static_cast<std::size_t>(e.count));
+                  std::size_t data_bytes, geometry::Mesh& mesh) {
+  // A triangle takes at least its count and three indices: reserve what the data can hold,
+  // never the header's count alone (a 1-byte record would reserve 12 bytes).
+  const PlyProperty& list = e.properties[static_cast<std::size_t>(index_property)];
+  const std::size_t triangle_bytes = ply_type_size(list.count_type) + 3 * ply_type_size(list.type);
+  mesh.faces.reserve(static_cast<std::size_t>(
+      std::min<std::uint64_t>(e.count, data_bytes / std::max<std::size_t>(triangle_bytes, 1))));
   std::vector<std::int32_t> polygon;
   for (std::uint64_t i = 0; i < e.count; ++i) {
     for (std::size_t j = 0; j < e.properties.size(); ++j) {
@@ -330,7 +336,8 @@ Result<geometry::Mesh> read_body(Values& in, const PlyHeader& h, std::string_vie
     if (&e == vertex) {
       if (auto s = read_vertices(in, e, *layout, mesh); !s) return s.take_error();
     } else if (e.name == "face") {
-      if (auto s = read_faces(in, e, face_indices, vertex->count, mesh); !s) return s.take_error();
+      if (auto s = read_faces(in, e, face_indices, vertex->count, data_bytes, mesh); !s)
+        return s.take_error();
     } else {
       for (std::uint64_t i = 0; i < e.count; ++i)
         for (const auto& p : e.properties)

@@ -26,6 +26,9 @@ struct FrameEntry {
 
 struct RecordingIndex {
   std::filesystem::path dir;
+  /// Recordings: the folder (canonical) that every frame file must resolve inside, symlinks
+  /// followed; empty = not checked (plain PNG folders may link their frames from elsewhere).
+  std::filesystem::path contained_in;
   SourceInfo info;
   std::vector<FrameEntry> frames;
   std::vector<std::string> problems;

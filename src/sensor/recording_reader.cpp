@@ -273,6 +273,9 @@ Result<std::unique_ptr<RecordingSource>> open_recording(const std::filesystem::p
   if (!text) return text.take_error();
   auto index = std::make_unique<RecordingIndex>();
   index->dir = dir;
+  std::error_code ec;
+  index->contained_in = std::filesystem::canonical(dir, ec);
+  if (ec) return fail(dir.string() + ": " + ec.message());
   try {
     const json root = detail::parse_json(*text);
     parse_header(root, *index);

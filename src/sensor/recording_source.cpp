@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <string>
 
 #include "sensor/image_io.hpp"
@@ -38,10 +39,25 @@ Status check_mask_ids(const Image8& mask, const std::filesystem::path& file,
   return ok_status();
 }
 
+/// A frame file whose path (symlinks followed) leaves the recording folder is refused.
+Status check_inside(const RecordingIndex& index, const std::filesystem::path& file) {
+  if (index.contained_in.empty() || file.empty()) return ok_status();
+  std::error_code ec;
+  const std::filesystem::path real = std::filesystem::canonical(file, ec);
+  if (ec) return ok_status();  // missing: the read says so
+  const auto [end, rest] =
+      std::mismatch(index.contained_in.begin(), index.contained_in.end(), real.begin(), real.end());
+  if (end == index.contained_in.end()) return ok_status();
+  return fail(file.string() + ": resolves to " + real.string() +
+              ", outside the recording folder (links may not leave it)");
+}
+
 }  // namespace
 
 Result<Frame> read_frame(const RecordingIndex& index, const FrameEntry& entry) {
   if (!entry.problem.empty()) return fail(entry.problem);
+  for (const auto* file : {&entry.depth, &entry.amplitude, &entry.color, &entry.mask})
+    if (Status s = check_inside(index, *file); !s) return s.take_error();
   const camera::Rig& rig = index.info.rig;
   Frame frame;
   frame.index = entry.index;

@@ -82,7 +82,11 @@ TEST(HostileFiles, ADepthFileLinkedToDevZeroIsADamagedFrameNamingIt) {
   fs::create_symlink("/dev/zero", dir / "depth/000001.png");
   auto source = open_recording(dir);
   ASSERT_TRUE(source) << source.error();
-  expect_damaged(**source, 1, {"depth/000001.png", "not a regular file"});
+  expect_damaged(**source, 1, {"depth/000001.png", "resolves to /dev/zero"});
+  // The image reader refuses it too (a plain PNG folder may link its frames from elsewhere).
+  const auto direct = read_png16(dir / "depth/000001.png");
+  ASSERT_FALSE(direct);
+  EXPECT_NE(direct.error().find("not a regular file"), std::string::npos) << direct.error();
   EXPECT_TRUE((*source)->read(0).ok());
   EXPECT_TRUE((*source)->read(2).ok());
 }
@@ -178,6 +182,30 @@ TEST(HostileFiles, ARecordingIsIdentifiedByItsContentNotItsPath) {
   EXPECT_EQ(id(a).size(), 16u);
   EXPECT_EQ(id(a), id(moved));
   EXPECT_NE(id(a), id(b));
+}
+
+// Issue 21: a symlink in a recording folder was followed wherever it led.
+TEST(HostileFiles, AFrameFileLinkedOutsideTheRecordingIsADamagedFrame) {
+  const auto dir = make_recording("hostile");
+  const auto outside = test::scratch_dir("hostile-outside");
+  fs::copy_file(dir / "depth/000001.png", outside / "secret.png");
+  fs::remove(dir / "depth/000001.png");
+  fs::create_symlink(outside / "secret.png", dir / "depth/000001.png");
+  // A link that stays inside the folder is fine.
+  fs::rename(dir / "depth/000002.png", dir / "depth/moved.png");
+  fs::create_symlink("moved.png", dir / "depth/000002.png");
+  auto source = open_recording(dir);
+  ASSERT_TRUE(source) << source.error();
+  expect_damaged(**source, 1, {"depth/000001.png", "outside the recording folder"});
+  EXPECT_TRUE((*source)->read(2).ok()) << (*source)->read(2).error();
+  // The recording folder itself may be reached through a link.
+  const auto link = test::scratch_dir("hostile-link");
+  fs::remove_all(link);
+  fs::create_directory_symlink(dir, link);
+  auto linked = open_recording(link);
+  ASSERT_TRUE(linked) << linked.error();
+  EXPECT_TRUE((*linked)->read(0).ok()) << (*linked)->read(0).error();
+  expect_damaged(**linked, 1, {"outside the recording folder"});
 }
 
 }  // namespace
