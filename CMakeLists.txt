@@ -13,6 +13,7 @@ endif()
 option(TOFNAV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TOFNAV_BUILD_TESTS "Build the tests" ON)
 option(TOFNAV_BUILD_BENCH "Build the Google Benchmark binaries" ON)
+option(TOFNAV_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; make fuzz)" OFF)
 option(TOFNAV_BUILD_PEERS "Build the peer comparison (OpenCV PPF, optionally Open3D) into the bench" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
@@ -68,4 +69,8 @@ endif()
 
 if(TOFNAV_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(TOFNAV_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -5,7 +5,7 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?=
 
-.PHONY: all bootstrap configure build test acceptance demo bench clean format
+.PHONY: all bootstrap configure build test acceptance demo bench fuzz clean format
 
 all: build
 
@@ -37,6 +37,18 @@ demo: configure
 
 bench: build
 	cmake --build $(BUILD) -j $(JOBS) --target benchmarks
+
+# libFuzzer harnesses (fuzz/), one per parser, built by clang in their own folder with ASan and
+# UBSan, each run for FUZZ_SECONDS (scripts/fuzz prints the executions per target).
+BUILD_FUZZ ?= build-fuzz
+FUZZ_SECONDS ?= 30
+$(BUILD_FUZZ)/CMakeCache.txt: | bootstrap
+	CC=clang-14 CXX=clang++-14 cmake -S . -B $(BUILD_FUZZ) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DTOFNAV_FUZZ=ON -DTOFNAV_BUILD_TESTS=OFF -DTOFNAV_BUILD_BENCH=OFF
+
+fuzz: bootstrap $(BUILD_FUZZ)/CMakeCache.txt
+	cmake --build $(BUILD_FUZZ) -j $(JOBS) --target fuzz_targets
+	scripts/fuzz $(BUILD_FUZZ) $(FUZZ_SECONDS)
 
 format:
 	git ls-files '*.cpp' '*.hpp' | xargs clang-format -i

@@ -8,6 +8,14 @@ if(TOFNAV_SANITIZE)
   target_link_options(tofnav_flags INTERFACE -fsanitize=address,undefined)
   target_compile_definitions(tofnav_flags INTERFACE TOFNAV_SANITIZED=1)
 endif()
+# The libFuzzer build (clang; fuzz/): coverage for libFuzzer, ASan and UBSan that stop at the
+# first finding; warnings stay warnings there (the gcc build is the one that enforces them).
+if(TOFNAV_FUZZ)
+  target_compile_options(tofnav_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                                                -fno-omit-frame-pointer -fno-sanitize-recover=all
+                                                -Wno-error)
+  target_link_options(tofnav_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 # Debug information of RelWithDebInfo (the default build): full -g costs a third of the compile
 # time and makes the app 300 MB; line tables (-g1) still give backtraces with file and line
@@ -52,7 +60,9 @@ function(tofnav_unity_build target)
   set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${batch_size})
   # A .cpp's own types may hold anonymous-namespace members; GCC flags that once the .cpp is
   # #included into the batch file as if it were a header.
-  target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -Wno-subobject-linkage)
+  endif()
 endfunction()
 
 # tofnav_add_module(NAME SOURCES a.cpp b.cpp DEPS tofnav::x Eigen3::Eigen ...)
