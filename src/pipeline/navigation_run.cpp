@@ -68,8 +68,10 @@ Result<NavigationRun> NavigationRun::start(const NavigationRunOptions& given) {
     }
   }
   Result<nav::Session> session =
-      options.resume ? nav::Session::resume(options.journal)
-                     : nav::Session::create(options.journal, options.setup, options.source);
+      options.resume
+          ? nav::Session::resume(options.journal, std::nullopt, options.source_content)
+          : nav::Session::create(options.journal, options.setup,
+                                 nav::source_with_content(options.source, options.source_content));
   if (!session) return session.take_error();
   return NavigationRun(std::move(*session), options);
 }
@@ -107,6 +109,7 @@ void NavigationRun::frame_error(int index, const std::string& message) {
   const nlohmann::json detail = {{"message", message}};
   if (Result<std::int64_t> r = session_.note("frame_error", detail.dump(), index); !r) {
     error_ = r.error();
+    stop_->store(true);
   }
 }
 
@@ -122,6 +125,10 @@ void NavigationRun::consume(const FrameResult& r) {
   if (stage_ == Stage::digitise) digitise(r, report);
   if (stage_ == Stage::navigate && session_.phase() == Phase::navigation) navigate(r, report);
   report.phase = session_.phase();
+  if (error_) {  // failed in this frame: say so now, and stop
+    report.journal_error = *error_;
+    stop_->store(true);
+  }
   if (on_frame_) on_frame_(report);
 }
 

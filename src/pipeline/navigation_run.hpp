@@ -21,11 +21,13 @@
 // the trackers, and every step the journal already holds (tool check, captures, registration,
 // measurements up to ResumePoint::last_frame) is skipped instead of journaled twice.
 
+#include <atomic>
 #include <cstdint>
 #include <deque>
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,7 +47,10 @@ struct NavigationRunOptions {
   bool resume = false;               ///< continue the journal's unfinished session
   nav::SessionSetup setup;           ///< side, target, checks (new sessions)
   std::string source;                ///< description journaled with a new session
-  std::string pointer = "pointer";   ///< marker tool that digitises
+  /// The source's sensor::SourceInfo::content_id: journaled with a new session; resume
+  /// refuses a session journaled with another.
+  std::string source_content;
+  std::string pointer = "pointer";  ///< marker tool that digitises
   /// Landmarks imported from a plan (reference-frame coordinates) instead of digitised: no
   /// pointer is needed (setup.use_pointer is set false).
   std::optional<nav::Plan> plan;
@@ -67,6 +72,10 @@ struct NavigationFrameReport {
   std::vector<std::pair<std::int64_t, std::string>> acks;
   std::optional<nav::CupAngles> truth;  ///< true angles of the impactor, when known
   const FrameResult* result = nullptr;
+  /// Set in the frame whose journal write failed (`acks` lists what was journaled before the
+  /// failure): the run has stopped (NavigationRun::error(), stop_flag()) and reports no further
+  /// frames.
+  std::string journal_error;
 };
 
 struct AngleErrors {
@@ -97,6 +106,9 @@ class NavigationRun final : public ResultSink {
   void frame_error(int index, const std::string& message) override;
   /// The first journal error (a run cannot go on without its journal).
   const std::optional<std::string>& error() const { return error_; }
+  /// True from the first journal error on: pass it to run_frame_loop as its stop flag so that
+  /// the stream ends at once.
+  const std::atomic<bool>* stop_flag() const { return stop_.get(); }
   void on_frame(std::function<void(const NavigationFrameReport&)> callback) {
     on_frame_ = std::move(callback);
   }
@@ -122,6 +134,7 @@ class NavigationRun final : public ResultSink {
   nav::Session session_;
   NavigationRunOptions options_;
   std::optional<std::string> error_;
+  std::unique_ptr<std::atomic<bool>> stop_ = std::make_unique<std::atomic<bool>>(false);
   Stage stage_ = Stage::tools;
   std::function<void(const NavigationFrameReport&)> on_frame_;
   // Tool check.
