@@ -6,3 +6,16 @@ tofnav_add_test(serve_tests
   LABELS slow TIMEOUT 1200)
 target_compile_definitions(serve_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
 add_dependencies(serve_tests tofnav)
+
+# The real page of a real `tofnav serve` in headless Chromium (tests/browser, label browser):
+# alone on the machine (RUN_SERIAL), since it serves at the recording's own rate; in
+# `make acceptance` (its detection on the worker needs the machine to itself).
+find_program(TOFNAV_NODE node)
+if(TOFNAV_NODE)
+  add_test(NAME apps.serve_browser_view
+           COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/serve_browser_view.sh" $<TARGET_FILE:tofnav>
+                   "${TOFNAV_NODE}" "${PROJECT_SOURCE_DIR}/tests/browser/view_test.mjs"
+                   "${PROJECT_BINARY_DIR}/test-scratch/serve-browser")
+  set_tests_properties(apps.serve_browser_view PROPERTIES LABELS "browser;acceptance" TIMEOUT 600
+                                                          RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
+endif()
