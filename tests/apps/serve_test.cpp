@@ -18,7 +18,11 @@
 #include <thread>
 #include <vector>
 
+#include <fstream>
+#include <set>
+
 #include <gtest/gtest.h>
+#include <httplib.h>
 #include <nlohmann/json.hpp>
 
 #include "support/child_process.hpp"
@@ -205,6 +209,104 @@ TEST_F(Serve, TwentyClientsGetNavigatesPosesAndCupAnglesOnEveryFrameAndGarbageIs
     // The frames in order: timestamps grow with the frames' t_ms.
     for (std::size_t i = 1; i < c.order.size(); ++i) EXPECT_GT(c.order[i], c.order[i - 1]);
   }
+}
+
+/// A copy of `from` whose frames from `first` on are `gap_ms` later: a camera that stops
+/// delivering for that long, then goes on.
+fs::path with_gap(const fs::path& from, const fs::path& to, int first, double gap_ms) {
+  fs::remove_all(to);
+  fs::copy(from, to, fs::copy_options::recursive);
+  std::ifstream in(to / "recording.json");
+  json rec = json::parse(in);
+  in.close();
+  for (json& f : rec["frames"]) {
+    if (f["index"].get<int>() >= first) f["t_ms"] = f["t_ms"].get<double>() + gap_ms;
+  }
+  std::ofstream(to / "recording.json") << rec.dump();
+  return to;
+}
+
+TEST_F(Serve, ASourceThatStopsDeliveringTurnsEveryValueStaleThenLost) {
+  // Frames 0-29, then nothing for 1.5 s, then frames 30-59, at the recording's own rate.
+  const fs::path rec = with_gap(rec_, dir_ / "thr-gap", 30, 1500);
+  tofnav::test::ChildProcess serve({kExe, "serve", rec.string(), "--speed", "1", "--igtl-port", "0",
+                                    "--http-port", "0", "--wait-clients", "1", "--session",
+                                    (dir_ / "gap.db").string()});
+  const auto first = serve.wait_line(120s);
+  ASSERT_TRUE(first) << serve.err();
+  const json ports = json::parse(*first);
+  const std::string igtl = ports["igtl"];
+  Client client;
+  ASSERT_TRUE(client.connect(std::stoi(igtl.substr(igtl.find(':') + 1))));
+  std::thread reader([&client] { client.receive_all(); });
+
+  // The browser view's state, polled as a page would, until serve ends.
+  const std::string http = ports["http"];
+  httplib::Client view(http.substr(0, http.size() - 1));
+  struct Seen {
+    int index;
+    std::string validity, source, reference;
+    double age_ms;
+  };
+  std::vector<Seen> seen;
+  std::atomic<bool> done{false};
+  std::thread poller([&] {
+    while (!done) {
+      if (auto res = view.Get("/api/state"); res && res->status == 200) {
+        const json s = json::parse(res->body, nullptr, false);
+        if (s.is_object()) {
+          seen.push_back({s.value("index", -1), s.value("validity", std::string()),
+                          s.value("source", std::string()),
+                          s.value("reference_status", std::string()), s.value("age_ms", -1.0)});
+        }
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  serve.wait_exit(5min);
+  done = true;
+  poller.join();
+  reader.join();
+
+  // During the gap: the last frame before it (29), sent again stale, then lost, its age growing;
+  // after it, frames come and the source runs again.
+  std::vector<Seen> gap;
+  for (const Seen& s : seen) {
+    if (s.index == 29 && s.source == "stalled") gap.push_back(s);
+  }
+  ASSERT_FALSE(gap.empty()) << "the watchdog published the stalled source";
+  std::set<std::string> kinds;
+  for (const Seen& s : gap) kinds.insert(s.validity);
+  EXPECT_TRUE(kinds.count("stale")) << "stale during the gap";
+  EXPECT_TRUE(kinds.count("lost")) << "lost during the gap";
+  double last_age = -1;
+  bool lost_seen = false;
+  for (const Seen& s : gap) {
+    EXPECT_EQ(s.reference, s.validity) << "every value, the DRF's too";
+    if (s.validity == "lost") lost_seen = true;
+    if (lost_seen) {
+      EXPECT_EQ(s.validity, "lost") << "never current again without a frame";
+    }
+    if (s.validity == "stale") {
+      EXPECT_GE(s.age_ms, 150.0);
+    }
+    if (s.validity == "lost") {
+      EXPECT_GE(s.age_ms, 500.0);
+    }
+    EXPECT_GE(s.age_ms, last_age);
+    last_age = s.age_ms;
+  }
+  bool resumed = false;
+  for (const Seen& s : seen) resumed = resumed || (s.index >= 30 && s.source == "running");
+  EXPECT_TRUE(resumed) << "frames after the gap are served as running";
+
+  // OpenIGTLink: the stalled source's CupAngles are stale / lost, with no transform.
+  int watchdog = 0;
+  for (const auto& [t, f] : client.frames) {
+    if (!f.cup_angles || (*f.cup_angles)["index"] != 29) continue;
+    watchdog += f.watchdog_messages;
+  }
+  EXPECT_GT(watchdog, 0) << "CupAngles sent again during the gap";
 }
 
 }  // namespace

@@ -89,6 +89,15 @@ class Live {
     state["source"] = "running";
     state["stats"] = stats_.json();
     const double age_ms = unix_ms_now() - state["capture_unix_ms"].get<double>();
+    // Live, a reading the pipeline delivers late is not current, whatever the stream's own
+    // clock says (a replay as fast as possible has no wall-clock age to judge).
+    const double max_age_ms = setup_.run.session().workflow().setup().navigation.max_age_ms;
+    if (o_.speed > 0 && state.value("validity", std::string()) == "current" &&
+        age_ms > max_age_ms) {
+      state["validity"] = "stale";
+      state["reason"] = "shown " + std::to_string(static_cast<long>(age_ms)) +
+                        " ms after capture: processing is behind";
+    }
     const std::string angles = cup_angles_message(state, age_ms).dump();
     igtl_.publish(
         igtl_frame(f, setup_.run, o_.nav.reference, o_.nav.pointer, capture_unix_ms, angles));
