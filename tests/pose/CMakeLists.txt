@@ -1,5 +1,6 @@
 tofnav_add_test(pose_tests
   SOURCES normals_test.cpp icp_test.cpp render_test.cpp temporal_test.cpp mixed_pixels_test.cpp
+          stages_test.cpp
   DEPS tofnav::pose)
 # Unorganised clouds: kd-tree, normals, real data (PCL milk, UWA rs1).
 tofnav_add_test(pose_cloud_tests
@@ -7,7 +8,7 @@ tofnav_add_test(pose_cloud_tests
   DEPS tofnav::pose tofnav::io)
 if(TARGET tofnav_sim)
   tofnav_add_test(pose_sim_tests
-    SOURCES detection_test.cpp noisy_depth_test.cpp
+    SOURCES detection_test.cpp noisy_depth_test.cpp stage_frames_test.cpp
     DEPS tofnav::pose tofnav::sim)
   tofnav_add_test(pose_acceptance_tests
     SOURCES acceptance_test.cpp

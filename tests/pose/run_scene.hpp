@@ -105,12 +105,10 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
   override_from_env("TOFNAV_POSE_ICP_RADIUS", params.icp.search_radius_px);
   if (const char* env = std::getenv("TOFNAV_POSE_SLIDE")) {
     params.slide_search = std::atoi(env) >= 1;
-    params.slide_search_tracked = std::atoi(env) == 2;
     params.slide_search_candidates = std::atoi(env) >= 3;
     if (std::atoi(env) == 4) params.slide_candidate_iterations = params.icp.max_iterations;
   }
   override_from_env("TOFNAV_POSE_SLIDE_RANGE", params.slide_range_mm);
-  override_from_env("TOFNAV_POSE_SLIDE_TRACKED", params.slide_search_tracked);
   override_from_env("TOFNAV_POSE_INCIDENCE", params.incidence_weight_smoothed);
   override_from_env("TOFNAV_POSE_SILHOUETTE", params.silhouette_cos_smoothed);
   override_from_env("TOFNAV_POSE_SILHOUETTE_REACH", params.icp.silhouette_reach_px);
