@@ -142,7 +142,7 @@ BENCHMARK(BM_TrackedFrame)->Unit(benchmark::kMillisecond);
 /// refined by ICP, rendered and compared by pixels).
 void BM_TrackedFrameWithFlipCheck(benchmark::State& state) {
   pose::TrackerParams params;
-  params.flip_check_every = 1;
+  params.flip.check_every = 1;
   tracked_frame(state, params);
 }
 BENCHMARK(BM_TrackedFrameWithFlipCheck)->Unit(benchmark::kMillisecond);
@@ -169,7 +169,7 @@ const Data& pmd224_data() {
 void tracked_pmd224_frame(benchmark::State& state, int temporal_frames) {
   const Data& d = pmd224_data();
   pose::TrackerParams params;
-  params.temporal.frames = temporal_frames;
+  params.noisy.temporal.frames = temporal_frames;
   pose::InstrumentTracker tracker(d.model, params);
   pose::FrameHints hold;
   hold.allow_detection = false;

@@ -5,21 +5,29 @@
 #include "pose/icp.hpp"
 #include "pose/model.hpp"
 #include "pose/rejection.hpp"
+#include "pose/tracker_params.hpp"
 #include "pose/verify.hpp"
 
 namespace tofnav::pose {
-
-struct TrackerParams;
 
 /// Where a pose comes from: tracked from a prediction, or detected from scratch (judged
 /// more strictly on noisy frames).
 enum class PoseOrigin { tracked, detected };
 
+/// The acceptance figures in effect on a frame, for detected and for tracked poses: on a
+/// noisy frame TrackerParams::noisy's (stricter score and normal spread; a tracked pose's
+/// anchor relaxed, since the smoothing flattens the inside of a cup a few pixels wide).
+struct AcceptanceFigures {
+  AcceptParams detected;
+  AcceptParams tracked;
+};
+AcceptanceFigures acceptance_figures(const TrackerParams& params, bool noisy);
+
 class PoseJudge {
  public:
-  /// `noisy`: the frame was smoothed (TrackerParams' noisy-sensor figures apply).
-  PoseJudge(const Model& model, const TrackerParams& params, bool noisy)
-      : model_(model), params_(params), noisy_(noisy) {}
+  /// `params` for the ICP inliers, the working volume and the confirmation's figures.
+  PoseJudge(const Model& model, const TrackerParams& params, const AcceptanceFigures& figures)
+      : model_(model), params_(params), figures_(figures) {}
   /// The first test the pose fails; Rejection::none when it passes them all.
   Rejection operator()(const IcpResult& icp, const Verification& v, PoseOrigin origin) const;
   bool accept(const IcpResult& icp, const Verification& v, PoseOrigin origin) const {
@@ -31,13 +39,16 @@ class PoseJudge {
   /// behind an occluder.
   bool anchor_ok(const Verification& v, PoseOrigin origin) const;
   /// A candidate for the confirmation over frames: the shape's tests, and the score and the
-  /// anchor at the confirmation's figures (TrackerParams::confirm_frames).
+  /// anchor at the confirmation's figures (ConfirmParams).
   bool tentative(const IcpResult& icp, const Verification& v) const;
 
  private:
+  const AcceptParams& figures(PoseOrigin origin) const {
+    return origin == PoseOrigin::tracked ? figures_.tracked : figures_.detected;
+  }
   const Model& model_;
   const TrackerParams& params_;
-  bool noisy_;
+  AcceptanceFigures figures_;
 };
 
 }  // namespace tofnav::pose

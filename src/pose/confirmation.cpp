@@ -10,7 +10,7 @@ bool same_pose(const Model& model, const TrackerParams& params, const Eigen::Iso
                const Eigen::Isometry3d& b) {
   const Eigen::Translation3d centre(model.centre);
   const PoseError e = pose_error(a * centre, b * centre, model.symmetry_axis);
-  return e.centre_mm <= params.confirm_mm && e.axis_deg <= params.confirm_deg;
+  return e.centre_mm <= params.noisy.confirm.near_mm && e.axis_deg <= params.noisy.confirm.near_deg;
 }
 
 std::vector<Confirmation::Chain> Confirmation::chain(const TrackFrame& frame,
@@ -41,7 +41,7 @@ std::optional<Reported> Confirmation::confirm(const TrackFrame& frame,
   const auto best =
       std::max_element(chains.begin(), chains.end(),
                        [](const Chain& a, const Chain& b) { return a.frames < b.frames; });
-  if (best->frames < frame.params().confirm_frames) return std::nullopt;
+  if (best->frames < frame.params().noisy.confirm.frames) return std::nullopt;
   const PoseCandidate full = frame.verified(frame.refine(best->pose));
   if (!same_pose(frame.model(), frame.params(), full.icp.model_to_camera, best->pose) ||
       !frame.judge().tentative(full.icp, full.verification)) {

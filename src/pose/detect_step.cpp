@@ -16,7 +16,7 @@ PoseCandidate polish(const TrackFrame& frame, const IcpResult& found) {
     icp = full;
   }
   PoseCandidate c = frame.verified(icp);
-  if (frame.noisy() && frame.params().slide_search) {
+  if (frame.noisy() && frame.params().noisy.slide.enabled) {
     if (std::optional<PoseCandidate> moved = slide(frame, c, false)) c = *moved;
   }
   return c;
@@ -27,7 +27,7 @@ Detection detect_round(const TrackFrame& frame, const std::vector<std::uint8_t>*
                        std::uint64_t seed, bool confirming, std::vector<IcpResult>& tentative) {
   const TrackerParams& p = frame.params();
   DetectorParams detector = detector_params(p, seed);
-  if (frame.noisy() && p.slide_search && p.slide_search_candidates) {
+  if (frame.noisy() && p.noisy.slide.enabled && p.noisy.slide.on_candidates) {
     detector.adjust = [&frame](const IcpResult& icp) {
       const std::optional<PoseCandidate> moved = slide(frame, frame.verified(icp), true);
       return moved ? moved->icp : icp;
@@ -61,7 +61,7 @@ DetectOutcome detect_pose(const TrackFrame& frame, const FrameHints& hints,
   const TrackerParams& p = frame.params();
   DetectOutcome out;
   const int masks = hints.foreground != nullptr && !hints.foreground_only ? 2 : 1;
-  const int rounds = std::max(1, frame.noisy() ? p.detection_rounds_smoothed : p.detection_rounds);
+  const int rounds = std::max(1, p.detection_rounds);
   for (int attempt = 0; attempt < masks * rounds; ++attempt) {
     // With a foreground: first the foreground alone, then the whole cloud.
     const auto* mask = attempt < rounds || hints.foreground_only ? hints.foreground : nullptr;

@@ -16,7 +16,7 @@ bool ambiguous(const TrackFrame& frame, const FlipCheck& flip, bool slid) {
   const double own_rank = detection_rank(frame.model(), flip.own_verification);
   const double other_rank = detection_rank(frame.model(), flip.best_verification);
   return (slid && flip.ratio() >= 1.0) ||
-         !(own_rank > 0 && other_rank < frame.params().max_flip_ratio * own_rank);
+         !(own_rank > 0 && other_rank < frame.params().flip.max_ratio * own_rank);
 }
 
 }  // namespace
@@ -26,8 +26,10 @@ FlipOutcome check_end_over_end(const TrackFrame& frame, const PoseCandidate& pos
   const TrackerParams& p = frame.params();
   const Eigen::Isometry3d& model_to_camera = pose.icp.model_to_camera;
   const auto [vp, scale] = frame.verify_setup(model_to_camera, pose.icp.rms_mm);
-  const Refine refine = [&frame, &p](const Eigen::Isometry3d& from) {
-    return frame.refine(from, {Eigen::Vector3d::Zero(), false, p.free_space_in_flip_check});
+  // Without the free-space pairs: they fit the turned pose to the lab's stand (a 24 mm rod
+  // under the clamp) as well as the true one (700 mm: 96-97 % recognised instead of 99-100).
+  const Refine refine = [&frame](const Eigen::Isometry3d& from) {
+    return frame.refine(from, {Eigen::Vector3d::Zero(), false, false});
   };
   const std::optional<FlipCheck> flip = check_flip(frame.model(), model_to_camera, frame.cloud(),
                                                    frame.camera(), vp, refine, scale, alternatives);
@@ -38,13 +40,13 @@ FlipOutcome check_end_over_end(const TrackFrame& frame, const PoseCandidate& pos
   }
   out.ratio = flip->ratio();
   if (!detected) {
-    if (flip->ratio() >= p.max_tracked_flip_ratio) {
+    if (flip->ratio() >= p.flip.max_tracked_ratio) {
       out.rejection = Rejection::flip;
       out.wrong_end_tracked = true;
     }
     return out;
   }
-  if (flip->ratio() >= p.switch_flip_ratio) {
+  if (flip->ratio() >= p.flip.switch_ratio) {
     // The other end explains the depth clearly better: the detection took the wrong end.
     const PoseCandidate turned = frame.verified(flip->best);
     if (frame.accept(turned, PoseOrigin::detected)) {
@@ -53,7 +55,7 @@ FlipOutcome check_end_over_end(const TrackFrame& frame, const PoseCandidate& pos
     } else {
       out.rejection = Rejection::flip;
     }
-  } else if (flip->ratio() >= p.max_flip_ratio && ambiguous(frame, *flip, pose.slid)) {
+  } else if (flip->ratio() >= p.flip.max_ratio && ambiguous(frame, *flip, pose.slid)) {
     out.rejection = Rejection::flip;
   }
   return out;

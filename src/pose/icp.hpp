@@ -30,35 +30,6 @@ struct IcpParams {
   /// degrees of freedom at a position along it chosen elsewhere, see
   /// TrackerParams::slide_search); zero = none.
   Eigen::Vector3d locked_direction = Eigen::Vector3d::Zero();
-  /// Weights each pair by the inverse of its depth variance under a shot-noise-limited ToF
-  /// pixel: variance ~ 1 / amplitude ~ 1 / cos(incidence) (the sensor noise model of
-  /// sim/tof_model.hpp, sd ~ amplitude^-0.5), so pairs on the grazing flanks of a cylinder,
-  /// whose depth is the noisiest, weigh least. ICP from the true pose on pmd-224 lab frames
-  /// at 1000 mm leaves the cup centre biased away from the camera (across the axis) by 0.5 mm
-  /// on noise-free frames and 2.9 mm on 4-frame means of noisy ones (gate 15 mm); these
-  /// weights take that to 1.8 mm (centre RMS 3.4 -> 2.7 mm). The flank pairs carry the bias:
-  /// without the pairs under cos 0.6 it is 0.4 mm, but their lateral constraint is lost
-  /// (RMS 7.6 mm on single frames). Off in the tracker (TrackerParams::incidence_weight_smoothed).
-  bool incidence_weight = false;
-  /// Silhouette pairs: an outer model point seen at a grazing angle (incidence cosine below
-  /// this) is paired not with a depth but with the measured silhouette: the step from the
-  /// object (a pixel measuring at most the gate behind the point) to
-  /// what lies behind, found along the point's projected normal within silhouette_reach_px;
-  /// its residual is the distance to the step along the normal (to a pixel, whatever the depth
-  /// noise). Without a step in reach (the outline runs on into another object) the point is
-  /// paired by depth. The flank pixels of a thin shaft are the noisiest and, at its outline,
-  /// mixed with the background behind; paired by depth they pull the fit away from the camera.
-  /// ICP from the true pose on 4-frame means of pmd-224 lab frames at 1000 mm (gate 15 mm):
-  /// bias across the axis 2.86 -> 0.90 mm, centre RMS 3.36 -> 1.91 mm at 0.5; at the gate the
-  /// tracker uses there (65 mm) 3.13 -> 1.29, 3.62 -> 2.35. 0 = off.
-  double silhouette_cos = 0;
-  int silhouette_reach_px = 4;
-  double silhouette_gate_px = 2;  ///< Tukey scale of a silhouette pair's residual
-  /// Only where the model's part is at least this many pixels wide at the point's depth
-  /// (twice its distance from a symmetric model's axis): the outline of a thinner part is a
-  /// pixel or two of mixed depth, no step to find (the impactor's 12 mm shaft is 2.2 px at
-  /// 1000 mm on pmd-224). 0 = everywhere.
-  double silhouette_min_width_px = 3;
   /// Free-space pairs: a model point whose pixel measures clearly behind it (beyond the gate,
   /// or nothing: the depth camera sees through where the model says it is solid) and has no
   /// depth partner in its window is pulled across the line of sight (in the image plane's

@@ -20,13 +20,13 @@ void move_mixed(PreparedFrame& f, const TrackerParams& params,
   const auto noise_at = [&f](double z) { return f.profile.at(z); };
   if (f.averaged.points.empty()) {
     f.unmixed = *f.raw;
-    f.mixed_pixels =
-        static_cast<int>(move_to_front(f.unmixed, mixed_pixels(f.unmixed, noise_at, params.mixed)));
+    f.mixed_pixels = static_cast<int>(
+        move_to_front(f.unmixed, mixed_pixels(f.unmixed, noise_at, params.noisy.mixed)));
     return;
   }
-  if (params.unmoved_fallback) f.unmoved = f.averaged;
+  if (params.noisy.unmoved_fallback) f.unmoved = f.averaged;
   f.mixed_pixels = static_cast<int>(move_to_front(
-      f.averaged, mixed_pixels(f.averaged, noise_at, params.mixed, temporal.counts())));
+      f.averaged, mixed_pixels(f.averaged, noise_at, params.noisy.mixed, temporal.counts())));
 }
 
 /// Pixels averaged over the whole window are smoothed less (less noise left to smooth, the
@@ -41,14 +41,14 @@ void smooth_averaged(PreparedFrame& f, const TrackerParams& params,
     full[i] = counts[i] >= temporal.window();
     partial[i] = !full[i];
   }
-  f.smooth = denoise_depth(f.averaged, noise_at, params.denoise, partial);
+  f.smooth = denoise_depth(f.averaged, noise_at, params.noisy.denoise, partial);
   const camera::OrganizedCloud fine =
-      denoise_depth(f.averaged, noise_at, params.denoise_averaged, full);
+      denoise_depth(f.averaged, noise_at, params.noisy.denoise_averaged, full);
   for (std::size_t i = 0; i < counts.size(); ++i) {
     if (full[i]) f.smooth.points[i] = fine.points[i];
   }
-  f.noise_scale = std::max(
-      f.noise_scale, denoised_noise_factor(params.denoise_averaged) / std::sqrt(temporal.window()));
+  f.noise_scale = std::max(f.noise_scale, denoised_noise_factor(params.noisy.denoise_averaged) /
+                                              std::sqrt(temporal.window()));
 }
 
 }  // namespace
@@ -68,16 +68,16 @@ PreparedFrame prepare_frame(const camera::OrganizedCloud& raw, double t_ms,
                             const TrackerParams& params, TemporalDepthFilter& temporal) {
   PreparedFrame f(raw);
   f.raw_noise_mm = f.profile.within(params.max_depth_mm);
-  if (params.denoise_above_mm <= 0 || f.raw_noise_mm <= params.denoise_above_mm) {
+  if (params.noisy.above_mm <= 0 || f.raw_noise_mm <= params.noisy.above_mm) {
     temporal.reset();
     return f;
   }
   const auto noise_at = [&f](double z) { return f.profile.at(z); };
-  if (params.temporal.frames > 1) f.averaged = temporal.apply(raw, t_ms, noise_at);
-  if (params.move_mixed_pixels) move_mixed(f, params, temporal);
-  f.noise_scale = denoised_noise_factor(params.denoise);
+  if (params.noisy.temporal.frames > 1) f.averaged = temporal.apply(raw, t_ms, noise_at);
+  if (params.noisy.move_mixed_pixels) move_mixed(f, params, temporal);
+  f.noise_scale = denoised_noise_factor(params.noisy.denoise);
   if (f.averaged.points.empty()) {
-    f.smooth = denoise_depth(f.measured(), noise_at, params.denoise);
+    f.smooth = denoise_depth(f.measured(), noise_at, params.noisy.denoise);
   } else {
     smooth_averaged(f, params, temporal);
   }

@@ -13,7 +13,7 @@ std::optional<double> best_offset(const TrackFrame& frame, const PoseCandidate& 
   double best = c.verification.rank(), best_d = 0;
   for (int k = -steps; k <= steps; ++k) {
     if (k == 0) continue;
-    const double d = k * p.slide_step_mm;
+    const double d = k * p.noisy.slide.step_mm;
     Eigen::Isometry3d shifted = c.icp.model_to_camera;
     shifted.pretranslate(d * u);
     const double r =
@@ -21,7 +21,7 @@ std::optional<double> best_offset(const TrackFrame& frame, const PoseCandidate& 
             .rank();
     if (r > best) best = r, best_d = d;
   }
-  if (best < c.verification.rank() + p.slide_min_gain) return std::nullopt;
+  if (best < c.verification.rank() + p.noisy.slide.min_gain) return std::nullopt;
   return best_d;
 }
 
@@ -30,7 +30,7 @@ std::optional<double> best_offset(const TrackFrame& frame, const PoseCandidate& 
 std::optional<PoseCandidate> slide(const TrackFrame& frame, const PoseCandidate& c, bool quick) {
   const Model& model = frame.model();
   const TrackerParams& p = frame.params();
-  if (!model.symmetric || p.slide_step_mm <= 0 || c.icp.inliers < p.icp.min_inliers) {
+  if (!model.symmetric || p.noisy.slide.step_mm <= 0 || c.icp.inliers < p.icp.min_inliers) {
     return std::nullopt;
   }
   // Along the image-plane part of the axis: the depth is ICP's to measure (an end-on view's
@@ -41,7 +41,7 @@ std::optional<PoseCandidate> slide(const TrackFrame& frame, const PoseCandidate&
   const Eigen::Vector3d axis = (c.icp.model_to_camera.linear() * model.symmetry_axis).normalized();
   const Eigen::Vector3d across = axis - axis.dot(sight) * sight;
   const double sine = across.norm();
-  const int steps = static_cast<int>(p.slide_range_mm * sine / p.slide_step_mm);
+  const int steps = static_cast<int>(p.noisy.slide.range_mm * sine / p.noisy.slide.step_mm);
   if (steps < 1) return std::nullopt;
   const Eigen::Vector3d u = across / sine;
   const std::optional<double> d = best_offset(frame, c, u, steps);
@@ -53,8 +53,9 @@ std::optional<PoseCandidate> slide(const TrackFrame& frame, const PoseCandidate&
   // The axial position is the anchor's to decide: it must be seen there, not hidden.
   const Verification v = frame.verify(locked);
   const bool anchor_seen =
-      v.anchor_facing > 0 && v.anchor_occluded < p.min_anchor_occluded * v.anchor_facing;
-  if (!anchor_seen || v.rank() < c.verification.rank() + p.slide_min_gain) return std::nullopt;
+      v.anchor_facing > 0 && v.anchor_occluded < p.accept.anchor.min_occluded * v.anchor_facing;
+  if (!anchor_seen || v.rank() < c.verification.rank() + p.noisy.slide.min_gain)
+    return std::nullopt;
   return PoseCandidate{locked, v, true};
 }
 

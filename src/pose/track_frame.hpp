@@ -19,10 +19,12 @@
 
 namespace tofnav::pose {
 
-/// The parameters in effect for one frame: TrackerParams with the ICP gates and the
-/// verification tolerance widened to the frame's noise.
+/// The parameters in effect for one frame, computed once: TrackerParams with the ICP gates
+/// and the verification tolerance widened to the frame's noise and, on a noisy frame,
+/// TrackerParams::noisy's figures in place.
 struct FrameParams {
-  TrackerParams params;          ///< with icp and verify at the noise left in the frame's cloud()
+  TrackerParams params;          ///< icp, verify at the noise of cloud(); accept for detections
+  AcceptanceFigures accept;      ///< for detected and for tracked poses
   IcpParams fit_icp;             ///< ICP on a noisy frame's fit_cloud(), at the noise as measured
   double base_tolerance_mm = 0;  ///< TrackerParams::verify.tolerance_mm as given
 };
@@ -57,7 +59,7 @@ class TrackFrame {
         camera_(camera),
         prepared_(prepared),
         params_(params),
-        judge_(model, params.params, prepared.smoothed) {}
+        judge_(model, params.params, params.accept) {}
 
   const Model& model() const { return model_; }
   const camera::PinholeCamera& camera() const { return camera_; }

@@ -16,9 +16,9 @@ double angle_deg(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 bool jumped(const TrackFrame& frame, const Eigen::Isometry3d& prediction, const IcpResult& icp) {
   const Eigen::Vector3d& centre = frame.model().centre;
   const Eigen::Vector3d moved = icp.model_to_camera * centre - prediction * centre;
-  return moved.norm() > frame.params().max_track_step_mm ||
+  return moved.norm() > frame.params().track.max_step_mm ||
          angle_deg(icp.model_to_camera.linear(), prediction.linear()) >
-             frame.params().max_track_step_deg;
+             frame.params().track.max_step_deg;
 }
 
 /// A fit to the depth with its mixed pixels moved that the frame as measured contradicts

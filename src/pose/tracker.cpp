@@ -50,7 +50,7 @@ PoseResult result(const Model& model, const std::optional<Reported>& report) {
 
 InstrumentTracker::InstrumentTracker(std::shared_ptr<const Model> model,
                                      const TrackerParams& params)
-    : model_(std::move(model)), params_(params), temporal_(params.temporal) {
+    : model_(std::move(model)), params_(params), temporal_(params.noisy.temporal) {
   if (!model_ || model_->points.empty()) {
     throw std::invalid_argument("InstrumentTracker: empty model");
   }
@@ -80,7 +80,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       frame, motion_.predictions(*model_, t_ms, hints.predicted_model_to_camera),
       hints.report_prediction);
   const bool detecting = !tracking(report) && hints.allow_detection;
-  const bool confirming = frame.noisy() && p.confirm_frames > 0;
+  const bool confirming = frame.noisy() && p.noisy.confirm.frames > 0;
   DetectOutcome detected;
   if (detecting) {
     detected = detect_pose(frame, hints, detections_, confirming);
@@ -97,7 +97,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
       detected.opposite.clear();
     }
   }
-  if (tracking(report) && detecting && frame.noisy() && p.focused_flip_search) {
+  if (tracking(report) && detecting && frame.noisy() && p.noisy.focused_flip_search) {
     const PoseResult found = result(*model_, report);
     std::vector<Eigen::Isometry3d> others =
         search_other_end(frame, found.model_to_camera, found.axis_camera, detections_);
@@ -105,8 +105,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   }
   std::optional<double> flip_ratio;
   bool flipped = false;
-  if (tracking(report) && p.flip_check_every > 0 &&
-      (detecting || ++tracked_since_flip_check_ >= p.flip_check_every)) {
+  if (tracking(report) && p.flip.check_every > 0 &&
+      (detecting || ++tracked_since_flip_check_ >= p.flip.check_every)) {
     tracked_since_flip_check_ = 0;
     // After a detection, its candidates with the other end are alternatives too.
     const std::span<const Eigen::Isometry3d> alternatives(
@@ -127,7 +127,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   const bool verified = tracking(report);
   confirmation_.remember(confirming ? std::move(chains) : std::vector<Confirmation::Chain>{},
                          verified ? std::optional(report->pose.icp.model_to_camera) : std::nullopt,
-                         p.confirm_frames);
+                         p.noisy.confirm.frames);
   if (verified) {
     motion_.remember(report->pose.icp.model_to_camera, t_ms, detecting);
   } else {

@@ -11,12 +11,8 @@
 // scene's source wrapped in calib::with_calibration. LabAzureCorrected has LabAzure's figures;
 // LabPmd224Corrected prints pmd-224 at 1000 mm with and without the correction and requires
 // the correction to lower the axis error (issue 7's last item) and issue 4's pmd-224 figures.
-// Under the sanitizers a tenth of the frames. TOFNAV_POSE_FRAMES overrides the frame count,
-// TOFNAV_POSE_DISTANCE picks one distance, TOFNAV_POSE_VERBOSE prints every frame,
-// TOFNAV_POSE_SYSTEMATIC=0 renders without the ToF systematic distance error (diagnostic),
-// TOFNAV_POSE_SEED sets the detector's seed (see run_scene.hpp), TOFNAV_POSE_CORRECTED_ONLY
-// skips LabPmd224Corrected's uncorrected run.
-#include <cstdlib>
+// Under the sanitizers a tenth of the frames. Diagnostic runs (one distance, another seed or
+// sensor, per-frame output) change the request and the parameters here, in code.
 #include <map>
 #include <optional>
 #include <utility>
@@ -34,7 +30,6 @@ namespace tofnav::pose {
 namespace {
 
 int frames_for(int normal) {
-  if (const char* env = std::getenv("TOFNAV_POSE_FRAMES")) return std::atoi(env);
 #ifdef TOFNAV_SANITIZED
   return std::max(10, normal / 10);
 #else
@@ -43,7 +38,6 @@ int frames_for(int normal) {
 }
 
 std::vector<double> distances() {
-  if (const char* env = std::getenv("TOFNAV_POSE_DISTANCE")) return {std::atof(env)};
   return {400.0, 700.0, 1000.0};
 }
 
@@ -89,11 +83,10 @@ const calib::DistanceFit& distance_calibration(const std::string& preset) {
 #ifdef TOFNAV_SANITIZED
   const int frames = 10;
 #else
-  const int frames = 30;  // not TOFNAV_POSE_FRAMES: the calibration is the same in every run
+  const int frames = 30;
 #endif
-  // test::scene_source: TOFNAV_POSE_SYSTEMATIC=0 reaches the sweeps too.
-  calib::DistanceFit fit =
-      tofnav::test::simulated_distance_calibration(preset, frames, test::scene_source);
+  calib::DistanceFit fit = tofnav::test::simulated_distance_calibration(
+      preset, frames, [](const sim::SceneRequest& r) { return test::scene_source(r); });
   std::printf(
       "[calib] %s: %d planes, %zu samples, %.0f..%.0f mm; per-plane mean error RMS %.3f -> "
       "%.3f mm, per-pixel RMS %.3f -> %.3f mm (in-sample)\n",
@@ -126,8 +119,7 @@ TEST(PoseAcceptance, LabAzureCorrected) {
 }
 
 TEST(PoseAcceptance, LabPmd224Corrected) {
-  const char* env = std::getenv("TOFNAV_POSE_DISTANCE");
-  const double distance = env ? std::atof(env) : 1000.0;
+  const double distance = 1000.0;
   sim::SceneRequest request;
   request.preset = "pmd-224";
   request.distance_mm = distance;
@@ -137,7 +129,6 @@ TEST(PoseAcceptance, LabPmd224Corrected) {
   test::print_report(name + " corrected", corrected);
   EXPECT_GE(corrected.recognition_rate, 0.97);
   EXPECT_LE(corrected.axis_error_deg.rms, distance > 850 ? 2.5 : 1.5);
-  if (std::getenv("TOFNAV_POSE_CORRECTED_ONLY") != nullptr) return;  // diagnostic runs
   const EvaluationReport raw = test::run_scene(request);
   test::print_report(name, raw);
   if (raw.verified == 0 || corrected.verified == 0) {
@@ -150,11 +141,9 @@ TEST(PoseAcceptance, LabPmd224Corrected) {
   }
 }
 
-/// TOFNAV_POSE_PRESET runs the occlusion and handheld scenes on another sensor (diagnostics:
-/// their acceptance is azure-nfov's).
+/// The sensor of the occlusion and handheld scenes (their acceptance is azure-nfov's).
 std::string scene_preset() {
-  const char* env = std::getenv("TOFNAV_POSE_PRESET");
-  return env != nullptr ? env : "azure-nfov";
+  return "azure-nfov";
 }
 
 TEST(PoseAcceptance, Occlusion30) {

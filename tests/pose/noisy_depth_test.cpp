@@ -254,9 +254,10 @@ TEST(NoisyDepth, AveragingStillFramesCutsTheTruePosesResidual) {
   std::map<int, std::vector<double>> scores, rms;
   for (const int frames : {1, 4}) {
     TrackerParams params;
-    params.temporal.frames = frames;
-    params.denoise = params.denoise_averaged;  // the same smoothing and tolerance: only the
-    params.confirm_frames = 0;                 // averaging differs
+    params.noisy.temporal.frames = frames;
+    params.noisy.denoise =
+        params.noisy.denoise_averaged;  // the same smoothing and tolerance: only the
+    params.noisy.confirm.frames = 0;    // averaging differs
     InstrumentTracker tracker(test::impactor_model(), params);
     const auto held = [](int, const Eigen::Isometry3d& truth) {
       FrameHints hints;
@@ -289,7 +290,7 @@ TEST(NoisyDepth, AWrongEndIsNeverReported) {
   // The end-over-end check (TrackerParams::flip_check_every, every frame here) must never let it
   // be reported as tracking, and detection must find the right end on the frames after.
   TrackerParams params;
-  params.flip_check_every = 1;
+  params.flip.check_every = 1;
   InstrumentTracker tracker(test::impactor_model(), params);
   int right = 0, checked = 0;
   const auto turned_first = [](int index, const Eigen::Isometry3d& truth) {
@@ -326,9 +327,9 @@ TEST(NoisyDepth, ConfirmationTakesAPoseSeenInConsecutiveFrames) {
   // confirmed pose must be the true one. Without confirmation nothing is tracked.
   for (const int confirm_frames : {3, 0}) {
     TrackerParams params;
-    params.min_score_smoothed = params.min_score = 1.01;
-    params.min_anchor_score = params.min_anchor_score_smoothed = 1.01;
-    params.confirm_frames = confirm_frames;
+    params.noisy.min_score = params.accept.min_score = 1.01;
+    params.accept.anchor.min_score = params.noisy.tracked_anchor_min_score = 1.01;
+    params.noisy.confirm.frames = confirm_frames;
     InstrumentTracker tracker(test::impactor_model(), params);
     int confirmed = 0;
     const int frames = track_pmd224(
@@ -353,122 +354,6 @@ TEST(NoisyDepth, ConfirmationTakesAPoseSeenInConsecutiveFrames) {
       EXPECT_GE(confirmed, 3) << "frames 2-5: the candidate re-found frame after frame";
     }
   }
-}
-
-}  // namespace
-}  // namespace tofnav::pose
-
-namespace tofnav::pose {
-namespace {
-
-/// ICP from the true pose over pmd-224 lab frames at 1000 mm (systematic error off): the mean
-/// signed error of the cup centre across the axis, in the plane of the axis and the line of
-/// sight (+ = away from the camera), and the centre RMS. `averaged`: each frame's depth is the
-/// mean of it and the 3 before (the orientation blocks are 10 frames long; frames 3-9 of each).
-struct IcpBias {
-  double across_mm = 0, centre_rms_mm = 0;
-};
-IcpBias icp_bias_from_truth(const std::vector<camera::OrganizedCloud>& clouds,
-                            const std::vector<Eigen::Isometry3d>& truths,
-                            const camera::PinholeCamera& camera, bool averaged,
-                            const IcpParams& params) {
-  const auto model = test::impactor_model();
-  const int window = averaged ? 4 : 1;
-  double across = 0, sq = 0;
-  int n = 0;
-  for (std::size_t f = 0; f < clouds.size(); ++f) {
-    if (static_cast<int>(f % 10) < window - 1) continue;
-    camera::OrganizedCloud cloud = clouds[f];
-    for (std::size_t i = 0; i < cloud.points.size() && window > 1; ++i) {
-      double z = 0;
-      int m = 0;
-      for (int k = 0; k < window; ++k) {
-        const Eigen::Vector3f& q = clouds[f - k].points[i];
-        if (camera::OrganizedCloud::valid(q)) z += q.z(), ++m;
-      }
-      if (m == window && camera::OrganizedCloud::valid(cloud.points[i])) {
-        cloud.points[i] *= float(z / m / cloud.points[i].z());
-      }
-    }
-    const IcpResult r = refine_icp(*model, truths[f], cloud, camera, params);
-    const Eigen::Vector3d axis = (truths[f].linear() * model->symmetry_axis).normalized();
-    const Eigen::Vector3d t = truths[f].translation();
-    const Eigen::Vector3d d = r.model_to_camera.translation() - t;
-    const Eigen::Vector3d away = (t.normalized() - t.normalized().dot(axis) * axis).normalized();
-    across += d.dot(away);
-    sq += d.squaredNorm();
-    ++n;
-  }
-  return {across / n, std::sqrt(sq / n)};
-}
-
-TEST(NoisyDepth, IcpFromTheTruthDriftsAwayWithTheNoiseUnlessTheFlanksArePairedWithTheSilhouette) {
-  // The centre error of tracked poses on pmd-224 at 1000 mm is mostly across the axis, away
-  // from the camera (2-7 mm per orientation block), not along it. ICP alone, from the truth,
-  // shows it: the pairs on the cylinder's grazing flanks, whose depth is the noisiest (low
-  // amplitude) and often mixed with what lies behind, pull the fit back. Weighting pairs by
-  // 1 / variance (IcpParams::incidence_weight) takes some of it out; pairing the flanks with
-  // the measured silhouette instead of the depth (IcpParams::silhouette_cos) most of it.
-  sim::SceneRequest request;
-  request.preset = "pmd-224";
-  request.distance_mm = 1000;
-  request.frames = 100;
-  request.color = false;
-  std::vector<camera::OrganizedCloud> clean, noisy;
-  std::vector<Eigen::Isometry3d> truths;
-  camera::PinholeCamera camera;
-  for (auto* clouds : {&clean, &noisy}) {
-    sim::RenderOptions options = sim::render_options(request);
-    options.systematic_error = false;
-    options.random_noise = clouds == &noisy;
-    auto scene = sim::build_scene(request);
-    ASSERT_TRUE(scene.ok()) << scene.error();
-    auto source = sim::make_simulated_source(std::move(scene.value()), request.preset, options);
-    ASSERT_TRUE(source.ok()) << source.error();
-    const sensor::SourceInfo info = (*source)->info();
-    camera = info.rig.depth;
-    const camera::RayTable rays(info.rig.depth);
-    while (auto next = (*source)->next()) {
-      ASSERT_TRUE(next->ok()) << next->error();
-      const sensor::Frame& frame = next->value();
-      clouds->push_back(camera::backproject(frame.depth, rays, info.rig.depth_unit_mm));
-      if (clouds == &clean) truths.push_back(frame.truth->objects.at("impactor").to_camera);
-    }
-  }
-  ASSERT_EQ(clean.size(), 100u);
-  ASSERT_EQ(noisy.size(), 100u);
-  IcpParams plain;  // the default gate, 4 mm
-  const IcpBias exact = icp_bias_from_truth(clean, truths, camera, false, plain);
-  IcpParams gated;  // a gate for pmd-224's noise left after averaging
-  gated.min_gate_mm = 15;
-  gated.initial_gate_mm = 30;
-  IcpParams weighted = gated;
-  weighted.incidence_weight = true;
-  IcpParams silhouette = gated;
-  silhouette.silhouette_cos = 0.5;
-  silhouette.silhouette_min_width_px = 0;  // every part, the 2-pixel shaft too
-  IcpParams tracker_like = gated;          // the tracker's: 0.4, parts 3 px wide or more
-  tracker_like.silhouette_cos = 0.4;
-  const IcpBias unweighted = icp_bias_from_truth(noisy, truths, camera, true, gated);
-  const IcpBias with = icp_bias_from_truth(noisy, truths, camera, true, weighted);
-  const IcpBias outline = icp_bias_from_truth(noisy, truths, camera, true, silhouette);
-  const IcpBias wide = icp_bias_from_truth(noisy, truths, camera, true, tracker_like);
-  std::printf(
-      "noise-free: across %.2f mm, centre RMS %.2f mm; 4-frame means: across %.2f mm, "
-      "centre RMS %.2f mm; with incidence weights %.2f / %.2f mm; with silhouette pairs "
-      "%.2f / %.2f mm (the tracker's, cos 0.4 on parts 3 px wide or more: %.2f / %.2f mm)\n",
-      exact.across_mm, exact.centre_rms_mm, unweighted.across_mm, unweighted.centre_rms_mm,
-      with.across_mm, with.centre_rms_mm, outline.across_mm, outline.centre_rms_mm, wide.across_mm,
-      wide.centre_rms_mm);
-  EXPECT_LT(std::abs(exact.across_mm), 1.0);
-  EXPECT_LT(exact.centre_rms_mm, 1.0);
-  EXPECT_GT(unweighted.across_mm, 2.0) << "the drift this test is about has gone: revisit";
-  EXPECT_LT(with.across_mm, 0.7 * unweighted.across_mm);
-  EXPECT_LT(with.centre_rms_mm, 0.9 * unweighted.centre_rms_mm);
-  EXPECT_LT(std::abs(outline.across_mm), 0.4 * unweighted.across_mm);
-  EXPECT_LT(outline.centre_rms_mm, 0.7 * unweighted.centre_rms_mm);
-  EXPECT_LT(wide.across_mm, 0.85 * unweighted.across_mm);
-  EXPECT_LT(wide.centre_rms_mm, 0.9 * unweighted.centre_rms_mm);
 }
 
 }  // namespace

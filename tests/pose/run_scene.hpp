@@ -3,10 +3,9 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
-#include <type_traits>
 
 #include "camera/cloud.hpp"
 #include "pose/evaluation.hpp"
@@ -32,100 +31,30 @@ inline std::string fmt3(const Eigen::Vector3d& v) {
   return b;
 }
 
-/// The scene's frame source; TOFNAV_POSE_SYSTEMATIC=0 renders it without the ToF systematic
-/// distance error (wiggling, offset, trend), the random noise kept, TOFNAV_POSE_NOISE=0 without
-/// the random noise, TOFNAV_POSE_SUPERSAMPLING sets the rays per pixel (n x n): diagnostic
-/// switches.
-inline std::unique_ptr<sensor::FrameSource> scene_source(const sim::SceneRequest& request) {
+/// The scene's frame source, rendered with `options` (default: the request's, e.g.
+/// `systematic_error = false` for a diagnostic run without the ToF systematic distance error).
+inline std::unique_ptr<sensor::FrameSource> scene_source(
+    const sim::SceneRequest& request, std::optional<sim::RenderOptions> options = std::nullopt) {
   auto scene = sim::build_scene(request);
   if (!scene.ok()) throw std::runtime_error(scene.error());
-  sim::RenderOptions options = sim::render_options(request);
-  if (const char* env = std::getenv("TOFNAV_POSE_SYSTEMATIC"); env && std::string(env) == "0")
-    options.systematic_error = false;
-  if (const char* env = std::getenv("TOFNAV_POSE_NOISE"); env && std::string(env) == "0")
-    options.random_noise = false;
-  // One ray per pixel (1): no mixed pixels at outlines (see TrackerParams::move_mixed_pixels).
-  if (const char* env = std::getenv("TOFNAV_POSE_SUPERSAMPLING"))
-    options.supersampling = std::atoi(env);
-  auto source = sim::make_source(std::move(*scene), request.preset, options);
+  auto source = sim::make_source(std::move(*scene), request.preset,
+                                 options ? *options : sim::render_options(request));
   if (!source.ok()) throw std::runtime_error(source.error());
   return std::move(*source);
 }
 
-/// Sets `value` from the environment variable `name` when it is set (bool: non-zero).
-template <class T>
-void override_from_env(const char* name, T& value) {
-  const char* env = std::getenv(name);
-  if (env == nullptr) return;
-  if constexpr (std::is_same_v<T, bool>) {
-    value = std::atoi(env) != 0;
-  } else if constexpr (std::is_integral_v<T>) {
-    value = static_cast<T>(std::atoi(env));
-  } else {
-    value = static_cast<T>(std::atof(env));
-  }
-}
+/// Diagnostics of run_source, printed per frame.
+struct RunDiagnostics {
+  bool verbose = false;  ///< the result, its verification and the truth's
+  bool oracle = false;   ///< with `verbose`: tracking from the true pose, on a copy of the tracker
+  bool pixels = false;   ///< with `verbose`: compare_explanations of the estimate and the truth
+};
 
 /// Runs the tracker over every frame of `source` and scores it against the frames' truth.
-/// Diagnostic switches: TOFNAV_POSE_SEED sets the detector's random seed (the figures of a
-/// noisy sensor vary with it: measure more than one), TOFNAV_POSE_CONFIRM the confirmation
-/// over frames (TrackerParams::confirm_frames), TOFNAV_POSE_FOCUSED=0 turns the focused
-/// search for the other end off (TrackerParams::focused_flip_search), TOFNAV_POSE_SLIDE the slide
-/// search (0 off, 1 on detections, 2 on tracked frames too, 3 on
-/// every detection candidate, 4 with the full ICP there), TOFNAV_POSE_SLIDE_RANGE its range (mm),
-/// TOFNAV_POSE_SLIDE_TRACKED=1 the search on tracked frames alone (slide_search_tracked),
-/// TOFNAV_POSE_TEMPORAL the temporal averaging's window (TrackerParams::temporal, 1 = off),
-/// TOFNAV_POSE_ICP_AVERAGED=0 fits ICP to the raw depth, TOFNAV_POSE_ICP_RADIUS sets its
-/// association window, TOFNAV_POSE_DENOISE_RADIUS / _SIGMA set the lighter smoothing of averaged
-/// pixels (TrackerParams::denoise_averaged), TOFNAV_POSE_ROUNDS the detection rounds on smoothed
-/// frames (TrackerParams::detection_rounds_smoothed); with TOFNAV_POSE_VERBOSE, TOFNAV_POSE_ORACLE
-/// tracks each frame from its true pose on a copy of the tracker (where ICP takes the truth, and
-/// why it fails verification), TOFNAV_POSE_PIXELS prints the pixel comparison
-/// (compare_explanations) of the estimate and the truth at three tolerance scales.
-/// TOFNAV_POSE_INCIDENCE=1 weights ICP's pairs by incidence (incidence_weight_smoothed),
-/// TOFNAV_POSE_SILHOUETTE the silhouette pairs' cosine (silhouette_cos_smoothed), with
-/// _SILHOUETTE_REACH / _SILHOUETTE_WIDTH their reach and the narrowest part (px).
-/// TOFNAV_POSE_ANCHOR_SCORE, _MIN_SCORE_SMOOTHED and _CONFIRM_SCORE set the verification's
-/// min_anchor_score, min_score_smoothed and confirm_min_score. TOFNAV_POSE_MIXED=1 moves the
-/// mixed pixels (TrackerParams::move_mixed_pixels), _MIXED_JUMP / _MIXED_CLEAR / _MIXED_FLAT set
-/// MixedPixelParams. TOFNAV_POSE_FREE_SPACE sets the free-space pairs' reach (px, 0 = off;
-/// free_space_reach_smoothed), _FREE_SPACE_BAND their depth band (IcpParams::free_space_band),
-/// _FREE_SPACE_FLIP=1 takes them into the end-over-end check; TOFNAV_POSE_RAW_VIOLATION sets
-/// max_raw_violation_share (0 = off), TOFNAV_POSE_UNMOVED_FALLBACK=0 turns unmoved_fallback off.
-inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams params = {}) {
-  if (const char* env = std::getenv("TOFNAV_POSE_SEED")) {
-    params.detector.seed = std::strtoull(env, nullptr, 10);
-  }
-  override_from_env("TOFNAV_POSE_CONFIRM", params.confirm_frames);
-  override_from_env("TOFNAV_POSE_TEMPORAL", params.temporal.frames);
-  override_from_env("TOFNAV_POSE_ROUNDS", params.detection_rounds_smoothed);
-  override_from_env("TOFNAV_POSE_DENOISE_RADIUS", params.denoise_averaged.radius_px);
-  override_from_env("TOFNAV_POSE_DENOISE_SIGMA", params.denoise_averaged.spatial_sigma_px);
-  override_from_env("TOFNAV_POSE_ICP_AVERAGED", params.icp_on_averaged);
-  override_from_env("TOFNAV_POSE_ICP_RADIUS", params.icp.search_radius_px);
-  if (const char* env = std::getenv("TOFNAV_POSE_SLIDE")) {
-    params.slide_search = std::atoi(env) >= 1;
-    params.slide_search_candidates = std::atoi(env) >= 3;
-    if (std::atoi(env) == 4) params.slide_candidate_iterations = params.icp.max_iterations;
-  }
-  override_from_env("TOFNAV_POSE_SLIDE_RANGE", params.slide_range_mm);
-  override_from_env("TOFNAV_POSE_INCIDENCE", params.incidence_weight_smoothed);
-  override_from_env("TOFNAV_POSE_SILHOUETTE", params.silhouette_cos_smoothed);
-  override_from_env("TOFNAV_POSE_SILHOUETTE_REACH", params.icp.silhouette_reach_px);
-  override_from_env("TOFNAV_POSE_SILHOUETTE_WIDTH", params.icp.silhouette_min_width_px);
-  override_from_env("TOFNAV_POSE_FREE_SPACE", params.free_space_reach_smoothed);
-  override_from_env("TOFNAV_POSE_FREE_SPACE_BAND", params.icp.free_space_band);
-  override_from_env("TOFNAV_POSE_FREE_SPACE_FLIP", params.free_space_in_flip_check);
-  override_from_env("TOFNAV_POSE_RAW_VIOLATION", params.max_raw_violation_share);
-  override_from_env("TOFNAV_POSE_UNMOVED_FALLBACK", params.unmoved_fallback);
-  override_from_env("TOFNAV_POSE_FOCUSED", params.focused_flip_search);
-  override_from_env("TOFNAV_POSE_ANCHOR_SCORE", params.min_anchor_score);
-  override_from_env("TOFNAV_POSE_MIN_SCORE_SMOOTHED", params.min_score_smoothed);
-  override_from_env("TOFNAV_POSE_CONFIRM_SCORE", params.confirm_min_score);
-  override_from_env("TOFNAV_POSE_MIXED", params.move_mixed_pixels);
-  override_from_env("TOFNAV_POSE_MIXED_JUMP", params.mixed.min_jump_mm);
-  override_from_env("TOFNAV_POSE_MIXED_CLEAR", params.mixed.clear_noise);
-  override_from_env("TOFNAV_POSE_MIXED_FLAT", params.mixed.far_flat_share);
+/// The figures of a noisy sensor vary with the detector's seed (params.detector.seed):
+/// measure more than one.
+inline EvaluationReport run_source(sensor::FrameSource& source, const TrackerParams& params = {},
+                                   const RunDiagnostics& diagnostics = {}) {
   const sensor::SourceInfo& info = source.info();
   const camera::RayTable rays(info.rig.depth);
   InstrumentTracker tracker(impactor_model(), params);
@@ -140,7 +69,7 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
       auto it = frame.truth->objects.find("impactor");
       if (it != frame.truth->objects.end()) truth = &it->second;
     }
-    if (std::getenv("TOFNAV_POSE_ORACLE") != nullptr && truth) {
+    if (diagnostics.verbose && diagnostics.oracle && truth) {
       // Where tracking from the true pose goes, on a copy of the tracker (same history).
       InstrumentTracker oracle = tracker;
       FrameHints hints;
@@ -162,7 +91,7 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
     const PoseResult r = tracker.process(cloud, info.rig.depth, frame.t_ms);
     evaluation.add(r.status, r.model_to_camera, truth ? &truth->to_camera : nullptr,
                    truth ? truth->visible_fraction : 0.0, r.ms);
-    if (std::getenv("TOFNAV_POSE_VERBOSE") != nullptr && truth) {
+    if (diagnostics.verbose && truth) {
       const PoseError e = pose_error(r.model_to_camera, truth->to_camera);
       std::printf(
           "frame %d %s redet %d score %.2f rms %.2f inl %d axis %.2f centre %.2f vis %.2f ms "
@@ -199,7 +128,7 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
             v.facing, v.supported, v.violated, v.misaligned, v.occluded, v.missing,
             v.contour_supported, v.contour, v.normal_spread);
       }
-      if (std::getenv("TOFNAV_POSE_PIXELS") != nullptr) {
+      if (diagnostics.pixels) {
         ModelDepth a, b;
         render_model_depth(*impactor_model(), r.model_to_camera, info.rig.depth, a);
         render_model_depth(*impactor_model(), truth->to_camera, info.rig.depth, b);
@@ -219,9 +148,10 @@ inline EvaluationReport run_source(sensor::FrameSource& source, TrackerParams pa
 }
 
 inline EvaluationReport run_scene(const sim::SceneRequest& request,
-                                  const TrackerParams& params = {}) {
+                                  const TrackerParams& params = {},
+                                  const RunDiagnostics& diagnostics = {}) {
   const std::unique_ptr<sensor::FrameSource> source = scene_source(request);
-  return run_source(*source, params);
+  return run_source(*source, params, diagnostics);
 }
 
 inline void print_report(const std::string& name, const EvaluationReport& r) {

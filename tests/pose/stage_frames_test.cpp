@@ -59,7 +59,7 @@ Eigen::Isometry3d slid(const Eigen::Isometry3d& pose, double mm) {
 TEST(PosePreparedFrame, AQuietFrameIsUsedAsMeasured) {
   const Rendered r = lab("azure-nfov", 700, true);
   const TrackerParams params;
-  TemporalDepthFilter temporal(params.temporal);
+  TemporalDepthFilter temporal(params.noisy.temporal);
   const PreparedFrame f = prepare_frame(r.clouds[0], 0, params, temporal);
   EXPECT_FALSE(f.smoothed);
   EXPECT_EQ(&f.cloud(), &r.clouds[0]);
@@ -67,18 +67,18 @@ TEST(PosePreparedFrame, AQuietFrameIsUsedAsMeasured) {
   EXPECT_EQ(f.fit_unmoved(true), nullptr);
   EXPECT_EQ(f.noise_scale, 1.0);
   EXPECT_GT(f.raw_noise_mm, 0.0);
-  EXPECT_LT(f.raw_noise_mm, params.denoise_above_mm);
+  EXPECT_LT(f.raw_noise_mm, params.noisy.above_mm);
 }
 
 TEST(PosePreparedFrame, ANoisyFrameIsAveragedUnmixedAndSmoothed) {
   const Rendered r = lab("pmd-224", 1000, true, 2);
   const TrackerParams params;
-  TemporalDepthFilter temporal(params.temporal);
+  TemporalDepthFilter temporal(params.noisy.temporal);
   const PreparedFrame first = prepare_frame(r.clouds[0], r.t_ms[0], params, temporal);
   std::printf("pmd-224 1000 mm: noise %.1f mm, x %.2f left, %d mixed pixels\n", first.raw_noise_mm,
               first.noise_scale, first.mixed_pixels);
   EXPECT_TRUE(first.smoothed);
-  EXPECT_GT(first.raw_noise_mm, params.denoise_above_mm);
+  EXPECT_GT(first.raw_noise_mm, params.noisy.above_mm);
   EXPECT_LT(first.noise_scale, 1.0);
   EXPECT_GT(first.mixed_pixels, 0);
   EXPECT_NE(&first.cloud(), &r.clouds[0]);
@@ -92,7 +92,7 @@ TEST(PosePreparedFrame, ANoisyFrameIsAveragedUnmixedAndSmoothed) {
 TEST(PoseTrackStep, TracksFromTheTruthAndReportsWhatItCannot) {
   const Rendered r = lab("azure-nfov", 700, false);
   const TrackerParams params;
-  TemporalDepthFilter temporal(params.temporal);
+  TemporalDepthFilter temporal(params.noisy.temporal);
   const PreparedFrame prepared = prepare_frame(r.clouds[0], 0, params, temporal);
   const FrameParams effective = frame_params(params, prepared);
   const auto model = test::impactor_model();
@@ -118,7 +118,7 @@ TEST(PoseTrackStep, TracksFromTheTruthAndReportsWhatItCannot) {
 TEST(PoseDetectStep, FindsTheImpactorAndCountsItsDetections) {
   const Rendered r = lab("azure-nfov", 700, false);
   const TrackerParams params;
-  TemporalDepthFilter temporal(params.temporal);
+  TemporalDepthFilter temporal(params.noisy.temporal);
   const PreparedFrame prepared = prepare_frame(r.clouds[0], 0, params, temporal);
   const FrameParams effective = frame_params(params, prepared);
   const auto model = test::impactor_model();
@@ -137,7 +137,7 @@ TEST(PoseDetectStep, FindsTheImpactorAndCountsItsDetections) {
 TEST(PoseFlipStep, KeepsTheTrueEndAndDropsATrackedTurn) {
   const Rendered r = lab("azure-nfov", 700, false);
   const TrackerParams params;
-  TemporalDepthFilter temporal(params.temporal);
+  TemporalDepthFilter temporal(params.noisy.temporal);
   const PreparedFrame prepared = prepare_frame(r.clouds[0], 0, params, temporal);
   const FrameParams effective = frame_params(params, prepared);
   const auto model = test::impactor_model();
@@ -146,7 +146,7 @@ TEST(PoseFlipStep, KeepsTheTrueEndAndDropsATrackedTurn) {
   const FlipOutcome kept = check_end_over_end(frame, truth, false, {});
   ASSERT_TRUE(kept.ratio);
   std::printf("turn ratio at the truth %.2f\n", *kept.ratio);
-  EXPECT_LT(*kept.ratio, params.max_tracked_flip_ratio);
+  EXPECT_LT(*kept.ratio, params.flip.max_tracked_ratio);
   EXPECT_EQ(kept.rejection, Rejection::none);
   // The pose turned end over end about its centre, as if tracking had followed the wrong end.
   Eigen::Isometry3d turned = r.truth * Eigen::Translation3d(model->centre) *
@@ -162,7 +162,7 @@ TEST(PoseSlide, PutsAPoseSlidAlongItsAxisBack) {
   // Frame 40: the cup axis 45 deg from the line of sight (a search across it has room).
   const Rendered r = lab("azure-nfov", 700, false, 41);
   const TrackerParams params;
-  TemporalDepthFilter temporal(params.temporal);
+  TemporalDepthFilter temporal(params.noisy.temporal);
   const PreparedFrame prepared = prepare_frame(r.clouds.back(), 0, params, temporal);
   const FrameParams effective = frame_params(params, prepared);
   const auto model = test::impactor_model();

@@ -98,7 +98,7 @@ IcpResult fitted(double z = 700) {
 TEST(PoseJudge, NamesTheFirstTestAPoseFails) {
   const Model model = judged_model();
   const TrackerParams params;
-  const PoseJudge judge(model, params, false);
+  const PoseJudge judge(model, params, acceptance_figures(params, false));
   EXPECT_EQ(judge(fitted(), passing(), PoseOrigin::detected), Rejection::none);
   const auto failing = [&](auto change) {
     Verification v = passing();
@@ -130,7 +130,7 @@ TEST(PoseJudge, NamesTheFirstTestAPoseFails) {
 TEST(PoseJudge, NoisyFramesJudgeDetectionsStricterThanTrackedPoses) {
   const Model model = judged_model();
   const TrackerParams params;
-  const PoseJudge quiet(model, params, false), noisy(model, params, true);
+  const PoseJudge quiet(model, params, acceptance_figures(params, false)), noisy(model, params, acceptance_figures(params, true));
   Verification v = passing();
   v.score = 0.8;  // enough at min_score, short of min_score_smoothed
   EXPECT_EQ(quiet(fitted(), v, PoseOrigin::detected), Rejection::none);
@@ -145,7 +145,7 @@ TEST(PoseJudge, NoisyFramesJudgeDetectionsStricterThanTrackedPoses) {
 TEST(PoseJudge, AHiddenAnchorNeedsTheRestToAgreeAllTheBetter) {
   const Model model = judged_model();
   const TrackerParams params;
-  const PoseJudge judge(model, params, false);
+  const PoseJudge judge(model, params, acceptance_figures(params, false));
   Verification v = passing();
   v.anchor_score = 0;
   v.anchor_supported = 0;
@@ -158,7 +158,7 @@ TEST(PoseJudge, AHiddenAnchorNeedsTheRestToAgreeAllTheBetter) {
 TEST(PoseJudge, ATentativePoseMayFallShortOfTheScoreButNotOfTheShape) {
   const Model model = judged_model();
   const TrackerParams params;
-  const PoseJudge judge(model, params, true);
+  const PoseJudge judge(model, params, acceptance_figures(params, true));
   Verification v = passing();
   v.score = 0.82;
   v.anchor_score = 0.4;
