@@ -160,6 +160,229 @@ void keep(std::vector<Candidate>& list, const Model& model, const Candidate& c,
   if (c.rank > worst->rank && !worst->refined) *worst = c;
 }
 
+/// One detection: the sampling state and the candidates found so far.
+class DetectionRun {
+ public:
+  DetectionRun(const Model& model, const camera::OrganizedCloud& cloud,
+               const camera::PinholeCamera& camera, const DetectorParams& params,
+               const NormalParams& normal_params, const IcpParams& icp_params,
+               const VerifyParams& verify_params, const std::vector<std::uint8_t>* foreground)
+      : model_(model),
+        cloud_(cloud),
+        camera_(camera),
+        params_(params),
+        icp_params_(icp_params),
+        verify_params_(verify_params),
+        foreground_(foreground),
+        normals_(cloud, camera.fx, normal_params),
+        rng_(params.seed) {
+    if (params.edge_radius_frac > 0) {
+      near_ = near_depth_edges(cloud, camera.fx, params.edge_radius_frac * model.diameter);
+    }
+    pixels_.reserve(cloud.points.size() / 4);
+    for (std::size_t i = 0; i < cloud.points.size(); ++i) {
+      if (foreground != nullptr && (*foreground)[i] == 0) continue;
+      if (!camera::OrganizedCloud::valid(cloud.points[i])) continue;
+      if (cloud.points[i].z() > params.max_depth_mm) continue;
+      pixels_.push_back(static_cast<std::uint32_t>(i));
+      if (!near_.empty() && near_[i]) near_pixels_.push_back(static_cast<std::uint32_t>(i));
+    }
+    // Fall back to all pixels when hardly anything stands out (an object filling the view).
+    prefer_edges_ = near_pixels_.size() >= std::max<std::size_t>(10, pixels_.size() / 200);
+    pick_near_ = std::uniform_int_distribution<std::size_t>(
+        0, std::max<std::size_t>(1, near_pixels_.size()) - 1);
+    pick_ =
+        std::uniform_int_distribution<std::size_t>(0, std::max<std::size_t>(1, pixels_.size()) - 1);
+    // A fixed, spread subset of the verification points for the quick check.
+    const std::size_t stride =
+        std::max<std::size_t>(1, model.verify_points.size() / std::max(1, params.quick_points));
+    for (std::size_t k = 0; k < model.verify_points.size(); k += stride) {
+      quick_.push_back(model.verify_points[k]);
+    }
+  }
+
+  Detection run() {
+    if (pixels_.size() < 10) return std::move(out_);
+    int stop_at = params_.iterations;
+    for (int it = 0; it < stop_at; ++it) {
+      if (params_.early_exit_every > 0 && it > 0 && it % params_.early_exit_every == 0 &&
+          stop_at == params_.iterations && refine_best_unrefined()) {
+        stop_at = std::min(params_.iterations, it + params_.confirm_iterations);
+      }
+      sample();
+    }
+    if (stop_at < params_.iterations) {
+      // Confirmation: the best few unrefined candidates of the extra run are refined too.
+      for (int k = 0; k < 3; ++k) refine_best_unrefined();
+    } else {
+      for (Candidate& c : candidates_)
+        if (!c.refined) refine(c);
+    }
+    return std::move(out_);
+  }
+
+ private:
+  bool usable(int x, int y, const Vector3f& p, const Vector3f& n) const {
+    if (model_.flat_share > params_.skip_flat_below_share) return true;
+    const int r = static_cast<int>(std::lround(model_.flat_radius_mm * camera_.fx / p.z()));
+    return r < 2 ||
+           !is_flat(cloud_, x, y, p, n, r, float(params_.flat_tolerance_mm + 0.003 * p.z()));
+  }
+
+  /// Refines a candidate (coarse ICP on the verification points, then a short polish on all
+  /// points, then the full verification); the detection is the best-ranked accepted one (or,
+  /// while none is accepted, the best-ranked). Returns whether it was accepted.
+  bool refine(Candidate& c) {
+    c.refined = true;
+    IcpResult icp =
+        refine_icp(model_, c.pose, cloud_, camera_, icp_params_, nullptr, &model_.verify_points);
+    if (icp.inliers < icp_params_.min_inliers) return false;
+    IcpParams polish = icp_params_;
+    polish.max_iterations = std::min(icp_params_.max_iterations, 6);
+    polish.initial_gate_mm = std::max(icp_params_.min_gate_mm, 3.0 * icp.rms_mm);
+    icp = refine_icp(model_, icp.model_to_camera, cloud_, camera_, polish);
+    if (icp.inliers < icp_params_.min_inliers) return false;
+    if (params_.adjust) icp = params_.adjust(icp);
+    const Verification v = verify_pose(model_, model_.verify_points, icp.model_to_camera, cloud_,
+                                       camera_, verify_params_);
+    const double rank = detection_rank(model_, v);
+    out_.candidates.push_back({c.pose, icp.model_to_camera, c.rank, rank, v, icp});
+    const bool accepted = params_.accept ? params_.accept(icp) : true;
+    if ((accepted && !best_accepted_) || (accepted == best_accepted_ && rank > best_rank_)) {
+      best_accepted_ = accepted;
+      best_rank_ = rank;
+      out_.found = true;
+      out_.model_to_camera = icp.model_to_camera;
+      out_.verification = v;
+      out_.icp = icp;
+    }
+    return accepted;
+  }
+
+  /// Early exit (Papazov and Burschka stop once a hypothesis explains the scene well): at
+  /// checkpoints the best unrefined candidate is refined; once one passes the acceptance test
+  /// (or, without one, is clearly good) a short confirmation run follows, then the search ends.
+  bool refine_best_unrefined() {
+    auto best = std::max_element(
+        candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+          return (a.refined ? -1e18 : a.rank) < (b.refined ? -1e18 : b.rank);
+        });
+    if (best == candidates_.end() || best->refined) return false;
+    const std::size_t before = out_.candidates.size();
+    const bool accepted = refine(*best);
+    if (out_.candidates.size() == before) return false;
+    const Verification& v = out_.candidates.back().verification;
+    const bool clearly_good = v.score >= params_.early_exit_score && v.contour_share >= 0.6 &&
+                              v.normal_spread >= 0.15 && v.support_share >= 0.4;
+    return params_.accept ? accepted : clearly_good;
+  }
+
+  /// The second point of a pair at a model-typical distance from (x1, y1) at depth z1, found
+  /// through the camera; its normal, or none.
+  const Vector3f* second_point(int x1, int y1, float z1, bool from_edges, std::size_t& i2) {
+    const double r_min = model_.pair_min_mm * camera_.fx / z1;
+    const double r_max = model_.pair_max_mm * camera_.fx / z1;
+    for (int attempt = 0; attempt < params_.second_point_tries; ++attempt) {
+      const double radius = r_min + (r_max - r_min) * uni_(rng_);  // favours near partners
+      const double phi = 2 * std::numbers::pi * uni_(rng_);
+      const int x2 = x1 + static_cast<int>(std::lround(radius * std::cos(phi)));
+      const int y2 = y1 + static_cast<int>(std::lround(radius * std::sin(phi)));
+      if (x2 < 0 || y2 < 0 || x2 >= cloud_.width || y2 >= cloud_.height) continue;
+      i2 = static_cast<std::size_t>(y2) * cloud_.width + x2;
+      if (foreground_ != nullptr && (*foreground_)[i2] == 0) continue;
+      if (from_edges && near_[i2] == 0) continue;
+      const Vector3f& q = cloud_.points[i2];
+      if (!camera::OrganizedCloud::valid(q) || q.z() > params_.max_depth_mm) continue;
+      const Vector3f* nq = normals_.at(x2, y2);
+      if (nq == nullptr || !usable(x2, y2, q, *nq)) continue;
+      return nq;
+    }
+    return nullptr;
+  }
+
+  /// One scene pair sampled and its hypotheses tested.
+  void sample() {
+    const bool from_edges = prefer_edges_ && uni_(rng_) < params_.edge_preference;
+    const std::uint32_t i1 = from_edges ? near_pixels_[pick_near_(rng_)] : pixels_[pick_(rng_)];
+    const int x1 = static_cast<int>(i1 % cloud_.width), y1 = static_cast<int>(i1 / cloud_.width);
+    const Vector3f* n1 = normals_.at(x1, y1);
+    if (n1 == nullptr) return;
+    const Vector3f& p1 = cloud_.points[i1];
+    if (!usable(x1, y1, p1, *n1)) return;
+    std::size_t i2 = 0;
+    const Vector3f* n2 = second_point(x1, y1, p1.z(), from_edges, i2);
+    if (n2 == nullptr) return;
+    const Vector3f& p2 = cloud_.points[i2];
+    const Vector3f d = p2 - p1;
+    // Pairs on one plane say little and flood the table lookups: skip them.
+    static const float planar_cos = std::cos(float(10.0 * std::numbers::pi / 180.0));
+    if (n1->dot(*n2) > planar_cos && std::abs(n1->dot(d.normalized())) < 0.17f) return;
+    std::uint32_t key;
+    if (!pair_key(p1, *n1, p2, *n2, model_, key)) return;
+    const auto bucket = model_.pairs.find(key);
+    if (bucket == model_.pairs.end()) return;
+    Matrix3f scene_frame;
+    if (!pair_frame(d, *n1, scene_frame)) return;
+    test_pairs(bucket->second, scene_frame, 0.5f * (p1 + p2));
+  }
+
+  /// The rigid hypotheses of the model pairs in a table bucket, checked quickly through the
+  /// camera; those that pass are kept as candidates.
+  void test_pairs(const std::vector<ModelPair>& list, const Matrix3f& scene_frame,
+                  const Vector3f& scene_mid) {
+    const auto max_pairs = static_cast<std::size_t>(params_.max_pairs_per_bucket);
+    const std::size_t count = std::min<std::size_t>(list.size(), max_pairs);
+    for (std::size_t k = 0; k < count; ++k) {
+      const ModelPair& mp =
+          list.size() <= max_pairs
+              ? list[k]
+              : list[static_cast<std::size_t>(uni_(rng_) * list.size()) % list.size()];
+      const Vector3f& m1 = model_.points[mp.i];
+      const Vector3f& m2 = model_.points[mp.j];
+      Matrix3f model_frame;
+      if (!pair_frame(m2 - m1, model_.normals[mp.i], model_frame)) continue;
+      const Matrix3f rot = scene_frame * model_frame.transpose();
+      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+      pose.linear() = rot.cast<double>();
+      pose.translation() = (scene_mid - rot * (0.5f * (m1 + m2))).cast<double>();
+      ++out_.hypotheses;
+      const Verification v = verify_pose(model_, quick_, pose, cloud_, camera_, verify_params_,
+                                         params_.quick_tolerance_scale);
+      // Coarse hypotheses of thin parts land partly beside them: judge them leniently
+      // (support among the measured points, violations weighed lightly); ICP decides later.
+      const int measured = v.facing - v.missing;
+      if (measured <= 0 || v.supported < 0.35 * measured || v.violated > 0.4 * measured) continue;
+      const double quick_rank = coarse_rank(v);
+      if (quick_rank < params_.quick_keep_share * best_quick_) continue;
+      best_quick_ = std::max(best_quick_, quick_rank);
+      const Verification full = verify_pose(model_, model_.verify_points, pose, cloud_, camera_,
+                                            verify_params_, params_.quick_tolerance_scale);
+      // Coarse rank: contour evidence counts, poses sunk into surfaces (occluded) lose.
+      keep(candidates_, model_, {pose, coarse_rank(full)}, params_);
+    }
+  }
+
+  const Model& model_;
+  const camera::OrganizedCloud& cloud_;
+  const camera::PinholeCamera& camera_;
+  const DetectorParams& params_;
+  const IcpParams& icp_params_;
+  const VerifyParams& verify_params_;
+  const std::vector<std::uint8_t>* foreground_;
+  std::vector<std::uint8_t> near_;
+  std::vector<std::uint32_t> pixels_, near_pixels_, quick_;
+  bool prefer_edges_ = false;
+  SceneNormals normals_;
+  std::mt19937_64 rng_;
+  std::uniform_int_distribution<std::size_t> pick_near_, pick_;
+  std::uniform_real_distribution<double> uni_{0.0, 1.0};
+  std::vector<Candidate> candidates_;
+  double best_rank_ = -std::numeric_limits<double>::infinity();
+  bool best_accepted_ = false;
+  double best_quick_ = 0;
+  Detection out_;
+};
+
 }  // namespace
 
 double detection_rank(const Model& model, const Verification& v) {
@@ -172,183 +395,10 @@ Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
                  const camera::PinholeCamera& camera, const DetectorParams& params,
                  const NormalParams& normal_params, const IcpParams& icp_params,
                  const VerifyParams& verify_params, const std::vector<std::uint8_t>* foreground) {
-  Detection out;
-  if (cloud.points.empty() || model.verify_points.empty()) return out;
-  std::vector<std::uint8_t> near;
-  if (params.edge_radius_frac > 0) {
-    near = near_depth_edges(cloud, camera.fx, params.edge_radius_frac * model.diameter);
-  }
-  std::vector<std::uint32_t> pixels, near_pixels;
-  pixels.reserve(cloud.points.size() / 4);
-  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
-    if (foreground != nullptr && (*foreground)[i] == 0) continue;
-    if (!camera::OrganizedCloud::valid(cloud.points[i])) continue;
-    if (cloud.points[i].z() > params.max_depth_mm) continue;
-    pixels.push_back(static_cast<std::uint32_t>(i));
-    if (!near.empty() && near[i]) near_pixels.push_back(static_cast<std::uint32_t>(i));
-  }
-  if (pixels.size() < 10) return out;
-  // Fall back to all pixels when hardly anything stands out (an object filling the view).
-  const bool prefer_edges = near_pixels.size() >= std::max<std::size_t>(10, pixels.size() / 200);
-  std::uniform_int_distribution<std::size_t> pick_near(
-      0, std::max<std::size_t>(1, near_pixels.size()) - 1);
-  SceneNormals normals(cloud, camera.fx, normal_params);
-  std::mt19937_64 rng(params.seed);
-  std::uniform_int_distribution<std::size_t> pick(0, pixels.size() - 1);
-  std::uniform_real_distribution<double> uni(0.0, 1.0);
-
-  // A fixed, spread subset of the verification points for the quick check.
-  std::vector<std::uint32_t> quick;
-  const std::size_t stride =
-      std::max<std::size_t>(1, model.verify_points.size() / std::max(1, params.quick_points));
-  for (std::size_t k = 0; k < model.verify_points.size(); k += stride) {
-    quick.push_back(model.verify_points[k]);
-  }
-
-  std::vector<Candidate> candidates;
-  const float planar_cos = std::cos(float(10.0 * std::numbers::pi / 180.0));
-  const auto kMaxPairsPerBucket = static_cast<std::size_t>(params.max_pairs_per_bucket);
-  const bool skip_flat = model.flat_share <= params.skip_flat_below_share;
-  auto usable = [&](int x, int y, const Vector3f& p, const Vector3f& n) {
-    if (!skip_flat) return true;
-    const int r = static_cast<int>(std::lround(model.flat_radius_mm * camera.fx / p.z()));
-    return r < 2 || !is_flat(cloud, x, y, p, n, r, float(params.flat_tolerance_mm + 0.003 * p.z()));
-  };
-  // Refines candidates (ICP + full verification); the best one is the detection.
-  double best_rank = -std::numeric_limits<double>::infinity();
-  // Refines a candidate; the detection is the best-ranked accepted one (or, while none is
-  // accepted, the best-ranked). Returns whether it was accepted.
-  bool best_accepted = false;
-  auto refine = [&](Candidate& c) {
-    c.refined = true;
-    // Coarse ICP on the verification points, then a short polish on all points.
-    IcpResult icp =
-        refine_icp(model, c.pose, cloud, camera, icp_params, nullptr, &model.verify_points);
-    if (icp.inliers < icp_params.min_inliers) return false;
-    IcpParams polish = icp_params;
-    polish.max_iterations = std::min(icp_params.max_iterations, 6);
-    polish.initial_gate_mm = std::max(icp_params.min_gate_mm, 3.0 * icp.rms_mm);
-    icp = refine_icp(model, icp.model_to_camera, cloud, camera, polish);
-    if (icp.inliers < icp_params.min_inliers) return false;
-    if (params.adjust) icp = params.adjust(icp);
-    const Verification v =
-        verify_pose(model, model.verify_points, icp.model_to_camera, cloud, camera, verify_params);
-    const double rank = detection_rank(model, v);
-    out.candidates.push_back({c.pose, icp.model_to_camera, c.rank, rank, v, icp});
-    const bool accepted = params.accept ? params.accept(icp) : true;
-    if ((accepted && !best_accepted) || (accepted == best_accepted && rank > best_rank)) {
-      best_accepted = accepted;
-      best_rank = rank;
-      out.found = true;
-      out.model_to_camera = icp.model_to_camera;
-      out.verification = v;
-      out.icp = icp;
-    }
-    return accepted;
-  };
-  // Early exit (Papazov and Burschka stop once a hypothesis explains the scene well): at
-  // checkpoints the best unrefined candidate is refined; once one passes the acceptance test
-  // (or, without one, is clearly good) a short confirmation run follows, then the search ends.
-  auto clearly_good = [&](const Verification& v) {
-    return v.score >= params.early_exit_score && v.contour_share >= 0.6 &&
-           v.normal_spread >= 0.15 && v.support_share >= 0.4;
-  };
-  auto refine_best_unrefined = [&]() {
-    auto best = std::max_element(
-        candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-          return (a.refined ? -1e18 : a.rank) < (b.refined ? -1e18 : b.rank);
-        });
-    if (best == candidates.end() || best->refined) return false;
-    const std::size_t before = out.candidates.size();
-    const bool accepted = refine(*best);
-    if (out.candidates.size() == before) return false;
-    return params.accept ? accepted : clearly_good(out.candidates.back().verification);
-  };
-  double best_quick = 0;
-  int stop_at = params.iterations;
-  for (int it = 0; it < stop_at; ++it) {
-    if (params.early_exit_every > 0 && it > 0 && it % params.early_exit_every == 0 &&
-        stop_at == params.iterations && refine_best_unrefined()) {
-      stop_at = std::min(params.iterations, it + params.confirm_iterations);
-    }
-    const bool from_edges = prefer_edges && uni(rng) < params.edge_preference;
-    const std::uint32_t i1 = from_edges ? near_pixels[pick_near(rng)] : pixels[pick(rng)];
-    const int x1 = static_cast<int>(i1 % cloud.width), y1 = static_cast<int>(i1 / cloud.width);
-    const Vector3f* n1 = normals.at(x1, y1);
-    if (n1 == nullptr) continue;
-    const Vector3f& p1 = cloud.points[i1];
-    if (!usable(x1, y1, p1, *n1)) continue;
-    // The second point at a model-typical distance, found through the camera.
-    const double r_min = model.pair_min_mm * camera.fx / p1.z();
-    const double r_max = model.pair_max_mm * camera.fx / p1.z();
-    const Vector3f* n2 = nullptr;
-    std::size_t i2 = 0;
-    for (int attempt = 0; attempt < params.second_point_tries && n2 == nullptr; ++attempt) {
-      const double radius = r_min + (r_max - r_min) * uni(rng);  // favours near partners
-      const double phi = 2 * std::numbers::pi * uni(rng);
-      const int x2 = x1 + static_cast<int>(std::lround(radius * std::cos(phi)));
-      const int y2 = y1 + static_cast<int>(std::lround(radius * std::sin(phi)));
-      if (x2 < 0 || y2 < 0 || x2 >= cloud.width || y2 >= cloud.height) continue;
-      i2 = static_cast<std::size_t>(y2) * cloud.width + x2;
-      if (foreground != nullptr && (*foreground)[i2] == 0) continue;
-      if (from_edges && near[i2] == 0) continue;
-      const Vector3f& q = cloud.points[i2];
-      if (!camera::OrganizedCloud::valid(q) || q.z() > params.max_depth_mm) continue;
-      const Vector3f* nq = normals.at(x2, y2);
-      if (nq == nullptr || !usable(x2, y2, q, *nq)) continue;
-      n2 = nq;
-    }
-    if (n2 == nullptr) continue;
-    const Vector3f& p2 = cloud.points[i2];
-    const Vector3f d = p2 - p1;
-    // Pairs on one plane say little and flood the table lookups: skip them.
-    if (n1->dot(*n2) > planar_cos && std::abs(n1->dot(d.normalized())) < 0.17f) continue;
-    std::uint32_t key;
-    if (!pair_key(p1, *n1, p2, *n2, model, key)) continue;
-    const auto bucket = model.pairs.find(key);
-    if (bucket == model.pairs.end()) continue;
-    Matrix3f scene_frame;
-    if (!pair_frame(d, *n1, scene_frame)) continue;
-    const Vector3f scene_mid = 0.5f * (p1 + p2);
-    const auto& list = bucket->second;
-    const std::size_t count = std::min<std::size_t>(list.size(), kMaxPairsPerBucket);
-    for (std::size_t k = 0; k < count; ++k) {
-      const ModelPair& mp =
-          list.size() <= kMaxPairsPerBucket
-              ? list[k]
-              : list[static_cast<std::size_t>(uni(rng) * list.size()) % list.size()];
-      const Vector3f& m1 = model.points[mp.i];
-      const Vector3f& m2 = model.points[mp.j];
-      Matrix3f model_frame;
-      if (!pair_frame(m2 - m1, model.normals[mp.i], model_frame)) continue;
-      const Matrix3f rot = scene_frame * model_frame.transpose();
-      Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
-      pose.linear() = rot.cast<double>();
-      pose.translation() = (scene_mid - rot * (0.5f * (m1 + m2))).cast<double>();
-      ++out.hypotheses;
-      const Verification v = verify_pose(model, quick, pose, cloud, camera, verify_params,
-                                         params.quick_tolerance_scale);
-      // Coarse hypotheses of thin parts land partly beside them: judge them leniently
-      // (support among the measured points, violations weighed lightly); ICP decides later.
-      const int measured = v.facing - v.missing;
-      if (measured <= 0 || v.supported < 0.35 * measured || v.violated > 0.4 * measured) continue;
-      const double quick_rank = coarse_rank(v);
-      if (quick_rank < params.quick_keep_share * best_quick) continue;
-      best_quick = std::max(best_quick, quick_rank);
-      const Verification full = verify_pose(model, model.verify_points, pose, cloud, camera,
-                                            verify_params, params.quick_tolerance_scale);
-      // Coarse rank: contour evidence counts, poses sunk into surfaces (occluded) lose.
-      keep(candidates, model, {pose, coarse_rank(full)}, params);
-    }
-  }
-  if (stop_at < params.iterations) {
-    // Confirmation: the best few unrefined candidates of the extra run are refined too.
-    for (int k = 0; k < 3; ++k) refine_best_unrefined();
-  } else {
-    for (Candidate& c : candidates)
-      if (!c.refined) refine(c);
-  }
-  return out;
+  if (cloud.points.empty() || model.verify_points.empty()) return {};
+  return DetectionRun(model, cloud, camera, params, normal_params, icp_params, verify_params,
+                      foreground)
+      .run();
 }
 
 }  // namespace tofnav::pose

@@ -205,20 +205,27 @@ CloudIcpResult refine_icp_cloud(const Model& model, const Isometry3d& initial,
   return result;
 }
 
-UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
-                                        const UnorganizedParams& params) {
-  UnorganizedDetection out;
-  if (scene.points.size() < 2 || model.verify_points.empty()) return out;
+namespace {
+
+/// The first, quick support check of a hypothesis (quick_points points).
+SupportTest quick_support_test(const Model& model, const UnorganizedParams& params) {
+  const float tolerance = float(params.support_tolerance * model.sample_step_mm);
+  return {tolerance * tolerance,
+          float(params.min_normal_cos),
+          float(params.free_space_tolerance * model.sample_step_mm),
+          params.quick_points,
+          static_cast<int>(std::ceil(params.quick_min_share * params.quick_points)),
+          static_cast<int>(params.max_violation * params.quick_points)};
+}
+
+/// Stage 1 of detect_unorganized: oriented-pair hypotheses (Papazov and Burschka 2010) checked
+/// in three steps of growing size; those that pass all three are kept.
+std::vector<Hypothesis> hypothesize(const Model& model, const Scene& scene,
+                                    const UnorganizedParams& params, UnorganizedDetection& out) {
   std::mt19937_64 rng(params.seed);
   std::vector<std::uint32_t> order = model.verify_points;
   std::shuffle(order.begin(), order.end(), rng);
-  const float tolerance = float(params.support_tolerance * model.sample_step_mm);
-  SupportTest quick_test{tolerance * tolerance,
-                         float(params.min_normal_cos),
-                         float(params.free_space_tolerance * model.sample_step_mm),
-                         params.quick_points,
-                         static_cast<int>(std::ceil(params.quick_min_share * params.quick_points)),
-                         static_cast<int>(params.max_violation * params.quick_points)};
+  const SupportTest quick_test = quick_support_test(model, params);
   // The second check: more points, and a share near the best seen so far.
   SupportTest medium_test = quick_test;
   medium_test.limit = params.medium_points;
@@ -228,11 +235,30 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
   full_test.needed = 0;
   const float min_sq = float(model.pair_min_mm * model.pair_min_mm);
   std::uniform_int_distribution<std::size_t> pick_first(0, scene.points.size() - 1);
-
+  // The checks of one hypothesis; kept when it passes them.
   std::vector<Hypothesis> kept;
+  double best_share = 0;
+  const auto test = [&](const Isometry3d& pose) {
+    ++out.hypotheses;
+    Support quick;
+    if (!support(model, order, pose, scene, quick_test, quick)) return;
+    Support medium;
+    medium_test.needed = static_cast<int>(
+        std::ceil(std::max(params.quick_min_share, params.medium_share_of_best * best_medium) *
+                  params.medium_points));
+    medium_test.max_violated = static_cast<int>(params.max_violation * params.medium_points);
+    if (!support(model, order, pose, scene, medium_test, medium)) return;
+    best_medium = std::max(best_medium, medium.rank() / std::max(1, medium.facing));
+    ++out.verified;
+    Support full;
+    support(model, model.verify_points, pose, scene, full_test, full);
+    if (full.violated > params.max_violation * full.facing) return;
+    const double share = full.facing > 0 ? full.rank() / full.facing : 0.0;
+    best_share = std::max(best_share, share);
+    kept.push_back({pose, full.rank(), share});
+  };
   std::vector<std::pair<std::uint32_t, float>> near;
   std::vector<std::uint32_t> partners;
-  double best_share = 0;
   for (int f = 0; f < params.first_points; ++f) {
     // Papazov's early exit: a hypothesis that explains nearly all its visible side.
     if (f >= params.early_exit_after && best_share >= params.early_exit_share) break;
@@ -265,30 +291,16 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
         if (!pair_frame(model.points[mp.i], model.normals[mp.i], model.points[mp.j], model_frame)) {
           continue;
         }
-        const Isometry3d pose = scene_frame * model_frame.inverse();
-        ++out.hypotheses;
-        Support quick;
-        if (!support(model, order, pose, scene, quick_test, quick)) continue;
-        Support medium;
-        medium_test.needed = static_cast<int>(
-            std::ceil(std::max(params.quick_min_share, params.medium_share_of_best * best_medium) *
-                      params.medium_points));
-        medium_test.max_violated = static_cast<int>(params.max_violation * params.medium_points);
-        if (!support(model, order, pose, scene, medium_test, medium)) continue;
-        best_medium = std::max(best_medium, medium.rank() / std::max(1, medium.facing));
-        ++out.verified;
-        Support full;
-        support(model, model.verify_points, pose, scene, full_test, full);
-        if (full.violated > params.max_violation * full.facing) continue;
-        const double share = full.facing > 0 ? full.rank() / full.facing : 0.0;
-        best_share = std::max(best_share, share);
-        kept.push_back({pose, full.rank(), share});
+        test(scene_frame * model_frame.inverse());
       }
     }
   }
-  if (kept.empty()) return out;
+  return kept;
+}
 
-  // The best distinct hypotheses, refined on the verification points, then ranked by fit.
+/// The best distinct hypotheses (at most params.candidates), by rank.
+std::vector<Hypothesis> distinct_best(const Model& model, std::vector<Hypothesis> kept,
+                                      const UnorganizedParams& params) {
   std::sort(kept.begin(), kept.end(),
             [](const Hypothesis& x, const Hypothesis& y) { return x.rank > y.rank; });
   std::vector<Hypothesis> distinct;
@@ -301,14 +313,21 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
     if (!same) distinct.push_back(h);
     if (int(distinct.size()) >= params.candidates) break;
   }
-  out.candidates = static_cast<int>(distinct.size());
+  return distinct;
+}
+
+/// Stage 2: the distinct hypotheses refined on the verification points and ranked by fit
+/// (model points within the inlier distance, less twice those in free space); the best one
+/// refined on all points, kept when that does not make it worse.
+void refine_best(const Model& model, const Scene& scene, const UnorganizedParams& params,
+                 const std::vector<Hypothesis>& distinct, UnorganizedDetection& out) {
   CloudIcpParams coarse = params.icp;
   coarse.max_iterations = std::min(coarse.max_iterations, 15);
   std::vector<std::uint32_t> all(model.points.size());
   for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  SupportTest full_test = quick_support_test(model, params);
   full_test.limit = static_cast<int>(all.size());
-  // Rank after refinement: model points within the inlier distance, less twice those in free
-  // space.
+  full_test.needed = 0;
   const auto final_rank = [&](const Isometry3d& pose, Fit& fit, Support& free) {
     fit = measure_fit(model, pose, scene.full, params.inlier_mm, scene.viewpoint);
     support(model, all, pose, scene, full_test, free);
@@ -333,7 +352,7 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
       best_pose = r.model_to_scene;
     }
   }
-  out.coarse_support = distinct[best].share;
+  out.coarse_support = distinct[static_cast<std::size_t>(best)].share;
   out.icp = refine_icp_cloud(model, best_pose, scene.full, scene.viewpoint, params.icp);
   out.model_to_scene = out.icp.model_to_scene;
   Support free;
@@ -343,6 +362,19 @@ UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
     free = best_free;
   }
   out.violation_share = free.facing > 0 ? double(free.violated) / free.facing : 0.0;
+}
+
+}  // namespace
+
+UnorganizedDetection detect_unorganized(const Model& model, const Scene& scene,
+                                        const UnorganizedParams& params) {
+  UnorganizedDetection out;
+  if (scene.points.size() < 2 || model.verify_points.empty()) return out;
+  const std::vector<Hypothesis> kept = hypothesize(model, scene, params, out);
+  if (kept.empty()) return out;
+  const std::vector<Hypothesis> distinct = distinct_best(model, kept, params);
+  out.candidates = static_cast<int>(distinct.size());
+  refine_best(model, scene, params, distinct, out);
   out.found = out.fit.facing_share >= params.min_facing_share;
   return out;
 }
