@@ -1,6 +1,6 @@
 tofnav_add_test(pipeline_tests
-  SOURCES frame_loop_test.cpp navigation_run_test.cpp instrument_checks_test.cpp
-  DEPS tofnav::pipeline tofnav::nav_io)
+  SOURCES frame_loop_test.cpp navigation_run_test.cpp instrument_checks_test.cpp params_json_test.cpp
+  DEPS tofnav::pipeline tofnav::nav_io nlohmann_json::nlohmann_json)
 
 # The confirmation of a first acquisition on a short simulated lab scene (simulator in process).
 tofnav_add_test(acquisition_tests

@@ -17,7 +17,7 @@ if(TARGET tofnav_sim)
 endif()
 
 # `tofnav match` end to end (runs the built binary).
-tofnav_add_test(pose_match_command_tests SOURCES match_command_test.cpp
+tofnav_add_test(pose_match_command_tests SOURCES match_command_test.cpp params_command_test.cpp
   DEPS nlohmann_json::nlohmann_json)
 add_dependencies(pose_match_command_tests tofnav)
 target_compile_definitions(pose_match_command_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")

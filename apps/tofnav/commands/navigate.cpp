@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "commands/params_option.hpp"
 #include "commands/tool_setup.hpp"
 #include "pipeline/frame_loop.hpp"
 #include "pipeline/navigation_run.hpp"
@@ -187,6 +188,7 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
   config.tools = load_tools(o.tools, {o.reference, o.pointer});
   config.reference = o.reference;
   config.instrument = load_impactor_model(o.model, info);
+  config.pose = tracker_params_from(o.params);
 
   auto pipe = pipeline::Pipeline::create(info, std::move(config));
   if (!pipe) throw CommandError{pipe.error()};
@@ -335,6 +337,7 @@ const bool registered = register_command(
        cmd.add_option("--calibration", o->calibration,
                       "Rig calibration JSON (tofnav calibrate rig/distance): replaces the "
                       "recording's rig and corrects every depth frame");
+       add_params_option(cmd, o->params);
        cmd.add_flag("--json", o->json,
                     "One JSON object per frame; the last line is the final summary object");
        cmd.add_flag("--resume", o->resume, "Continue the journal's unfinished session");

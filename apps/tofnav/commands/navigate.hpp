@@ -26,6 +26,7 @@ struct NavigateOptions {
   std::string plan;         ///< landmarks from a plan JSON instead of the pointer
   std::string model;        ///< impactor mesh; default the recording's / built-in
   std::string calibration;  ///< rig calibration JSON (`tofnav calibrate`): rig + depth correction
+  std::string params;       ///< instrument tracker parameters JSON (`tofnav params`)
   bool json = false;
   bool resume = false;
   bool quiet = false;  ///< no per-frame lines (demo)

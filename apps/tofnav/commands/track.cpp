@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "commands/params_option.hpp"
 #include "commands/tool_setup.hpp"
 #include "drf/pose_error.hpp"
 #include "pipeline/pipeline.hpp"
@@ -29,7 +30,7 @@ namespace tofnav::app::track_command {
 namespace {
 
 struct Options {
-  std::string dir, model, json, report, calibration;
+  std::string dir, model, json, report, calibration, params;
   std::vector<std::string> tools;
   std::string reference = "pelvic-drf";
 };
@@ -72,6 +73,7 @@ int run(const Options& o) {
   // Without rim depth a centre lies its plate offset in front of the ring around its blob: the
   // tracker takes the reference's plate offset (CenterParams::fallback_offset).
   config.instrument = load_impactor_model(o.model, info);
+  config.pose = tracker_params_from(o.params);
   auto pipe = pipeline::Pipeline::create(info, std::move(config));
   if (!pipe) throw CommandError{pipe.error()};
   const std::vector<drf::MarkerGeometry>& tools = pipe->config().tools;
@@ -224,6 +226,7 @@ const bool registered = register_command(
        cmd.add_option("--calibration", o->calibration,
                       "Rig calibration JSON (tofnav calibrate rig/distance): replaces the "
                       "recording's rig and corrects every depth frame");
+       add_params_option(cmd, o->params);
        return [o] { return run(*o); };
      }});
 

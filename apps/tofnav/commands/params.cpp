@@ -1,0 +1,40 @@
+// tofnav params: every parameter of the instrument tracker with its default, as the JSON that
+// `--params FILE` takes (track, navigate).
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "command.hpp"
+#include "pipeline/params_json.hpp"
+
+namespace tofnav::app::params_command {
+namespace {
+
+struct Options {
+  std::string params;
+};
+
+int run(const Options& o) {
+  pose::TrackerParams params;
+  if (!o.params.empty()) {
+    Result<pose::TrackerParams> p = pipeline::load_tracker_params(o.params);
+    if (!p) throw CommandError{p.error()};
+    params = std::move(*p);
+  }
+  std::fputs(pipeline::tracker_params_json(params).c_str(), stdout);
+  return 0;
+}
+
+const bool registered = register_command(
+    {"params",
+     "Print the instrument tracker's parameters as JSON (every default, or FILE's over them)", 80,
+     [](CLI::App& cmd) {
+       auto o = std::make_shared<Options>();
+       cmd.add_option("FILE", o->params, "A parameter file to check and complete");
+       return [o] { return run(*o); };
+     }});
+
+}  // namespace
+}  // namespace tofnav::app::params_command

@@ -1,0 +1,273 @@
+#include "pipeline/params_json.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <variant>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace tofnav::pipeline {
+namespace {
+
+using Ref = std::variant<double*, int*, bool*, std::uint64_t*>;
+
+/// One field: its dotted path ("noisy.confirm.frames") and where it lives.
+struct Field {
+  std::string path;
+  Ref ref;
+};
+
+class Fields {
+ public:
+  explicit Fields(pose::TrackerParams& p) { tracker(p); }
+  const std::vector<Field>& all() const { return fields_; }
+
+ private:
+  template <class T>
+  void add(const std::string& group, const char* name, T& value) {
+    fields_.push_back({group.empty() ? name : group + "." + name, Ref(&value)});
+  }
+  void normals(const std::string& g, pose::NormalParams& p) {
+    add(g, "radius_px", p.radius_px);
+    add(g, "radius_mm", p.radius_mm);
+    add(g, "max_radius_px", p.max_radius_px);
+    add(g, "gap_mm", p.gap_mm);
+    add(g, "gap_slope", p.gap_slope);
+    add(g, "min_neighbours", p.min_neighbours);
+    add(g, "max_curvature", p.max_curvature);
+  }
+  void detector(const std::string& g, pose::DetectorParams& p) {
+    add(g, "iterations", p.iterations);
+    add(g, "quick_points", p.quick_points);
+    add(g, "quick_tolerance_scale", p.quick_tolerance_scale);
+    add(g, "quick_keep_share", p.quick_keep_share);
+    add(g, "candidates", p.candidates);
+    add(g, "distinct_mm", p.distinct_mm);
+    add(g, "distinct_deg", p.distinct_deg);
+    add(g, "seed", p.seed);
+    add(g, "early_exit_every", p.early_exit_every);
+    add(g, "early_exit_score", p.early_exit_score);
+    add(g, "second_point_tries", p.second_point_tries);
+    add(g, "max_pairs_per_bucket", p.max_pairs_per_bucket);
+    add(g, "skip_flat_below_share", p.skip_flat_below_share);
+    add(g, "edge_preference", p.edge_preference);
+    add(g, "edge_radius_frac", p.edge_radius_frac);
+    add(g, "max_depth_mm", p.max_depth_mm);
+    add(g, "flat_tolerance_mm", p.flat_tolerance_mm);
+    add(g, "confirm_iterations", p.confirm_iterations);
+  }
+  void icp(const std::string& g, pose::IcpParams& p) {
+    add(g, "max_iterations", p.max_iterations);
+    add(g, "initial_gate_mm", p.initial_gate_mm);
+    add(g, "min_gate_mm", p.min_gate_mm);
+    add(g, "search_radius_px", p.search_radius_px);
+    add(g, "converged_mm", p.converged_mm);
+    add(g, "damping", p.damping);
+    add(g, "min_inliers", p.min_inliers);
+    add(g, "self_occlusion", p.self_occlusion);
+    add(g, "free_space_reach_px", p.free_space_reach_px);
+    add(g, "free_space_band", p.free_space_band);
+  }
+  void verify(const std::string& g, pose::VerifyParams& p) {
+    add(g, "tolerance_mm", p.tolerance_mm);
+    add(g, "tolerance_rel", p.tolerance_rel);
+    add(g, "max_normal_cos", p.max_normal_cos);
+    add(g, "min_normal_agreement", p.min_normal_agreement);
+    add(g, "normal_baseline_mm", p.normal_baseline_mm);
+    add(g, "contour_cos", p.contour_cos);
+    add(g, "contour_offset_px", p.contour_offset_px);
+    add(g, "contour_margin", p.contour_margin);
+    add(g, "self_occlusion", p.self_occlusion);
+    add(g, "discontinuity_neutral", p.discontinuity_neutral);
+  }
+  void accept(const std::string& g, pose::AcceptParams& p) {
+    add(g, "min_facing_share", p.min_facing_share);
+    add(g, "min_support_share", p.min_support_share);
+    add(g, "max_violation_share", p.max_violation_share);
+    add(g, "max_raw_violation_share", p.max_raw_violation_share);
+    add(g, "min_contour_share", p.min_contour_share);
+    add(g, "min_contour_points", p.min_contour_points);
+    add(g, "min_normal_spread", p.min_normal_spread);
+    add(g, "max_rms_mm", p.max_rms_mm);
+    add(g, "max_misaligned_share", p.max_misaligned_share);
+    add(g, "min_score", p.min_score);
+    const std::string a = g + ".anchor";
+    add(a, "min_score", p.anchor.min_score);
+    add(a, "min_support", p.anchor.min_support);
+    add(a, "min_facing", p.anchor.min_facing);
+    add(a, "min_occluded", p.anchor.min_occluded);
+    add(a, "hidden_max_near", p.anchor.hidden_max_near);
+    add(a, "hidden_max_violation", p.anchor.hidden_max_violation);
+    add(a, "hidden_min_score", p.anchor.hidden_min_score);
+    add(a, "hidden_min_contour", p.anchor.hidden_min_contour);
+  }
+  void denoise(const std::string& g, pose::DenoiseParams& p) {
+    add(g, "radius_px", p.radius_px);
+    add(g, "spatial_sigma_px", p.spatial_sigma_px);
+    add(g, "range_factor", p.range_factor);
+  }
+  void noisy_prepare(const std::string& g, pose::NoisyParams& p) {
+    add(g, "above_mm", p.above_mm);
+    add(g + ".temporal", "frames", p.temporal.frames);
+    add(g + ".temporal", "pixel_gate", p.temporal.pixel_gate);
+    add(g + ".temporal", "local_gate", p.temporal.local_gate);
+    add(g + ".temporal", "max_gap_ms", p.temporal.max_gap_ms);
+    denoise(g + ".denoise", p.denoise);
+    denoise(g + ".denoise_averaged", p.denoise_averaged);
+    add(g, "move_mixed_pixels", p.move_mixed_pixels);
+    add(g + ".mixed", "min_jump_mm", p.mixed.min_jump_mm);
+    add(g + ".mixed", "jump_noise", p.mixed.jump_noise);
+    add(g + ".mixed", "clear_noise", p.mixed.clear_noise);
+    add(g + ".mixed", "far_flat_share", p.mixed.far_flat_share);
+  }
+  void noisy(const std::string& g, pose::NoisyParams& p) {
+    noisy_prepare(g, p);
+    add(g, "icp_on_raw", p.icp_on_raw);
+    add(g, "icp_on_averaged", p.icp_on_averaged);
+    add(g, "free_space_reach_px", p.free_space_reach_px);
+    add(g, "unmoved_fallback", p.unmoved_fallback);
+    add(g, "min_score", p.min_score);
+    add(g, "min_normal_spread", p.min_normal_spread);
+    add(g, "tracked_anchor_min_score", p.tracked_anchor_min_score);
+    add(g, "tracked_anchor_min_support", p.tracked_anchor_min_support);
+    add(g, "detection_rounds", p.detection_rounds);
+    const std::string c = g + ".confirm";
+    add(c, "frames", p.confirm.frames);
+    add(c, "min_score", p.confirm.min_score);
+    add(c, "min_anchor_score", p.confirm.min_anchor_score);
+    add(c, "min_anchor_support", p.confirm.min_anchor_support);
+    add(c, "near_mm", p.confirm.near_mm);
+    add(c, "near_deg", p.confirm.near_deg);
+    const std::string s = g + ".slide";
+    add(s, "enabled", p.slide.enabled);
+    add(s, "on_candidates", p.slide.on_candidates);
+    add(s, "candidate_iterations", p.slide.candidate_iterations);
+    add(s, "range_mm", p.slide.range_mm);
+    add(s, "step_mm", p.slide.step_mm);
+    add(s, "min_gain", p.slide.min_gain);
+    add(g, "focused_flip_search", p.focused_flip_search);
+  }
+  void tracker(pose::TrackerParams& p) {
+    normals("normals", p.normals);
+    detector("detector", p.detector);
+    icp("icp", p.icp);
+    verify("verify", p.verify);
+    add("tolerance", "rms_factor", p.tolerance.rms_factor);
+    add("tolerance", "normal_baseline", p.tolerance.normal_baseline);
+    accept("accept", p.accept);
+    add("track", "max_step_mm", p.track.max_step_mm);
+    add("track", "max_step_deg", p.track.max_step_deg);
+    add("", "detection_rounds", p.detection_rounds);
+    add("", "max_depth_mm", p.max_depth_mm);
+    add("flip", "check_every", p.flip.check_every);
+    add("flip", "max_ratio", p.flip.max_ratio);
+    add("flip", "switch_ratio", p.flip.switch_ratio);
+    add("flip", "max_tracked_ratio", p.flip.max_tracked_ratio);
+    noisy("noisy", p.noisy);
+  }
+  std::vector<Field> fields_;
+};
+
+/// The JSON pointer of a dotted path ("a.b" -> "/a/b").
+nlohmann::ordered_json::json_pointer pointer(const std::string& path) {
+  std::string p = "/" + path;
+  for (char& c : p)
+    if (c == '.') c = '/';
+  return nlohmann::ordered_json::json_pointer(p);
+}
+
+/// `value` into the field, or why it cannot be.
+Status assign(const Field& f, const nlohmann::json& value, std::string_view source) {
+  const std::string where = std::string(source) + ": '" + f.path + "' ";
+  if (const auto b = std::get_if<bool*>(&f.ref)) {
+    if (!value.is_boolean()) return fail(where + "must be true or false");
+    **b = value.get<bool>();
+  } else if (const auto d = std::get_if<double*>(&f.ref)) {
+    if (!value.is_number()) return fail(where + "must be a number");
+    if (!std::isfinite(value.get<double>())) return fail(where + "must be a finite number");
+    **d = value.get<double>();
+  } else if (const auto i = std::get_if<int*>(&f.ref)) {
+    if (!value.is_number_integer()) return fail(where + "must be an integer");
+    const bool fits =
+        value.is_number_unsigned()
+            ? value.get<std::uint64_t>() <= std::uint64_t(std::numeric_limits<int>::max())
+            : value.get<std::int64_t>() >= std::numeric_limits<int>::min() &&
+                  value.get<std::int64_t>() <= std::numeric_limits<int>::max();
+    if (!fits) return fail(where + "is out of range");
+    **i = static_cast<int>(value.get<std::int64_t>());
+  } else if (const auto u = std::get_if<std::uint64_t*>(&f.ref)) {
+    if (!value.is_number_unsigned()) return fail(where + "must be a non-negative integer");
+    **u = value.get<std::uint64_t>();
+  }
+  return ok_status();
+}
+
+/// Every leaf of `j` (an object) against the fields, by dotted path.
+Status apply(const nlohmann::json& j, const std::string& prefix, const Fields& fields,
+             std::string_view source) {
+  for (const auto& [key, value] : j.items()) {
+    const std::string path = prefix.empty() ? key : prefix + "." + key;
+    const auto field = std::find_if(fields.all().begin(), fields.all().end(),
+                                    [&](const Field& f) { return f.path == path; });
+    if (field != fields.all().end()) {
+      if (Status s = assign(*field, value, source); !s.ok()) return s;
+      continue;
+    }
+    const bool group = std::any_of(fields.all().begin(), fields.all().end(), [&](const Field& f) {
+      return f.path.rfind(path + ".", 0) == 0;
+    });
+    if (!group) return fail(std::string(source) + ": unknown key '" + path + "'");
+    if (!value.is_object()) return fail(std::string(source) + ": '" + path + "' must be an object");
+    if (Status s = apply(value, path, fields, source); !s.ok()) return s;
+  }
+  return ok_status();
+}
+
+}  // namespace
+
+std::string tracker_params_json(const pose::TrackerParams& params) {
+  pose::TrackerParams copy = params;
+  const Fields fields(copy);
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  for (const Field& f : fields.all()) {
+    std::visit([&](auto* v) { j[pointer(f.path)] = *v; }, f.ref);
+  }
+  return j.dump(2) + "\n";
+}
+
+Result<pose::TrackerParams> parse_tracker_params(std::string_view text, std::string_view source,
+                                                 const pose::TrackerParams& base) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    // "[json.exception.parse_error.101] parse error at line 1, column 2: ..." without the tag.
+    std::string what = e.what();
+    if (const auto tag = what.find("] ");
+        what.rfind("[json.", 0) == 0 && tag != std::string::npos) {
+      what.erase(0, tag + 2);
+    }
+    return fail(std::string(source) + ": not JSON: " + what);
+  }
+  if (!j.is_object()) return fail(std::string(source) + ": must be a JSON object");
+  pose::TrackerParams out = base;
+  const Fields fields(out);
+  if (Status s = apply(j, "", fields, source); !s.ok()) return s.take_error();
+  return out;
+}
+
+Result<pose::TrackerParams> load_tracker_params(const std::filesystem::path& path,
+                                                const pose::TrackerParams& base) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fail(path.string() + ": cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_tracker_params(text.str(), path.string(), base);
+}
+
+}  // namespace tofnav::pipeline

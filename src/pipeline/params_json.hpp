@@ -1,0 +1,30 @@
+#pragma once
+// pose::TrackerParams as JSON, at the edge (the pose module does no I/O): every field, nested
+// as the struct's groups (`{"icp": {"max_iterations": 30, ...}, "noisy": {"confirm": ...}}`).
+// A file may give any part; the rest keeps the defaults (or `base`). Unknown keys, wrong
+// types, integers out of range and numbers that are not finite are refused, naming the file
+// and the key ("params.json: unknown key 'icp.max_iterationz'"). Not in the JSON: the
+// detector's callbacks (DetectorParams::accept / adjust) and IcpParams::locked_direction,
+// which the tracker sets per call.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "core/result.hpp"
+#include "pose/tracker_params.hpp"
+
+namespace tofnav::pipeline {
+
+/// Every field of `params`, pretty-printed (2-space indent), in the struct's order.
+std::string tracker_params_json(const pose::TrackerParams& params);
+
+/// `base` with the fields `text` gives; `source` names the text in errors (a file name).
+Result<pose::TrackerParams> parse_tracker_params(std::string_view text, std::string_view source,
+                                                 const pose::TrackerParams& base = {});
+
+/// parse_tracker_params of a file.
+Result<pose::TrackerParams> load_tracker_params(const std::filesystem::path& path,
+                                                const pose::TrackerParams& base = {});
+
+}  // namespace tofnav::pipeline
