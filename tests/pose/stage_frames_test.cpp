@@ -6,6 +6,7 @@
 
 #include "pose/detect_step.hpp"
 #include "pose/flip_step.hpp"
+#include "pose/other_end_search.hpp"
 #include "pose/prepared_frame.hpp"
 #include "pose/slide.hpp"
 #include "pose/track_frame.hpp"
@@ -156,6 +157,30 @@ TEST(PoseFlipStep, KeepsTheTrueEndAndDropsATrackedTurn) {
   const FlipOutcome dropped = check_end_over_end(frame, wrong, false, {});
   EXPECT_NE(dropped.rejection, Rejection::none);
   EXPECT_EQ(dropped.wrong_end_tracked, dropped.rejection == Rejection::flip);
+}
+
+TEST(PoseOtherEndSearch, FindsOnlyPosesWithTheOtherEnd) {
+  const Rendered r = lab("azure-nfov", 700, false);
+  const TrackerParams params;
+  TemporalDepthFilter temporal(params.noisy.temporal);
+  const PreparedFrame prepared = prepare_frame(r.clouds[0], 0, params, temporal);
+  const FrameParams effective = frame_params(params, prepared);
+  const auto model = test::impactor_model();
+  const TrackFrame frame(*model, r.camera, prepared, effective);
+  const Eigen::Vector3d axis = r.truth.linear() * model->symmetry_axis;
+  std::uint64_t detections = 0;
+  const std::vector<Eigen::Isometry3d> others = search_other_end(frame, r.truth, axis, detections);
+  std::printf("other end: %zu candidates\n", others.size());
+  EXPECT_EQ(detections, 1u);
+  EXPECT_LE(others.size(), 3u);
+  for (const Eigen::Isometry3d& pose : others) {
+    EXPECT_TRUE(other_end(*model, pose, axis));
+  }
+  // Searched from the turned pose, the true end is among what it finds.
+  const std::vector<Eigen::Isometry3d> back = search_other_end(frame, r.truth, -axis, detections);
+  EXPECT_EQ(detections, 2u);
+  ASSERT_FALSE(back.empty());
+  EXPECT_LT(pose_error(back.front(), r.truth).axis_deg, 5.0);
 }
 
 TEST(PoseSlide, PutsAPoseSlidAlongItsAxisBack) {

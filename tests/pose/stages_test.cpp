@@ -12,6 +12,7 @@
 #include "pose/motion.hpp"
 #include "pose/noise_profile.hpp"
 #include "pose/rejection.hpp"
+#include "pose/track_frame.hpp"
 #include "pose/tracker_params.hpp"
 #include "synthetic.hpp"
 
@@ -130,7 +131,8 @@ TEST(PoseJudge, NamesTheFirstTestAPoseFails) {
 TEST(PoseJudge, NoisyFramesJudgeDetectionsStricterThanTrackedPoses) {
   const Model model = judged_model();
   const TrackerParams params;
-  const PoseJudge quiet(model, params, acceptance_figures(params, false)), noisy(model, params, acceptance_figures(params, true));
+  const PoseJudge quiet(model, params, acceptance_figures(params, false)),
+      noisy(model, params, acceptance_figures(params, true));
   Verification v = passing();
   v.score = 0.8;  // enough at min_score, short of min_score_smoothed
   EXPECT_EQ(quiet(fitted(), v, PoseOrigin::detected), Rejection::none);
@@ -211,6 +213,43 @@ TEST(PoseConfirmation, SamePoseIsTheEvaluationsCriterionAboutTheCentre) {
   EXPECT_FALSE(same_pose(model, params, at(0), at(11)));
   EXPECT_TRUE(same_pose(model, params, at(0, 0), at(0, 4)));
   EXPECT_FALSE(same_pose(model, params, at(0, 0), at(0, 6)));
+}
+
+TEST(PoseConfirmation, ChainsCountConsecutiveFramesNearEachOther) {
+  const Model model = judged_model();
+  const TrackerParams params;  // confirm: 3 frames, within 10 mm and 5 deg
+  const camera::OrganizedCloud cloud = test::on_unit_rays(8, 8, [](int, int) { return 700.0; });
+  TemporalDepthFilter temporal(params.noisy.temporal);
+  const PreparedFrame prepared = prepare_frame(cloud, 0, params, temporal);
+  const FrameParams effective = frame_params(params, prepared);
+  const camera::PinholeCamera camera = camera::PinholeCamera::from_fov(8, 8, 60.0, 60.0);
+  const TrackFrame frame(model, camera, prepared, effective);
+  const auto candidate = [](const Eigen::Isometry3d& pose) {
+    IcpResult icp;
+    icp.model_to_camera = pose;
+    return icp;
+  };
+  Confirmation confirmation;
+  // Two candidates of one pose merge into one chain; another pose starts its own.
+  std::vector<IcpResult> first{candidate(at(0)), candidate(at(3)), candidate(at(50))};
+  std::vector<Confirmation::Chain> chains = confirmation.chain(frame, first);
+  ASSERT_EQ(chains.size(), 2u);
+  EXPECT_EQ(chains[0].frames, 1);
+  EXPECT_EQ(chains[1].frames, 1);
+  confirmation.remember(chains, std::nullopt, params.noisy.confirm.frames);
+  const std::vector<IcpResult> second{candidate(at(5)), candidate(at(120))};
+  chains = confirmation.chain(frame, second);
+  ASSERT_EQ(chains.size(), 2u);
+  EXPECT_EQ(chains[0].frames, 2);  // near the first frame's pose at 0 / 3 mm
+  EXPECT_EQ(chains[1].frames, 1);  // nothing near it before
+  // A verified pose counts as confirmed for the next frame.
+  confirmation.remember({}, at(200), params.noisy.confirm.frames);
+  const std::vector<IcpResult> third{candidate(at(204))};
+  chains = confirmation.chain(frame, third);
+  ASSERT_EQ(chains.size(), 1u);
+  EXPECT_EQ(chains[0].frames, params.noisy.confirm.frames + 1);
+  confirmation.clear();
+  EXPECT_EQ(confirmation.chain(frame, third)[0].frames, 1);
 }
 
 }  // namespace
