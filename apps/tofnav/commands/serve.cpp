@@ -15,6 +15,7 @@
 
 #include "command.hpp"
 #include "commands/navigate.hpp"
+#include "commands/params_option.hpp"
 #include "commands/serve.hpp"
 #include "commands/serve_outputs.hpp"
 #include "commands/tool_setup.hpp"
@@ -227,6 +228,7 @@ const bool registered = register_command(
            ->capture_default_str();
        cmd.add_flag("--json", o->nav.json, "One JSON object per frame; the last line the summary");
        cmd.add_flag("--resume", o->nav.resume, "Continue the journal's unfinished session");
+       add_params_option(cmd, o->nav.params);
        return [o] { return run_serve(*o); };
      }});
 
