@@ -221,7 +221,7 @@ bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::Organi
       refuse("foreground share", false);  // resting on static background: not the instrument
     }
   }
-  // The end-over-end check ran in the tracker (pose::TrackerParams::flip_check_every).
+  // The end-over-end check ran in the tracker (pose::TrackerParams::flip.check_every).
   r.instrument_flip_ratio = r.instrument.flip_ratio;
   // The instrument axis in the reference frame (in the camera's without one), for the
   // motion gate and the confirmation.
@@ -257,7 +257,7 @@ bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::Organi
          degrees_from(*previous_axis_) <= config_.acquisition.confirm_step_deg +
                                               config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
     // (A pose the tracker confirmed over frames itself is not weak: the frames before
-    // agreed with it, pose::TrackerParams::confirm_frames.)
+    // agreed with it, pose::TrackerParams::noisy.confirm.frames.)
     weak_acquisition = !r.instrument_confirmed && !r.instrument.confirmed &&
                        r.instrument.score < config_.acquisition.acquire_min_score;
     if (weak_acquisition) {

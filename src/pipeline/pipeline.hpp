@@ -118,7 +118,7 @@ struct BackgroundConfig {
 
 /// Checks of a newly detected instrument pose before it is accepted as `tracking`.
 struct AcquisitionConfig {
-  // The end-over-end check runs in the tracker: pose::TrackerParams::flip_check_every.
+  // The end-over-end check runs in the tracker: pose::TrackerParams::flip.check_every.
   /// After `pace_after_failures` detections in a row that found nothing to track, the next
   /// detections from scratch run on every n-th frame only (tracking from the last pose still
   /// runs on every frame): while the instrument is away, detection would otherwise dominate
