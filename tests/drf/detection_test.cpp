@@ -158,12 +158,6 @@ SequenceStats run_sequence(int frames, bool spurious, std::uint64_t seed, double
     const auto img = test::render(cam, scene, discs, rng, rp);
     const auto cloud = camera::backproject(img.depth_mm, camera::RayTable(cam));
     const DrfFrameResult r = tracker.process(img.amplitude, cloud, t);
-    if (std::getenv("DRF_DEBUG") && !r.tools[0].raw_to_camera) {
-      std::cout << "frame " << f << " blobs " << r.blobs << " centres";
-      for (const auto& c : r.centers)
-        std::cout << " [" << c.ok << " " << c.reason << " " << c.marker.position.transpose() << "]";
-      std::cout << " reason: " << r.tools[0].reason << "\n";
-    }
     for (int k = 0; k < 3; ++k) {
       const ToolResult& tr = r.tools[static_cast<std::size_t>(k)];
       const auto& tt = truth[static_cast<std::size_t>(k)];
@@ -184,10 +178,6 @@ SequenceStats run_sequence(int frames, bool spurious, std::uint64_t seed, double
       }
       if (k == 0 && tr.raw_to_camera && f >= 5) {
         const PoseError e = pose_error(*tr.raw_to_camera, tt);
-        if (std::getenv("DRF_DEBUG2")) {
-          std::cout << "dt " << (tr.raw_to_camera->translation() - tt.translation()).transpose()
-                    << " markers " << tr.markers_used << " FRE " << tr.fre_mm << "\n";
-        }
         st.rot_raw.push_back(e.rotation_deg);
         st.trans_raw.push_back(e.translation_mm);
       }

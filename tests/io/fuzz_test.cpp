@@ -90,10 +90,9 @@ void fuzz(const Sample& sample) {
   }
   EXPECT_GT(errors, static_cast<int>(cuts.size() * 9 / 10)) << "most truncations must fail";
 
-  // Bit flips: 1-3 flipped bits, in the first 512 bytes half of the time. TOFNAV_FUZZ_FLIPS
-  // raises the count for a longer run by hand (the suite keeps 400 per sample).
-  const char* env = std::getenv("TOFNAV_FUZZ_FLIPS");
-  const int rounds = env ? std::max(1, std::atoi(env)) : 400;
+  // Bit flips: 1-3 flipped bits, in the first 512 bytes half of the time (longer runs: the
+  // libFuzzer harnesses of fuzz/, `make fuzz`).
+  const int rounds = 400;
   std::mt19937 rng(12345);
   int accepted = 0;
   for (int seed = 0; seed < rounds; ++seed) {

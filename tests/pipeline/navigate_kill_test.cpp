@@ -23,10 +23,7 @@ namespace fs = std::filesystem;
 
 constexpr int kTrials = 10;
 
-// TOFNAV_KILL_EXE overrides the binary (a frozen copy, so that a rebuild during the long run
-// cannot change it between the reference run and the trials).
-const std::string kExe =
-    std::getenv("TOFNAV_KILL_EXE") != nullptr ? std::getenv("TOFNAV_KILL_EXE") : TOFNAV_EXE;
+const std::string kExe = TOFNAV_EXE;
 
 struct Acks {
   std::map<std::int64_t, int> measurements;  // seq -> frame
