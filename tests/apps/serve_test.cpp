@@ -8,6 +8,8 @@
 #include <igtlStringMessage.h>
 #include <igtlTransformMessage.h>
 
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstring>
@@ -106,14 +108,18 @@ struct Client {
 class Serve : public testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = tofnav::test::scratch_dir("serve");
+    // A folder per process: ctest runs each test case as a process of its own, in parallel.
+    dir_ = tofnav::test::scratch_dir("serve-" + std::to_string(::getpid()));
     rec_ = dir_ / "thr";
     // The start of the thr scene: the impactor shown for the tool check, then taken away.
     const std::string simulate = kExe +
                                  " simulate --scene thr --frames 60 --supersampling 1 "
                                  "--no-color --overwrite -o " +
                                  rec_.string() + " > /dev/null 2>&1";
-    ASSERT_EQ(std::system(simulate.c_str()), 0) << simulate;
+    if (std::system(simulate.c_str()) != 0) {
+      setup_error_ = "cannot simulate: " + simulate;  // each test fails with it (not skipped)
+      return;
+    }
     // The reference: navigate's per-frame lines (its exit code is 1: the short recording
     // ends before the navigation phase).
     tofnav::test::ChildProcess nav(
@@ -124,10 +130,17 @@ class Serve : public testing::Test {
       if (j.is_object() && j.contains("index")) navigate_[j["index"].get<int>()] = j;
     }
   }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  void SetUp() override { ASSERT_TRUE(setup_error_.empty()) << setup_error_; }
   static fs::path dir_, rec_;
   static std::map<int, json> navigate_;
+  static std::string setup_error_;
 };
 fs::path Serve::dir_, Serve::rec_;
+std::string Serve::setup_error_;
 std::map<int, json> Serve::navigate_;
 
 TEST_F(Serve, TwentyClientsGetNavigatesPosesAndCupAnglesOnEveryFrameAndGarbageIsDropped) {
