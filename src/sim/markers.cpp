@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_parse.hpp"
 #include "sim/embedded_data.hpp"
 #include "sim/json_path.hpp"
 #include "sim/shapes.hpp"
@@ -10,9 +11,8 @@ namespace tofnav::sim {
 
 Result<MarkerGeometry> parse_marker_geometry(std::string_view text, const std::string& origin) {
   nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  if (JsonParseError e; !parse_json_named(text, doc, e)) {
+    if (e.out_of_range) return fail(origin + ": " + e.message());
     return fail(origin + ": byte " + std::to_string(e.byte) + ": invalid JSON");
   }
   const json::Node top = json::root(doc, origin);

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_parse.hpp"
 #include "geometry/rigid.hpp"
 #include "geometry/rotation.hpp"
 #include "sim/impactor.hpp"
@@ -330,10 +331,9 @@ Result<CameraPath> parse_camera(const Node& n) {
 Result<Scenario> parse_scenario(std::string_view text, const std::filesystem::path& origin_path) {
   const std::string origin = origin_path.string();
   nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    return fail(origin + ": byte " + std::to_string(e.byte) + ": invalid JSON: " + e.what());
+  if (JsonParseError e; !parse_json_named(text, doc, e)) {
+    if (e.out_of_range) return fail(origin + ": " + e.message());
+    return fail(origin + ": byte " + std::to_string(e.byte) + ": invalid JSON: " + e.problem);
   }
   const Node top = json::root(doc, origin);
   if (!doc.is_object()) return top.error("expected a JSON object");

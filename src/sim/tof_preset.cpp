@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/json_parse.hpp"
 #include "geometry/rigid.hpp"
 #include "sim/embedded_data.hpp"
 #include "sim/json_path.hpp"
@@ -131,10 +132,9 @@ camera::Rig ToFPreset::rig() const {
 Result<std::vector<ToFPreset>> parse_presets(std::string_view json_text,
                                              const std::string& origin) {
   nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    return fail(origin + ": byte " + std::to_string(e.byte) + ": invalid JSON: " + e.what());
+  if (JsonParseError e; !parse_json_named(json_text, doc, e)) {
+    if (e.out_of_range) return fail(origin + ": " + e.message());
+    return fail(origin + ": byte " + std::to_string(e.byte) + ": invalid JSON: " + e.problem);
   }
   const json::Node top = json::root(doc, origin);
   auto format = json::string(top.at("format"));

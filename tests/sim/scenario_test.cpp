@@ -129,5 +129,19 @@ TEST(Scenario, LoadsFromAFileAndReportsMissingFiles) {
   EXPECT_NE(missing.error().find("nope.json: cannot open"), std::string::npos);
 }
 
+// Found by fuzz/fuzz_scenario (issue 21): a number beyond double escaped parse_scenario as
+// nlohmann's out_of_range exception (std::terminate in the harness, "internal error" in the app).
+TEST(Scenario, ANumberOutOfRangeIsAnErrorNamingItsField) {
+  std::string text = kScenario;
+  const std::string from = "\"frames\": 4";
+  text.replace(text.find(from), from.size(), "\"frames\": 444444444444444e44444444444444444444444");
+  const auto s = parse_scenario(text, "two.json");
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.error().find("two.json: field frames: number 444444444444444e44444444444444444444444 "
+                           "is out of range"),
+            std::string::npos)
+      << s.error();
+}
+
 }  // namespace
 }  // namespace tofnav::sim::test
