@@ -92,11 +92,18 @@ TEST(CalibrateCli, RigFromASimulatedCalibrationRecording) {
       dir);
   ASSERT_EQ(sim.code, 0) << sim.err;
   write(dir / "board.json", R"({"type": "chessboard", "cols": 9, "rows": 6, "square_mm": 40})");
+  // Issue 21: the --plot name reached gnuplot through a shell and its script, in quotes.
+  const std::string plot = (dir / "x'; system \\\"touch owned\\\"; print '.png").string();
   const CliRun r = tofnav("calibrate rig " + (dir / "rec").string() + " --board " +
                               (dir / "board.json").string() + " --distance-correction -o " +
-                              (dir / "rig.json").string(),
+                              (dir / "rig.json").string() + " --plot \"" + plot + "\"",
                           dir);
   ASSERT_EQ(r.code, 0) << r.err;
+  const std::string plot_file = (dir / "x'; system \"touch owned\"; print '.png").string();
+  EXPECT_GT(std::filesystem::file_size(plot_file), 1000u) << r.err;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir))
+    EXPECT_NE(e.path().filename(), "owned") << e.path();
+  EXPECT_FALSE(std::filesystem::exists("owned"));
   std::printf("%s", r.out.c_str());
   const auto rig = load_rig_calibration(dir / "rig.json");
   ASSERT_TRUE(rig.ok()) << rig.error();
