@@ -67,8 +67,8 @@ bool AzureIntrinsics::rational() const {
 }
 
 bool is_azure_calibration(const std::filesystem::path& path) {
-  auto text = read_text_file(path);
-  if (!text || text->size() > (4u << 20)) return false;
+  auto text = read_text_file(path, std::size_t{4} << 20);
+  if (!text) return false;
   try {
     const json root = detail::parse_json(*text);
     return root.is_object() && root.contains("CalibrationInformation");
