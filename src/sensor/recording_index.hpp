@@ -36,6 +36,9 @@ struct RecordingIndex {
   std::optional<std::uint64_t> seed;
 };
 
+/// ok unless `file` (symlinks followed) resolves outside index.contained_in; missing files pass.
+Status check_inside(const RecordingIndex& index, const std::filesystem::path& file);
+
 /// Reads and checks the frame's files against the rig (sizes, bit depths, mask ids).
 Result<Frame> read_frame(const RecordingIndex& index, const FrameEntry& entry);
 

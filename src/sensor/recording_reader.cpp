@@ -86,6 +86,10 @@ void parse_header(const json& root, RecordingIndex& index) {
       if (!valid_object_name(name))
         detail::field_error(where, "object name must be [A-Za-z0-9_-]+");
       const auto path = index.dir / detail::get_relative_path(value, where);
+      if (Status inside = detail::check_inside(index, path); !inside) {
+        index.problems.push_back(inside.error() + " (" + where + ", not used)");
+        continue;
+      }
       index.info.models[name] = path;
       std::error_code ec;
       if (!std::filesystem::is_regular_file(path, ec))

@@ -39,7 +39,8 @@ Status check_mask_ids(const Image8& mask, const std::filesystem::path& file,
   return ok_status();
 }
 
-/// A frame file whose path (symlinks followed) leaves the recording folder is refused.
+}  // namespace
+
 Status check_inside(const RecordingIndex& index, const std::filesystem::path& file) {
   if (index.contained_in.empty() || file.empty()) return ok_status();
   std::error_code ec;
@@ -51,8 +52,6 @@ Status check_inside(const RecordingIndex& index, const std::filesystem::path& fi
   return fail(file.string() + ": resolves to " + real.string() +
               ", outside the recording folder (links may not leave it)");
 }
-
-}  // namespace
 
 Result<Frame> read_frame(const RecordingIndex& index, const FrameEntry& entry) {
   if (!entry.problem.empty()) return fail(entry.problem);

@@ -208,5 +208,23 @@ TEST(HostileFiles, AFrameFileLinkedOutsideTheRecordingIsADamagedFrame) {
   expect_damaged(**linked, 1, {"outside the recording folder"});
 }
 
+TEST(HostileFiles, AModelLinkedOutsideTheRecordingIsDroppedWithAProblem) {
+  const auto dir = make_recording("hostile");
+  const auto outside = test::scratch_dir("hostile-outside");
+  test::put_text(outside / "secret.stl", "solid x\nendsolid x\n");
+  fs::create_directories(dir / "models");
+  fs::create_symlink(outside / "secret.stl", dir / "models/impactor.stl");
+  json j = json::parse(test::file_text(dir / "recording.json"));
+  j["models"] = {{"impactor", "models/impactor.stl"}};
+  test::put_text(dir / "recording.json", j.dump(1));
+  auto source = open_recording(dir);
+  ASSERT_TRUE(source) << source.error();
+  EXPECT_EQ((*source)->info().models.count("impactor"), 0u);
+  std::string problems;
+  for (const auto& p : (*source)->problems()) problems += p + "\n";
+  EXPECT_NE(problems.find("models/impactor.stl: resolves to"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("outside the recording folder"), std::string::npos) << problems;
+}
+
 }  // namespace
 }  // namespace tofnav::sensor
