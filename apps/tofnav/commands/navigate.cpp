@@ -116,6 +116,7 @@ nlohmann::json navigation_frame_json(const pipeline::NavigationFrameReport& f) {
         {"radiographic_anteversion_deg", nav::degrees(f.truth->radiographic_anteversion)}};
   }
   if (f.seq > 0) j["seq"] = f.seq;
+  if (!f.journal_error.empty()) j["journal_error"] = f.journal_error;
   if (!f.acks.empty()) {
     json acks = json::array();
     for (const auto& [seq, kind] : f.acks) acks.push_back({{"seq", seq}, {"kind", kind}});
@@ -128,6 +129,10 @@ namespace navigate_command {
 namespace {
 
 void print_frame_text(const pipeline::NavigationFrameReport& f) {
+  if (!f.journal_error.empty()) {
+    std::printf("frame %4d  %8.1f ms  journal error: %s\n", f.index, f.t_ms,
+                f.journal_error.c_str());
+  }
   for (const std::string& e : f.events) {
     std::printf("frame %4d  %8.1f ms  %s\n", f.index, f.t_ms, e.c_str());
   }
@@ -172,6 +177,7 @@ NavigationSetup prepare_navigation(const NavigateOptions& o, const sensor::Sourc
   run.report_dir = report;
   run.resume = o.resume;
   run.source = info.description;
+  run.source_content = info.content_id;
   run.pointer = o.pointer;
   const std::string side = !o.side.empty() ? o.side : meta.value("side", std::string("right"));
   const auto hip = nav::hip_side_from(side);
@@ -257,7 +263,7 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
         std::lock_guard lock(errors_mutex);
         errors.push_back(message);
       },
-      loop);
+      loop, nav_run.stop_flag());
   if (o.quiet) std::fprintf(stderr, "\n");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
