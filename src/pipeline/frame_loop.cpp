@@ -72,6 +72,7 @@ LoopStats run_frame_loop(sensor::FrameSource& source, const FrameHandler& handle
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     std::optional<double> first_t;
+    int next_index = 0;  // of the frame after the last one read
     try {
       while (!stopped()) {
         std::optional<Result<sensor::Frame>> next;
@@ -84,16 +85,17 @@ LoopStats run_frame_loop(sensor::FrameSource& source, const FrameHandler& handle
         }
         if (!stats.source_error.empty()) {
           ++stats.frames_damaged;
-          if (on_error) on_error(stats.source_error);
+          if (on_error) on_error(next_index, stats.source_error);
           break;
         }
         if (!next) break;
         if (!*next) {
           ++stats.frames_damaged;
-          if (on_error) on_error(next->error());
+          if (on_error) on_error(next_index++, next->error());
           continue;
         }
         sensor::Frame frame = std::move(next->value());
+        next_index = frame.index + 1;
         if (options.realtime) {
           if (!first_t) first_t = frame.t_ms;
           const double due_ms = (frame.t_ms - *first_t) / std::max(options.speed, 1e-6);

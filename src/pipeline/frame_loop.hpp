@@ -39,7 +39,9 @@ struct LoopStats {
 using FrameHandler = std::function<void(sensor::Frame&& frame, int dropped_before)>;
 /// Called (on the acquisition thread) for each damaged frame the source reports; an exception
 /// from it stops the loop and is rethrown to the caller of run_frame_loop.
-using ErrorHandler = std::function<void(const std::string& message)>;
+/// `index`: the damaged frame's own index, counted on from the last frame read (the next
+/// after it; several damaged in a row count on).
+using ErrorHandler = std::function<void(int index, const std::string& message)>;
 
 /// Runs until the source ends or `stop` becomes true.
 LoopStats run_frame_loop(sensor::FrameSource& source, const FrameHandler& handle,

@@ -3,7 +3,7 @@
 tofnav_add_test(serve_tests
   SOURCES serve_test.cpp
   DEPS tofnav_openigtlink PkgConfig::TOFNAV_HTTPLIB nlohmann_json::nlohmann_json Eigen3::Eigen
-       Threads::Threads
+       SQLite::SQLite3 Threads::Threads
   LABELS slow TIMEOUT 1200)
 target_compile_definitions(serve_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
 add_dependencies(serve_tests tofnav)

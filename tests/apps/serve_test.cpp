@@ -25,6 +25,7 @@
 
 #include <gtest/gtest.h>
 #include <httplib.h>
+#include <sqlite3.h>
 #include <nlohmann/json.hpp>
 
 #include "support/child_process.hpp"
@@ -320,6 +321,33 @@ TEST_F(Serve, ASourceThatStopsDeliveringTurnsEveryValueStaleThenLost) {
     watchdog += f.watchdog_messages;
   }
   EXPECT_GT(watchdog, 0) << "CupAngles sent again during the gap";
+}
+
+TEST_F(Serve, NavigateJournalsEachDamagedFrameUnderItsOwnIndexTheLastOnesToo) {
+  // Issue 21: a damaged frame's error went under the next frame processed, and the errors of
+  // the last frames were lost. Frames 10 and 59 (the last) of a copy are cut short.
+  const fs::path rec = dir_ / "thr-damaged";
+  fs::remove_all(rec);
+  fs::copy(rec_, rec, fs::copy_options::recursive);
+  for (const char* file : {"depth/000010.png", "depth/000059.png"}) {
+    fs::resize_file(rec / file, 40);
+  }
+  const fs::path db = dir_ / "damaged.db";
+  tofnav::test::ChildProcess nav(
+      {kExe, "navigate", rec.string(), "--json", "--session", db.string()});
+  nav.wait_exit(10min);
+  sqlite3* handle = nullptr;
+  ASSERT_EQ(sqlite3_open_v2(db.string().c_str(), &handle, SQLITE_OPEN_READONLY, nullptr),
+            SQLITE_OK);
+  sqlite3_stmt* q = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(handle, "SELECT frame FROM events WHERE kind = 'frame_error'", -1,
+                               &q, nullptr),
+            SQLITE_OK);
+  std::vector<int> frames;
+  while (sqlite3_step(q) == SQLITE_ROW) frames.push_back(sqlite3_column_int(q, 0));
+  sqlite3_finalize(q);
+  sqlite3_close(handle);
+  EXPECT_EQ(frames, (std::vector<int>{10, 59})) << nav.err();
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ TEST(FrameLoop, ASourceThatThrowsIsReportedAndStopsTheLoopCleanly) {
   std::vector<std::string> errors;
   const LoopStats stats = run_frame_loop(
       source, [&](sensor::Frame&& f, int) { seen.push_back(f.index); },
-      [&](const std::string& e) { errors.push_back(e); }, LoopOptions{});
+      [&](int, const std::string& e) { errors.push_back(e); }, LoopOptions{});
   ASSERT_EQ(seen.size(), 10u);  // the frames before it, all processed
   EXPECT_EQ(seen.back(), 9);
   ASSERT_EQ(errors.size(), 1u);
@@ -65,11 +65,11 @@ TEST(FrameLoop, ASourceThatThrowsIsReportedAndStopsTheLoopCleanly) {
 TEST(FrameLoop, AnErrorHandlerThatThrowsStopsTheLoopAndTheErrorReachesTheCaller) {
   CountingSource source(50, 5);  // frame 4 is damaged
   int processed = 0;
-  EXPECT_THROW(
-      run_frame_loop(
-          source, [&](sensor::Frame&&, int) { ++processed; },
-          [&](const std::string&) { throw std::runtime_error("journal full"); }, LoopOptions{}),
-      std::runtime_error);
+  EXPECT_THROW(run_frame_loop(
+                   source, [&](sensor::Frame&&, int) { ++processed; },
+                   [&](int, const std::string&) { throw std::runtime_error("journal full"); },
+                   LoopOptions{}),
+               std::runtime_error);
   EXPECT_LE(processed, 4);
 }
 
@@ -83,7 +83,12 @@ TEST(FrameLoop, WithoutDroppingEveryGoodFrameIsProcessedInOrder) {
         EXPECT_EQ(dropped, 0);
         seen.push_back(f.index);
       },
-      [&](const std::string& e) { errors.push_back(e); }, LoopOptions{});
+      [&](int index, const std::string& e) {
+        errors.push_back(e);
+        // Each damaged frame under its own index (issue 21: they were the next frame's).
+        EXPECT_EQ(e, "frame " + std::to_string(index) + ": damaged");
+      },
+      LoopOptions{});
   EXPECT_EQ(stats.frames_damaged, 200 / 7);
   EXPECT_EQ(int(errors.size()), 200 / 7);
   EXPECT_EQ(stats.frames_processed, 200 - 200 / 7);

@@ -237,7 +237,7 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
   }
 
   std::mutex errors_mutex;
-  std::vector<std::string> errors;
+  std::vector<std::pair<int, std::string>> errors;
   const auto start = std::chrono::steady_clock::now();
   const int total = source.info().frame_count.value_or(0);
   pipeline::LoopOptions loop;  // a replay: every frame, in order
@@ -246,7 +246,7 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
       [&](sensor::Frame&& frame, int) {
         {
           std::lock_guard lock(errors_mutex);
-          for (const std::string& e : errors) nav_run.frame_error(frame.index, e);
+          for (const auto& [index, e] : errors) nav_run.frame_error(index, e);
           errors.clear();
         }
         const pipeline::FrameResult r = pipe.process(frame);
@@ -258,12 +258,14 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
                        total, s, std::string(nav::to_string(nav_run.session().phase())).c_str());
         }
       },
-      [&](const std::string& message) {
+      [&](int index, const std::string& message) {
         std::fprintf(stderr, "navigate: %s\n", message.c_str());
         std::lock_guard lock(errors_mutex);
-        errors.push_back(message);
+        errors.emplace_back(index, message);
       },
       loop, nav_run.stop_flag());
+  // The errors of the last frames, after which no frame came to flush them.
+  for (const auto& [index, e] : errors) nav_run.frame_error(index, e);
   if (o.quiet) std::fprintf(stderr, "\n");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

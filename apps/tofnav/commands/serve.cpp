@@ -280,7 +280,7 @@ int run_serve(const ServeOptions& o) {
   });
 
   std::mutex errors_mutex;
-  std::vector<std::string> errors;
+  std::vector<std::pair<int, std::string>> errors;
   pipeline::LoopOptions loop;
   loop.drop_when_behind = o.speed > 0;
   try {
@@ -289,18 +289,19 @@ int run_serve(const ServeOptions& o) {
         [&](sensor::Frame&& frame, int dropped) {
           {
             std::lock_guard lock(errors_mutex);
-            for (const std::string& e : errors) setup.run.frame_error(frame.index, e);
+            for (const auto& [index, e] : errors) setup.run.frame_error(index, e);
             errors.clear();
           }
           live.frame(std::move(frame), dropped);
           if (setup.run.error()) stop_loop.store(true);
         },
-        [&](const std::string& message) {
+        [&](int index, const std::string& message) {
           std::fprintf(stderr, "serve: %s\n", message.c_str());
           std::lock_guard lock(errors_mutex);
-          errors.push_back(message);
+          errors.emplace_back(index, message);
         },
         loop, &stop_loop);
+    for (const auto& [index, e] : errors) setup.run.frame_error(index, e);  // the last frames'
   } catch (...) {
     loop_done.store(true);
     watchdog.join();
