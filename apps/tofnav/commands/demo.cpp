@@ -36,16 +36,22 @@ struct Options {
   int http_port = 8080, igtl_port = 18944;
 };
 
+/// The demo's scene: thr, as the options say.
+sim::SceneRequest scene_request(const Options& o) {
+  sim::SceneRequest req;
+  req.scene = "thr";
+  req.preset = o.preset;
+  req.frames = o.frames;
+  req.seed = o.seed;
+  req.color = o.color;
+  req.supersampling = o.supersampling;
+  return req;
+}
+
 /// --serve: the demo's recording (simulated first when absent) served live, in a loop.
 int serve_demo(const Options& o, const fs::path& recording) {
   if (!fs::exists(recording / "recording.json")) {
-    sim::SceneRequest req;
-    req.scene = "thr";
-    req.preset = o.preset;
-    req.frames = o.frames;
-    req.seed = o.seed;
-    req.color = o.color;
-    req.supersampling = o.supersampling;
+    const sim::SceneRequest req = scene_request(o);
     auto source = sim::make_simulated_source(req);
     if (!source) throw CommandError{source.error()};
     sim::RecordOptions ro;
@@ -87,13 +93,7 @@ int run(const Options& o) {
   if (ec) throw CommandError{out.string() + ": cannot create: " + ec.message()};
   if (o.serve) return serve_demo(o, recording);
 
-  sim::SceneRequest req;
-  req.scene = "thr";
-  req.preset = o.preset;
-  req.frames = o.frames;
-  req.seed = o.seed;
-  req.color = o.color;
-  req.supersampling = o.supersampling;
+  const sim::SceneRequest req = scene_request(o);
   auto source = sim::make_simulated_source(req);
   if (!source) throw CommandError{source.error()};
   // The frames are recorded as they are rendered and navigated as they come (the pipeline's
