@@ -60,4 +60,22 @@ std::optional<double> foreground_share(const pose::Model& model,
   return double(on_foreground) / supported;
 }
 
+segment::PixelBox foreground_share_box(const pose::Model& model,
+                                       const Eigen::Isometry3d& model_to_camera,
+                                       const camera::PinholeCamera& camera) {
+  long x0 = camera.width, y0 = camera.height, x1 = -1, y1 = -1;
+  for_each_verify_point(model, model_to_camera, [&](std::size_t, const Eigen::Vector3d& p) {
+    const Eigen::Vector2d px = camera.project(p);
+    const long u = std::lround(px.x()), v = std::lround(px.y());
+    x0 = std::min(x0, u);
+    y0 = std::min(y0, v);
+    x1 = std::max(x1, u);
+    y1 = std::max(y1, v);
+  });
+  if (x1 < x0) return {};
+  const auto clamp = [](long v, long hi) { return static_cast<int>(std::clamp(v, -1L, hi + 1)); };
+  return {clamp(x0 - 1, camera.width), clamp(y0 - 1, camera.height), clamp(x1 + 2, camera.width),
+          clamp(y1 + 2, camera.height)};
+}
+
 }  // namespace tofnav::pipeline

@@ -10,6 +10,7 @@
 #include "camera/pinhole.hpp"
 #include "core/image.hpp"
 #include "pose/model.hpp"
+#include "segment/voxel_background.hpp"
 
 namespace tofnav::pipeline {
 
@@ -26,5 +27,11 @@ std::optional<double> foreground_share(const pose::Model& model,
                                        const camera::OrganizedCloud& cloud,
                                        const camera::PinholeCamera& camera,
                                        const Image8& foreground, double tolerance_mm);
+
+/// The pixels foreground_share() looks at for this pose (its surface points' projections), as a
+/// box one pixel larger on each side.
+segment::PixelBox foreground_share_box(const pose::Model& model,
+                                       const Eigen::Isometry3d& model_to_camera,
+                                       const camera::PinholeCamera& camera);
 
 }  // namespace tofnav::pipeline

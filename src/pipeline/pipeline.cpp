@@ -121,7 +121,9 @@ void Pipeline::process_instrument(const sensor::Frame& frame, const camera::Orga
   const Eigen::Isometry3d camera_to_reference = r.reference_to_camera.inverse();
   auto t = std::chrono::steady_clock::now();
   pose::FrameHints hints;
-  const Image8 foreground = foreground_hints(cloud, r, camera_to_reference, hints);
+  // Worker mode: the tracker only tracks, which needs no mask; the mask is made where it is
+  // needed (a detection job, the foreground share of a tracked pose).
+  const Image8 foreground = foreground_hints(cloud, r, camera_to_reference, hints, !worker_);
   r.times.background_ms = ms_since(t);
 
   t = std::chrono::steady_clock::now();
@@ -151,11 +153,13 @@ void Pipeline::process_instrument(const sensor::Frame& frame, const camera::Orga
 
 Image8 Pipeline::foreground_hints(const camera::OrganizedCloud& cloud, const FrameResult& r,
                                   const Eigen::Isometry3d& camera_to_reference,
-                                  pose::FrameHints& hints) {
+                                  pose::FrameHints& hints, bool make_mask) const {
   // The foreground: what the static scene learnt in the reference frame does not explain.
   Image8 foreground;
   if (background_ && background_->frames_learnt() >= config_.background.min_learnt) {
-    if (drf_ && r.reference_status == TrackStatus::tracking) {
+    if (!make_mask) {
+      // (the flag alone)
+    } else if (drf_ && r.reference_status == TrackStatus::tracking) {
       foreground = background_->foreground(cloud, camera_to_reference);
     } else {
       foreground = Image8(cloud.width, cloud.height);  // nothing to search: track only
@@ -169,7 +173,8 @@ std::optional<DetectionFound> Pipeline::track_instrument(
     const sensor::Frame& frame, const camera::OrganizedCloud& cloud, const Image8& foreground,
     pose::FrameHints hints, const Eigen::Isometry3d& camera_to_reference, FrameResult& r) {
   if (!foreground.pixels.empty()) hints.foreground = &foreground.pixels;
-  r.foreground_used = hints.foreground && drf_ && r.reference_status == TrackStatus::tracking;
+  // (foreground_only is set exactly when the background is learnt)
+  r.foreground_used = hints.foreground_only && drf_ && r.reference_status == TrackStatus::tracking;
   const bool may_detect = detection_cooldown_ <= 0;
   if (detection_cooldown_ > 0) --detection_cooldown_;
   if (!worker_) {
@@ -189,7 +194,9 @@ std::optional<DetectionFound> Pipeline::track_instrument(
   r.instrument = instrument_->process(cloud, rig_.depth, frame.t_ms, hints);
   if (found) r.instrument.redetected = true;  // the pipeline's pacing counts it as a detection
   if (r.instrument.status != TrackStatus::tracking && may_detect && !worker_->busy()) {
-    DetectionJob job{frame.index,           frame.t_ms,  cloud, foreground.pixels,
+    pose::FrameHints job_hints;
+    const Image8 mask = foreground_hints(cloud, r, camera_to_reference, job_hints, true);
+    DetectionJob job{frame.index,           frame.t_ms,  cloud, mask.pixels,
                      hints.foreground_only, std::nullopt};
     if (drf_ && r.reference_status == TrackStatus::tracking) {
       job.camera_to_reference = camera_to_reference;
@@ -214,9 +221,17 @@ bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::Organi
     }
   };
   if (r.foreground_used && r.instrument.status == TrackStatus::tracking) {
+    // Worker mode made no mask: the one of the pixels the share looks at.
+    Image8 box_mask;
+    if (foreground.pixels.empty()) {
+      const segment::PixelBox box =
+          foreground_share_box(*config_.instrument, r.instrument.model_to_camera, rig_.depth);
+      box_mask = background_->foreground(cloud, camera_to_reference, &box);
+    }
     r.instrument_foreground_share =
         foreground_share(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth,
-                         foreground, std::max(6.0, 2.5 * r.instrument.inlier_rms_mm));
+                         foreground.pixels.empty() ? box_mask : foreground,
+                         std::max(6.0, 2.5 * r.instrument.inlier_rms_mm));
     if (r.instrument_foreground_share.value_or(0) < config_.background.min_foreground_share) {
       refuse("foreground share", false);  // resting on static background: not the instrument
     }

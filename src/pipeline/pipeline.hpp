@@ -187,9 +187,10 @@ class Pipeline {
   void process_drf(const sensor::Frame& frame, const camera::OrganizedCloud& cloud, FrameResult& r);
   void process_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
                           FrameResult& r);
-  /// The foreground mask and the hints it gives the tracker.
+  /// The foreground mask (unless !make_mask) and the hints it gives the tracker.
   Image8 foreground_hints(const camera::OrganizedCloud& cloud, const FrameResult& r,
-                          const Eigen::Isometry3d& camera_to_reference, pose::FrameHints& hints);
+                          const Eigen::Isometry3d& camera_to_reference, pose::FrameHints& hints,
+                          bool make_mask) const;
   /// The tracker's pose, with the worker's detection as its prediction in worker mode; the
   /// worker's outcome taken this frame, if any.
   std::optional<DetectionFound> track_instrument(const sensor::Frame& frame,

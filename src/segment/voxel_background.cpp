@@ -1,5 +1,6 @@
 #include "segment/voxel_background.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace tofnav::segment {
@@ -95,20 +96,28 @@ std::size_t ReferenceVoxelBackground::background_voxel_count() const {
 }
 
 Image8 ReferenceVoxelBackground::foreground(const camera::OrganizedCloud& cloud,
-                                            const Eigen::Isometry3d& camera_to_reference) const {
+                                            const Eigen::Isometry3d& camera_to_reference,
+                                            const PixelBox* box) const {
   Image8 mask(cloud.width, cloud.height);
+  const int x0 = box ? std::max(0, box->x0) : 0,
+            x1 = box ? std::min(cloud.width, box->x1) : cloud.width;
+  const int y0 = box ? std::max(0, box->y0) : 0,
+            y1 = box ? std::min(cloud.height, box->y1) : cloud.height;
   // Neighbouring pixels mostly fall into the same voxel: the last key's answer is reused.
   std::int64_t last_key = -1;
   bool last_static = false;
-  for (std::size_t i = 0; i < cloud.points.size(); ++i) {
-    const Eigen::Vector3f& p = cloud.points[i];
-    if (!camera::OrganizedCloud::valid(p)) continue;
-    const std::int64_t k = key(camera_to_reference * p.cast<double>());
-    if (k != last_key) {
-      last_key = k;
-      last_static = cover_.count(k) > 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const std::size_t i = std::size_t(y) * std::size_t(cloud.width) + std::size_t(x);
+      const Eigen::Vector3f& p = cloud.points[i];
+      if (!camera::OrganizedCloud::valid(p)) continue;
+      const std::int64_t k = key(camera_to_reference * p.cast<double>());
+      if (k != last_key) {
+        last_key = k;
+        last_static = cover_.count(k) > 0;
+      }
+      if (!last_static) mask.pixels[i] = 255;
     }
-    if (!last_static) mask.pixels[i] = 255;
   }
   return mask;
 }

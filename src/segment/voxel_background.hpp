@@ -16,6 +16,11 @@
 
 namespace tofnav::segment {
 
+/// Pixels x0 <= x < x1, y0 <= y < y1.
+struct PixelBox {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
 struct VoxelBackgroundParams {
   double voxel_mm = 10.0;      ///< edge of a voxel
   int min_hits = 5;            ///< frames with surface in the voxel before it counts
@@ -32,9 +37,11 @@ class ReferenceVoxelBackground {
   void learn(const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
              const Eigen::Isometry3d& camera_to_reference, const Image8* exclude = nullptr);
 
-  /// 255 where a valid point is not explained by the static background.
+  /// 255 where a valid point is not explained by the static background; with `box`, only the
+  /// pixels inside it are looked at (0 outside).
   Image8 foreground(const camera::OrganizedCloud& cloud,
-                    const Eigen::Isometry3d& camera_to_reference) const;
+                    const Eigen::Isometry3d& camera_to_reference,
+                    const PixelBox* box = nullptr) const;
 
   std::size_t voxel_count() const { return voxels_.size(); }
   std::size_t background_voxel_count() const;
