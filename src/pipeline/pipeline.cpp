@@ -206,6 +206,22 @@ std::optional<DetectionFound> Pipeline::track_instrument(
   return found;
 }
 
+std::optional<double> Pipeline::instrument_share(const camera::OrganizedCloud& cloud,
+                                                 const Image8& foreground,
+                                                 const Eigen::Isometry3d& camera_to_reference,
+                                                 const FrameResult& r) const {
+  // Worker mode made no mask: the one of the pixels the share looks at.
+  Image8 box_mask;
+  if (foreground.pixels.empty()) {
+    const segment::PixelBox box =
+        foreground_share_box(*config_.instrument, r.instrument.model_to_camera, rig_.depth);
+    box_mask = background_->foreground(cloud, camera_to_reference, &box);
+  }
+  return foreground_share(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth,
+                          foreground.pixels.empty() ? box_mask : foreground,
+                          std::max(6.0, 2.5 * r.instrument.inlier_rms_mm));
+}
+
 bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
                                 const Image8& foreground, bool reference,
                                 const Eigen::Isometry3d& camera_to_reference, FrameResult& r) {
@@ -221,17 +237,7 @@ bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::Organi
     }
   };
   if (r.foreground_used && r.instrument.status == TrackStatus::tracking) {
-    // Worker mode made no mask: the one of the pixels the share looks at.
-    Image8 box_mask;
-    if (foreground.pixels.empty()) {
-      const segment::PixelBox box =
-          foreground_share_box(*config_.instrument, r.instrument.model_to_camera, rig_.depth);
-      box_mask = background_->foreground(cloud, camera_to_reference, &box);
-    }
-    r.instrument_foreground_share =
-        foreground_share(*config_.instrument, r.instrument.model_to_camera, cloud, rig_.depth,
-                         foreground.pixels.empty() ? box_mask : foreground,
-                         std::max(6.0, 2.5 * r.instrument.inlier_rms_mm));
+    r.instrument_foreground_share = instrument_share(cloud, foreground, camera_to_reference, r);
     if (r.instrument_foreground_share.value_or(0) < config_.background.min_foreground_share) {
       refuse("foreground share", false);  // resting on static background: not the instrument
     }

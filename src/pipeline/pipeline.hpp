@@ -203,6 +203,11 @@ class Pipeline {
   bool check_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
                         const Image8& foreground, bool reference,
                         const Eigen::Isometry3d& camera_to_reference, FrameResult& r);
+  /// The tracked pose's share of supported points on foreground (instrument_checks.hpp).
+  std::optional<double> instrument_share(const camera::OrganizedCloud& cloud,
+                                         const Image8& foreground,
+                                         const Eigen::Isometry3d& camera_to_reference,
+                                         const FrameResult& r) const;
   void pace_detection(FrameResult& r);
   void learn_background(const camera::OrganizedCloud& cloud, const FrameResult& r,
                         const Eigen::Isometry3d& camera_to_reference, bool weak_acquisition);

@@ -181,6 +181,67 @@ Servers start_servers(const Options& o) {
   return {std::move(*igtl), std::move(*http)};
 }
 
+void announce(const Servers& servers) {
+  std::printf(
+      "%s\n",
+      json{{"igtl", servers.igtl->address()}, {"http", servers.http->url()}}.dump().c_str());
+  std::fflush(stdout);
+  std::fprintf(stderr, "serve: browser view %s, OpenIGTLink %s\n", servers.http->url().c_str(),
+               servers.igtl->address().c_str());
+}
+
+/// The source through the pipeline and the workflow until it ends or `stop` is set; each
+/// damaged frame journaled under its own index.
+void replay(const ServeOptions& o, NavigationSetup& setup, pipeline::PacedSource& source,
+            Live& live, std::atomic<bool>& stop) {
+  std::mutex errors_mutex;
+  std::vector<std::pair<int, std::string>> errors;
+  pipeline::LoopOptions loop;
+  loop.drop_when_behind = o.speed > 0;
+  pipeline::run_frame_loop(
+      source,
+      [&](sensor::Frame&& frame, int dropped) {
+        {
+          std::lock_guard lock(errors_mutex);
+          for (const auto& [index, e] : errors) setup.run.frame_error(index, e);
+          errors.clear();
+        }
+        live.frame(std::move(frame), dropped);
+        if (setup.run.error()) stop.store(true);
+      },
+      [&](int index, const std::string& message) {
+        std::fprintf(stderr, "serve: %s\n", message.c_str());
+        std::lock_guard lock(errors_mutex);
+        errors.emplace_back(index, message);
+      },
+      loop, &stop);
+  for (const auto& [index, e] : errors) setup.run.frame_error(index, e);  // the last frames'
+}
+
+/// After the end: the view goes on showing the last values, turning stale then lost.
+void linger(const ServeOptions& o, Live& live) {
+  const auto until =
+      clock::now() + std::chrono::milliseconds(static_cast<long long>(o.linger_s * 1000));
+  while (clock::now() < until && !g_stop.load()) {
+    live.watch("ended");
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+json serve_summary(const Servers& servers, const Live& live) {
+  const net::IgtlServerStats is = servers.igtl->stats();
+  return {{"serve",
+           {{"stats", live.stats().json()},
+            {"igtl",
+             {{"clients", is.clients},
+              {"frames_published", is.frames_published},
+              {"messages_sent", is.messages_sent},
+              {"messages_dropped", is.messages_dropped},
+              {"clients_dropped_slow", is.clients_dropped_slow},
+              {"clients_dropped_bad", is.clients_dropped_bad}}},
+            {"event_streams", servers.http->event_streams()}}}};
+}
+
 const bool registered = register_command(
     {"serve", "Run the navigation live: OpenIGTLink server and browser view", 45,
      [](CLI::App& cmd) {
@@ -246,12 +307,7 @@ int run_serve(const ServeOptions& o) {
   // Live (paced) replays detect on a worker; --speed 0 replays every frame as navigate does.
   NavigationSetup setup = prepare_navigation(o.nav, recording->info(), meta, o.speed > 0);
   Servers servers = start_servers(o);
-  std::printf(
-      "%s\n",
-      json{{"igtl", servers.igtl->address()}, {"http", servers.http->url()}}.dump().c_str());
-  std::fflush(stdout);
-  std::fprintf(stderr, "serve: browser view %s, OpenIGTLink %s\n", servers.http->url().c_str(),
-               servers.igtl->address().c_str());
+  announce(servers);
 
   g_stop.store(false);
   std::signal(SIGINT, on_stop_signal);
@@ -278,56 +334,18 @@ int run_serve(const ServeOptions& o) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   });
-
-  std::mutex errors_mutex;
-  std::vector<std::pair<int, std::string>> errors;
-  pipeline::LoopOptions loop;
-  loop.drop_when_behind = o.speed > 0;
   try {
-    pipeline::run_frame_loop(
-        source,
-        [&](sensor::Frame&& frame, int dropped) {
-          {
-            std::lock_guard lock(errors_mutex);
-            for (const auto& [index, e] : errors) setup.run.frame_error(index, e);
-            errors.clear();
-          }
-          live.frame(std::move(frame), dropped);
-          if (setup.run.error()) stop_loop.store(true);
-        },
-        [&](int index, const std::string& message) {
-          std::fprintf(stderr, "serve: %s\n", message.c_str());
-          std::lock_guard lock(errors_mutex);
-          errors.emplace_back(index, message);
-        },
-        loop, &stop_loop);
-    for (const auto& [index, e] : errors) setup.run.frame_error(index, e);  // the last frames'
+    replay(o, setup, source, live, stop_loop);
   } catch (...) {
     loop_done.store(true);
     watchdog.join();
     throw;
   }
-  // After the end: the view goes on showing the last values, turning stale then lost.
-  const auto linger_until =
-      clock::now() + std::chrono::milliseconds(static_cast<long long>(o.linger_s * 1000));
-  while (clock::now() < linger_until && !g_stop.load()) {
-    live.watch("ended");
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  linger(o, live);
   loop_done.store(true);
   watchdog.join();
 
-  const net::IgtlServerStats is = servers.igtl->stats();
-  json extra = {{"serve",
-                 {{"stats", live.stats().json()},
-                  {"igtl",
-                   {{"clients", is.clients},
-                    {"frames_published", is.frames_published},
-                    {"messages_sent", is.messages_sent},
-                    {"messages_dropped", is.messages_dropped},
-                    {"clients_dropped_slow", is.clients_dropped_slow},
-                    {"clients_dropped_bad", is.clients_dropped_bad}}},
-                  {"event_streams", servers.http->event_streams()}}}};
+  const json extra = serve_summary(servers, live);
   std::fprintf(stderr, "serve: %s\n", extra["serve"].dump().c_str());
   print_navigation_summary(o.nav, setup,
                            std::chrono::duration<double>(clock::now() - start).count(), extra);
