@@ -121,8 +121,15 @@ class Serve : public testing::Test {
       setup_error_ = "cannot simulate: " + simulate;  // each test fails with it (not skipped)
       return;
     }
-    // The reference: navigate's per-frame lines (its exit code is 1: the short recording
-    // ends before the navigation phase).
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  void SetUp() override { ASSERT_TRUE(setup_error_.empty()) << setup_error_; }
+  /// The reference: navigate's per-frame lines (its exit code is 1: the short recording ends
+  /// before the navigation phase).
+  static void run_navigate() {
     tofnav::test::ChildProcess nav(
         {kExe, "navigate", rec_.string(), "--json", "--session", (dir_ / "navigate.db").string()});
     nav.wait_exit(10min);
@@ -131,11 +138,6 @@ class Serve : public testing::Test {
       if (j.is_object() && j.contains("index")) navigate_[j["index"].get<int>()] = j;
     }
   }
-  static void TearDownTestSuite() {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  void SetUp() override { ASSERT_TRUE(setup_error_.empty()) << setup_error_; }
   static fs::path dir_, rec_;
   static std::map<int, json> navigate_;
   static std::string setup_error_;
@@ -145,6 +147,11 @@ std::string Serve::setup_error_;
 std::map<int, json> Serve::navigate_;
 
 TEST_F(Serve, TwentyClientsGetNavigatesPosesAndCupAnglesOnEveryFrameAndGarbageIsDropped) {
+#ifdef TOFNAV_SANITIZED
+  GTEST_SKIP() << "two whole runs of navigate and serve take 5 min under the sanitizers; the "
+                  "servers' own tests and the stalled-source case run there";
+#endif
+  run_navigate();
   ASSERT_EQ(navigate_.size(), 60u) << "navigate printed its frames";
   tofnav::test::ChildProcess serve({kExe, "serve", rec_.string(), "--speed", "0", "--igtl-port",
                                     "0", "--http-port", "0", "--wait-clients", "20", "--json",
@@ -324,6 +331,10 @@ TEST_F(Serve, ASourceThatStopsDeliveringTurnsEveryValueStaleThenLost) {
 }
 
 TEST_F(Serve, NavigateJournalsEachDamagedFrameUnderItsOwnIndexTheLastOnesToo) {
+#ifdef TOFNAV_SANITIZED
+  GTEST_SKIP() << "a whole navigate run takes 2 min under the sanitizers; the frame loop's own "
+                  "test of the indices runs there";
+#endif
   // Issue 21: a damaged frame's error went under the next frame processed, and the errors of
   // the last frames were lost. Frames 10 and 59 (the last) of a copy are cut short.
   const fs::path rec = dir_ / "thr-damaged";
