@@ -172,15 +172,14 @@ std::string status_colour(const std::string& status) {
   return "0xd62728";  // lost
 }
 
-/// Writes the data files and the gnuplot script; runs gnuplot. Returns the PNG paths, or why
-/// there are none.
-Result<std::vector<fs::path>> draw_plots(const SessionRecord& rec, const Summary& s,
-                                         const fs::path& dir, const ReportOptions& options) {
-  if (options.gnuplot.empty()) return fail("plots disabled");
-  const fs::path data = dir / "plot-data";
-  std::error_code ec;
-  fs::create_directories(data, ec);
-  if (ec) return fail(data.string() + ": " + ec.message());
+/// Which series the plot data holds.
+struct PlotSeries {
+  bool current = false, other = false, truth = false, final = false;
+};
+
+/// The plots' data files in `data` (fixed names).
+Result<PlotSeries> write_plot_data(const SessionRecord& rec, const Summary& s,
+                                   const NavigationParams& nav, const fs::path& data) {
   const double t0 = rec.measurements.empty() ? 0.0 : rec.measurements.front().t_ms;
   std::ostringstream current, other, status, truth;
   for (const MeasurementRow& m : rec.measurements) {
@@ -202,7 +201,6 @@ Result<std::vector<fs::path>> draw_plots(const SessionRecord& rec, const Summary
     fin << degrees(s.final_reading->angles.radiographic_inclination) << ' '
         << degrees(s.final_reading->angles.radiographic_anteversion) << '\n';
   }
-  const NavigationParams nav = s.setup ? s.setup->navigation : NavigationParams{};
   std::ostringstream target;
   target << degrees(nav.target.inclination) << ' ' << degrees(nav.target.anteversion) << '\n';
   for (const auto& [name, text] :
@@ -213,12 +211,18 @@ Result<std::vector<fs::path>> draw_plots(const SessionRecord& rec, const Summary
     if (Status st = write_text(data / name, "# t_s ri_deg ra_deg\n" + text); !st)
       return st.take_error();
   }
+  return PlotSeries{!current.str().empty(), !other.str().empty(), !truth.str().empty(),
+                    s.final_reading.has_value()};
+}
+
+/// The gnuplot script of the three plots over the data files of write_plot_data.
+std::string plot_script(const PlotSeries& has, const NavigationParams& nav) {
   const double ri_lo = degrees(nav.zone.inclination - nav.zone.inclination_tolerance);
   const double ri_hi = degrees(nav.zone.inclination + nav.zone.inclination_tolerance);
   const double ra_lo = degrees(nav.zone.anteversion - nav.zone.anteversion_tolerance);
   const double ra_hi = degrees(nav.zone.anteversion + nav.zone.anteversion_tolerance);
-  const bool has_current = !current.str().empty(), has_other = !other.str().empty();
-  const bool has_truth = !truth.str().empty(), has_final = s.final_reading.has_value();
+  const bool has_current = has.current, has_other = has.other;
+  const bool has_truth = has.truth, has_final = has.final;
   // gnuplot runs in `dir`: every path in the script is a fixed relative name, so nothing from
   // the folder's name (which comes from the recording's) is ever parsed as gnuplot commands.
   const std::string d = "plot-data/";
@@ -274,8 +278,24 @@ Result<std::vector<fs::path>> draw_plots(const SessionRecord& rec, const Summary
         "(s)'\nset ylabel 'age (ms)'\n"
      << "plot '" << d << "status.dat' u 1:5 w l lc rgb '#1f5fa8', " << nav.max_age_ms
      << " w l dt 2 lc rgb '#d62728'\nunset multiplot\n";
+  return gp.str();
+}
+
+/// Writes the data files and the gnuplot script; runs gnuplot. Returns the PNG paths, or why
+/// there are none.
+Result<std::vector<fs::path>> draw_plots(const SessionRecord& rec, const Summary& s,
+                                         const fs::path& dir, const ReportOptions& options) {
+  if (options.gnuplot.empty()) return fail("plots disabled");
+  const fs::path data = dir / "plot-data";
+  std::error_code ec;
+  fs::create_directories(data, ec);
+  if (ec) return fail(data.string() + ": " + ec.message());
+  const NavigationParams nav = s.setup ? s.setup->navigation : NavigationParams{};
+  const Result<PlotSeries> has = write_plot_data(rec, s, nav, data);
+  if (!has) return has.take_error();
+  const std::string gp_text = plot_script(*has, nav);
   const fs::path script = data / "plots.gp";
-  if (Status st = write_text(script, gp.str()); !st) return st.take_error();
+  if (Status st = write_text(script, gp_text); !st) return st.take_error();
   ProcessOptions process;
   process.cwd = fs::absolute(dir);
   process.timeout_s = options.gnuplot_timeout_s;
