@@ -1,5 +1,7 @@
 #include "nav/journal.hpp"
 
+#include <functional>
+
 #include "nav/journal_check.hpp"
 
 #include <sqlite3.h>
@@ -213,23 +215,45 @@ std::string Journal::where(const std::string& what) const {
   return path_.string() + ": " + what;
 }
 
+namespace {
+
+/// Runs a pragma that answers one text row and checks the answer (`want`); `problem` names a
+/// wrong answer, `where` puts the journal's name to a message.
+Status single_text_pragma(sqlite3* db, const char* sql, const std::string& want,
+                          const std::string& problem,
+                          const std::function<std::string(const std::string&)>& where) {
+  Statement s(db, sql);
+  if (s.prepare_rc() != SQLITE_OK) return fail(where(describe(db, s.prepare_rc())));
+  const int rc = s.step();
+  if (rc != SQLITE_ROW) return fail(where(describe(db, rc)));
+  if (s.text(0) != want) return fail(where(problem + " (" + s.text(0) + ")"));
+  return ok_status();
+}
+
+/// The file may be opened as a journal: it exists (or is to be made), is no folder, and a
+/// non-empty file is ours. Another application's file is recognised through a read-only
+/// connection first: nothing (WAL switch, schema) is written to a file that is not a journal.
+Status check_journal_path(const std::filesystem::path& path, bool write,
+                          const std::function<std::string(const std::string&)>& where) {
+  std::error_code ec;
+  if (!write && !std::filesystem::exists(path, ec)) return fail(where("no such journal file"));
+  if (std::filesystem::is_directory(path, ec)) return fail(where("is a directory, not a journal"));
+  if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0) {
+    const detail::JournalIdentity ours{kApplicationId, kJournalSchemaVersion, kSchema};
+    if (Status s = detail::check_journal_file(path, ours, write); !s) return s.take_error();
+  }
+  return ok_status();
+}
+
+}  // namespace
+
 Result<Journal> Journal::open(const std::filesystem::path& path, Mode mode) {
   Journal j;
   j.path_ = path;
   j.mode_ = mode;
-  std::error_code ec;
-  if (mode == Mode::read && !std::filesystem::exists(path, ec)) {
-    return fail(j.where("no such journal file"));
-  }
-  if (std::filesystem::is_directory(path, ec))
-    return fail(j.where("is a directory, not a journal"));
-  // Another application's file is recognised through a read-only connection first: nothing
-  // (WAL switch, schema) is written to a file that is not a tofnav journal.
-  if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0) {
-    const detail::JournalIdentity ours{kApplicationId, kJournalSchemaVersion, kSchema};
-    if (Status s = detail::check_journal_file(path, ours, mode == Mode::write); !s)
-      return s.take_error();
-  }
+  const auto where = [&j](const std::string& what) { return j.where(what); };
+  if (Status s = check_journal_path(path, mode == Journal::Mode::write, where); !s)
+    return s.take_error();
   const int flags = SQLITE_OPEN_READWRITE | (mode == Mode::write ? SQLITE_OPEN_CREATE : 0);
   int rc = sqlite3_open_v2(path.c_str(), &j.db_, flags, nullptr);
   if (rc != SQLITE_OK) return fail(j.where(describe(j.db_, rc)));
@@ -252,13 +276,10 @@ Result<Journal> Journal::open(const std::filesystem::path& path, Mode mode) {
 
   if (mode == Mode::write) {
     if (Status s = exec("PRAGMA locking_mode=EXCLUSIVE"); !s) return s.take_error();
-    {
-      Statement s(j.db_, "PRAGMA journal_mode=WAL");
-      if (s.prepare_rc() != SQLITE_OK) return fail(j.where(describe(j.db_, s.prepare_rc())));
-      rc = s.step();
-      if (rc != SQLITE_ROW) return fail(j.where(describe(j.db_, rc)));
-      if (s.text(0) != "wal") return fail(j.where("cannot switch the journal to WAL mode"));
-    }
+    if (Status s = single_text_pragma(j.db_, "PRAGMA journal_mode=WAL", "wal",
+                                      "cannot switch the journal to WAL mode", where);
+        !s)
+      return s.take_error();
     if (Status s = exec("PRAGMA synchronous=FULL"); !s) return s.take_error();
     if (Status s = exec("BEGIN IMMEDIATE"); !s) return s.take_error();
   } else {
@@ -293,13 +314,10 @@ Result<Journal> Journal::open(const std::filesystem::path& path, Mode mode) {
                      ", this tofnav reads version " + std::to_string(kJournalSchemaVersion))));
   }
   if (Status s = exec("COMMIT"); !s) return abort(s.take_error());
-  {
-    Statement s(j.db_, "PRAGMA quick_check");
-    if (s.prepare_rc() != SQLITE_OK) return fail(j.where(describe(j.db_, s.prepare_rc())));
-    rc = s.step();
-    if (rc != SQLITE_ROW) return fail(j.where(describe(j.db_, rc)));
-    if (s.text(0) != "ok") return fail(j.where("the journal is corrupt (" + s.text(0) + ")"));
-  }
+  if (Status s =
+          single_text_pragma(j.db_, "PRAGMA quick_check", "ok", "the journal is corrupt", where);
+      !s)
+    return s.take_error();
   if (mode == Mode::read) {
     if (Status s = exec("PRAGMA query_only=ON"); !s) return s.take_error();
   }
