@@ -10,9 +10,11 @@
 namespace tofnav::drf {
 namespace {
 
-// Median and MAD from a histogram (16-bit values), O(n).
-void robust_background(const Image16& image, double& median, double& sigma) {
-  std::vector<std::uint32_t> hist(65536, 0);
+// Median, MAD and the brightest value from a histogram (16-bit values), O(n). The histogram
+// is the caller's (one per thread: no page faults for a fresh 256 KB every frame).
+void robust_background(const Image16& image, std::vector<std::uint32_t>& hist, double& median,
+                       double& sigma, double& brightest) {
+  hist.assign(65536, 0);
   for (const auto v : image.pixels) ++hist[v];
   const std::size_t half = image.size() / 2;
   std::size_t acc = 0;
@@ -24,6 +26,9 @@ void robust_background(const Image16& image, double& median, double& sigma) {
       break;
     }
   }
+  int top = 65535;
+  while (top > 0 && hist[static_cast<std::size_t>(top)] == 0) --top;
+  brightest = top;
   // MAD: the median of |v - med|, accumulated outwards from the median.
   acc = hist[static_cast<std::size_t>(med)];
   int d = 0;
@@ -67,128 +72,166 @@ std::optional<Eigen::Vector2d> fit_circle_centre(const std::vector<Eigen::Vector
   return c;
 }
 
+// One 8-connected component above the threshold, grown from a seed pixel.
+struct Component {
+  std::vector<int> pixels;
+  int min_x = 0, max_x = 0, min_y = 0, max_y = 0;
+  double peak = 0.0;
+};
+
+void grow_component(const Image16& image, int above, int seed, int id, std::vector<int>& label,
+                    std::vector<int>& stack, Component& c) {
+  const int w = image.width;
+  c.pixels.clear();
+  c.min_x = c.max_x = seed % w;
+  c.min_y = c.max_y = seed / w;
+  c.peak = 0.0;
+  label[static_cast<std::size_t>(seed)] = id;
+  stack.assign(1, seed);
+  while (!stack.empty()) {
+    const int i = stack.back();
+    stack.pop_back();
+    c.pixels.push_back(i);
+    const int x = i % w, y = i / w;
+    c.min_x = std::min(c.min_x, x), c.max_x = std::max(c.max_x, x);
+    c.min_y = std::min(c.min_y, y), c.max_y = std::max(c.max_y, y);
+    c.peak = std::max(c.peak, static_cast<double>(image.pixels[static_cast<std::size_t>(i)]));
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int nx = x + dx, ny = y + dy;
+        if (!image.contains(nx, ny)) continue;
+        const std::size_t j = static_cast<std::size_t>(ny) * w + nx;
+        if (image.pixels[j] <= above || label[j]) continue;
+        label[j] = id;
+        stack.push_back(static_cast<int>(j));
+      }
+  }
+}
+
+// Weighted moments over the component grown by one pixel (the blob's soft edge), with weights
+// I - background - 3 sigma; pixels of other components are left out. False when no weight.
+bool weighted_moments(const Image16& image, const std::vector<int>& label, int id,
+                      const Component& c, double bg, double sigma, Eigen::Vector2d& centroid,
+                      Eigen::Matrix2d& second) {
+  const int w = image.width, h = image.height;
+  double sw = 0.0;
+  Eigen::Vector2d m1 = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d m2 = Eigen::Matrix2d::Zero();
+  for (int y = std::max(0, c.min_y - 1); y <= std::min(h - 1, c.max_y + 1); ++y)
+    for (int x = std::max(0, c.min_x - 1); x <= std::min(w - 1, c.max_x + 1); ++x) {
+      const std::size_t j = static_cast<std::size_t>(y) * w + x;
+      if (label[j] != id && label[j] != 0) continue;
+      if (label[j] == 0) {
+        // Only neighbours of the component count as its edge.
+        bool touches = false;
+        for (int dy = -1; dy <= 1 && !touches; ++dy)
+          for (int dx = -1; dx <= 1 && !touches; ++dx)
+            touches = image.contains(x + dx, y + dy) &&
+                      label[static_cast<std::size_t>(y + dy) * w + x + dx] == id;
+        if (!touches) continue;
+      }
+      const double wt = std::max(0.0, image.pixels[j] - bg - 3.0 * sigma);
+      if (wt <= 0.0) continue;
+      const Eigen::Vector2d p(x, y);
+      sw += wt;
+      m1 += wt * p;
+      m2 += wt * p * p.transpose();
+    }
+  if (!(sw > 0.0)) return false;
+  centroid = m1 / sw;
+  second = m2 / sw;
+  return true;
+}
+
+// A saturated blob's centre from the circle through its edge points: midpoints between a
+// component pixel and a 4-neighbour outside it that belongs to no other component.
+std::optional<Eigen::Vector2d> disc_centre(const Image16& image, const std::vector<int>& label,
+                                           const Component& c, const Eigen::Vector2d& centroid,
+                                           const BlobParams& params) {
+  const int area = static_cast<int>(c.pixels.size());
+  if (!params.disc_centre || area < params.disc_min_area_px) return std::nullopt;
+  int at_peak = 0;
+  for (const int i : c.pixels) at_peak += image.pixels[static_cast<std::size_t>(i)] >= c.peak;
+  if (at_peak < params.disc_saturated_fraction * area) return std::nullopt;
+  const int w = image.width;
+  std::vector<Eigen::Vector2d> edge;
+  for (const int i : c.pixels) {
+    const int x = i % w, y = i / w;
+    const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
+    for (int k = 0; k < 4; ++k) {
+      if (!image.contains(nx[k], ny[k])) continue;
+      if (label[static_cast<std::size_t>(ny[k]) * w + nx[k]] != 0) continue;
+      edge.emplace_back(0.5 * (x + nx[k]), 0.5 * (y + ny[k]));
+    }
+  }
+  return fit_circle_centre(edge, centroid, params.disc_max_shift_px);
+}
+
+// The blob of a component that passed the area and border tests; nullopt when refused.
+std::optional<Blob> describe(const Image16& image, const std::vector<int>& label, int id,
+                             const Component& c, double bg, double sigma,
+                             const BlobParams& params) {
+  Eigen::Vector2d centroid;
+  Eigen::Matrix2d second;
+  if (!weighted_moments(image, label, id, c, bg, sigma, centroid, second)) return std::nullopt;
+  const int area = static_cast<int>(c.pixels.size());
+  Blob b;
+  b.center = b.centroid = centroid;
+  if (const auto centre = disc_centre(image, label, c, centroid, params)) {
+    b.center = *centre;
+    b.disc_fitted = true;
+  }
+  const Eigen::Matrix2d cov = second - centroid * centroid.transpose() +
+                              Eigen::Matrix2d::Identity() / 12.0;  // pixel extent
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+  const double l0 = std::max(eig.eigenvalues()[0], 1e-6), l1 = std::max(eig.eigenvalues()[1], 1e-6);
+  b.aspect = std::sqrt(l1 / l0);
+  b.area_px = area;
+  b.peak = c.peak;
+  b.fill = area / (4.0 * std::numbers::pi * std::sqrt(l0 * l1));
+  b.radius_px = std::sqrt(area / std::numbers::pi);
+  if (b.aspect > params.max_aspect) return std::nullopt;
+  return b;
+}
+
 }  // namespace
 
 BlobDetection detect_blobs(const Image16& image, const BlobParams& params) {
   BlobDetection out;
   if (image.empty()) return out;
-  double bg = 0.0, sigma = 1.0;
-  robust_background(image, bg, sigma);
-  const double brightest = *std::max_element(image.pixels.begin(), image.pixels.end());
+  // Per-thread buffers: a frame's 1.5 MB of labels and the histogram are reused.
+  thread_local std::vector<std::uint32_t> hist;
+  thread_local std::vector<int> label;
+  double bg = 0.0, sigma = 1.0, brightest = 0.0;
+  robust_background(image, hist, bg, sigma, brightest);
   const double threshold =
       std::max({bg + params.threshold_sigma * sigma, bg + params.peak_fraction * (brightest - bg),
                 params.min_threshold});
   out.background = bg;
   out.threshold = threshold;
+  // A 16-bit value v is above `threshold` exactly when it is above its integer part.
+  const int above = static_cast<int>(std::min(std::floor(threshold), 65535.0));
   const int w = image.width, h = image.height;
-  std::vector<int> label(image.size(), 0);
+  label.assign(image.size(), 0);
   std::vector<int> stack;
+  Component c;
   int next = 0;
-  for (int y0 = 0; y0 < h; ++y0)
-    for (int x0 = 0; x0 < w; ++x0) {
-      const std::size_t i0 = static_cast<std::size_t>(y0) * w + x0;
-      if (label[i0] || image.pixels[i0] <= threshold) continue;
-      ++next;
-      label[i0] = next;
-      stack.assign(1, static_cast<int>(i0));
-      std::vector<int> pixels;
-      int min_x = x0, max_x = x0, min_y = y0, max_y = y0;
-      double peak = 0.0;
-      while (!stack.empty()) {
-        const int i = stack.back();
-        stack.pop_back();
-        pixels.push_back(i);
-        const int x = i % w, y = i / w;
-        min_x = std::min(min_x, x), max_x = std::max(max_x, x);
-        min_y = std::min(min_y, y), max_y = std::max(max_y, y);
-        peak = std::max(peak, static_cast<double>(image.pixels[static_cast<std::size_t>(i)]));
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int nx = x + dx, ny = y + dy;
-            if (!image.contains(nx, ny)) continue;
-            const std::size_t j = static_cast<std::size_t>(ny) * w + nx;
-            if (label[j] || image.pixels[j] <= threshold) continue;
-            label[j] = next;
-            stack.push_back(static_cast<int>(j));
-          }
-      }
-      const int area = static_cast<int>(pixels.size());
-      if (area < params.min_area_px || area > params.max_area_px || min_x < params.border_px ||
-          min_y < params.border_px || max_x >= w - params.border_px ||
-          max_y >= h - params.border_px) {
-        ++out.rejected;
-        continue;
-      }
-      // Weighted moments over the component grown by one pixel (the blob's soft edge), with
-      // weights I - background; pixels of other components are left out.
-      double sw = 0.0;
-      Eigen::Vector2d m1 = Eigen::Vector2d::Zero();
-      Eigen::Matrix2d m2 = Eigen::Matrix2d::Zero();
-      for (int y = std::max(0, min_y - 1); y <= std::min(h - 1, max_y + 1); ++y)
-        for (int x = std::max(0, min_x - 1); x <= std::min(w - 1, max_x + 1); ++x) {
-          const std::size_t j = static_cast<std::size_t>(y) * w + x;
-          if (label[j] != next && label[j] != 0) continue;
-          if (label[j] == 0) {
-            // Only neighbours of the component count as its edge.
-            bool touches = false;
-            for (int dy = -1; dy <= 1 && !touches; ++dy)
-              for (int dx = -1; dx <= 1 && !touches; ++dx)
-                touches = image.contains(x + dx, y + dy) &&
-                          label[static_cast<std::size_t>(y + dy) * w + x + dx] == next;
-            if (!touches) continue;
-          }
-          const double wt = std::max(0.0, image.pixels[j] - bg - 3.0 * sigma);
-          if (wt <= 0.0) continue;
-          const Eigen::Vector2d p(x, y);
-          sw += wt;
-          m1 += wt * p;
-          m2 += wt * p * p.transpose();
-        }
-      if (!(sw > 0.0)) {
-        ++out.rejected;
-        continue;
-      }
-      Blob b;
-      b.center = m1 / sw;
-      b.centroid = b.center;
-      if (params.disc_centre && area >= params.disc_min_area_px) {
-        int at_peak = 0;
-        for (const int i : pixels) at_peak += image.pixels[static_cast<std::size_t>(i)] >= peak;
-        if (at_peak >= params.disc_saturated_fraction * area) {
-          // Edge points: midpoints between a component pixel and a 4-neighbour outside it
-          // that belongs to no other component (the sphere's outline lies between them).
-          std::vector<Eigen::Vector2d> edge;
-          for (const int i : pixels) {
-            const int x = i % w, y = i / w;
-            const int nx[4] = {x + 1, x - 1, x, x}, ny[4] = {y, y, y + 1, y - 1};
-            for (int k = 0; k < 4; ++k) {
-              if (!image.contains(nx[k], ny[k])) continue;
-              if (label[static_cast<std::size_t>(ny[k]) * w + nx[k]] != 0) continue;
-              edge.emplace_back(0.5 * (x + nx[k]), 0.5 * (y + ny[k]));
-            }
-          }
-          if (const auto c = fit_circle_centre(edge, b.centroid, params.disc_max_shift_px)) {
-            b.center = *c;
-            b.disc_fitted = true;
-          }
-        }
-      }
-      const Eigen::Matrix2d cov = m2 / sw - b.centroid * b.centroid.transpose() +
-                                  Eigen::Matrix2d::Identity() / 12.0;  // pixel extent
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-      const double l0 = std::max(eig.eigenvalues()[0], 1e-6),
-                   l1 = std::max(eig.eigenvalues()[1], 1e-6);
-      b.aspect = std::sqrt(l1 / l0);
-      b.area_px = area;
-      b.peak = peak;
-      b.fill = area / (4.0 * std::numbers::pi * std::sqrt(l0 * l1));
-      b.radius_px = std::sqrt(area / std::numbers::pi);
-      if (b.aspect > params.max_aspect) {
-        ++out.rejected;
-        continue;
-      }
-      out.blobs.push_back(b);
+  for (std::size_t i0 = 0; i0 < image.size(); ++i0) {
+    if (image.pixels[i0] <= above || label[i0]) continue;
+    grow_component(image, above, static_cast<int>(i0), ++next, label, stack, c);
+    const int area = static_cast<int>(c.pixels.size());
+    if (area < params.min_area_px || area > params.max_area_px || c.min_x < params.border_px ||
+        c.min_y < params.border_px || c.max_x >= w - params.border_px ||
+        c.max_y >= h - params.border_px) {
+      ++out.rejected;
+      continue;
     }
+    if (auto b = describe(image, label, next, c, bg, sigma, params)) {
+      out.blobs.push_back(*b);
+    } else {
+      ++out.rejected;
+    }
+  }
   return out;
 }
 

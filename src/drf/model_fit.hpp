@@ -49,6 +49,10 @@ struct ModelFitParams {
   double huber_sigmas = 2.0;
   double reject_sigmas = 4.0;
   int iterations = 6;
+  /// Converged (no further iteration) when a step moves less than both of these, mm and rad
+  /// (the step after such a one is ~1e-5 mm: the third and later of thr's fits).
+  double converged_mm = 1e-3;
+  double converged_rad = 1e-5;
   int min_plate_points = 30;
   /// The fit may move the start by at most this (else: not trusted, the start is kept).
   double max_shift_mm = 20.0;
