@@ -29,15 +29,22 @@ OrganizedCloud backproject_impl(const Image<Pixel>& depth, const RayTable& rays,
   cloud.width = depth.width;
   cloud.height = depth.height;
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  cloud.points.assign(depth.size(), Eigen::Vector3f(nan, nan, nan));
-  if (depth.width != cam.width || depth.height != cam.height) return cloud;
+  if (depth.width != cam.width || depth.height != cam.height) {
+    cloud.points.assign(depth.size(), Eigen::Vector3f(nan, nan, nan));
+    return cloud;
+  }
+  cloud.points.resize(depth.size());  // every point is written below (no fill first)
   for (int y = 0; y < depth.height; ++y) {
     const Pixel* row = depth.row(y);
+    Eigen::Vector3f* out = cloud.points.data() + static_cast<std::size_t>(y) * depth.width;
     for (int x = 0; x < depth.width; ++x) {
       const float z = to_mm(row[x]);
-      if (!(z > 0.0f)) continue;
+      if (!(z > 0.0f)) {
+        out[x] = {nan, nan, nan};
+        continue;
+      }
       const Eigen::Vector2f& r = rays.at(x, y);
-      cloud.points[static_cast<std::size_t>(y) * depth.width + x] = {r.x() * z, r.y() * z, z};
+      out[x] = {r.x() * z, r.y() * z, z};
     }
   }
   return cloud;

@@ -27,14 +27,20 @@ void ReferenceVoxelBackground::learn(const camera::OrganizedCloud& cloud,
                                      const Eigen::Isometry3d& camera_to_reference,
                                      const Image8* exclude) {
   const int stride = std::max(1, params_.stride_px);
-  // Hits: voxels holding measured surface in this frame (counted once per frame).
+  // Hits: voxels holding measured surface in this frame (counted once per frame). Neighbouring
+  // pixels mostly fall into the same voxel, which is then already counted: the last key is
+  // looked up once.
+  std::int64_t last_key = -1;
   for (int y = 0; y < cloud.height; y += stride)
     for (int x = 0; x < cloud.width; x += stride) {
       const std::size_t i = std::size_t(y) * cloud.width + x;
       if (exclude && exclude->pixels[i]) continue;
       const Eigen::Vector3f& p = cloud.points[i];
       if (!camera::OrganizedCloud::valid(p)) continue;
-      Voxel& v = voxels_[key(camera_to_reference * p.cast<double>())];
+      const std::int64_t k = key(camera_to_reference * p.cast<double>());
+      if (k == last_key) continue;
+      last_key = k;
+      Voxel& v = voxels_[k];
       if (v.last_hit_frame != frames_) {
         v.last_hit_frame = frames_;
         if (v.hits < 65535) ++v.hits;
