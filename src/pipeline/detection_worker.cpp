@@ -1,5 +1,8 @@
 #include "pipeline/detection_worker.hpp"
 
+#include <algorithm>
+#include <cerrno>
+
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -11,9 +14,13 @@ DetectionWorker::DetectionWorker(std::shared_ptr<const pose::Model> model,
                                  const pose::TrackerParams& params,
                                  const camera::PinholeCamera& depth_camera, int nice)
     : tracker_(std::move(model), params), camera_(depth_camera) {
-  thread_ = std::thread([this, nice] {
-    // Linux nice values are per thread: this one alone yields to the frames' processing.
-    if (nice != 0) setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), nice);
+  // Linux nice values are per thread: this one alone yields to the frames' processing, by
+  // `nice` steps below the thread that made it (whatever that thread's own nice value is).
+  errno = 0;
+  const int base = getpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()));
+  const int target = errno == 0 ? std::clamp(base + nice, -20, 19) : nice;
+  thread_ = std::thread([this, nice, target] {
+    if (nice != 0) setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), target);
     run();
   });
 }

@@ -49,7 +49,7 @@ struct DetectionFound {
 
 class DetectionWorker {
  public:
-  /// `nice`: the worker thread's nice value (Linux; 0 = as the caller).
+  /// `nice`: the worker thread's nice value relative to the caller's (Linux; 0 = as the caller).
   DetectionWorker(std::shared_ptr<const pose::Model> model, const pose::TrackerParams& params,
                   const camera::PinholeCamera& depth_camera, int nice = 0);
   ~DetectionWorker();

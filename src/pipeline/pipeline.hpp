@@ -166,7 +166,7 @@ struct PipelineConfig {
   /// current when it arrives. Off: detection runs inside process(), so that a replay is
   /// reproducible frame by frame.
   bool detect_on_worker = false;
-  /// Nice value of the detection worker's thread (Linux, per thread; 0 = as the caller): the
+  /// Nice steps of the detection worker's thread below the caller's (Linux, per thread): the
   /// frames' own processing is served first and detection gets the CPU left over.
   int detection_worker_nice = 10;
 };
