@@ -68,6 +68,11 @@ nlohmann::json navigation_frame_json(const pipeline::NavigationFrameReport& f) {
     j["reference_status"] = status_name(f.result->reference_status);
     j["impactor_status"] = status_name(f.result->instrument.status);
     j["ms"] = f.result->times.total_ms;
+    const pipeline::StageTimes& times = f.result->times;
+    j["stages_ms"] = {{"cloud", times.cloud_ms},
+                      {"drf", times.drf_ms},
+                      {"pose", times.pose_ms},
+                      {"background", times.background_ms}};
     j["impactor_confirmed"] = f.result->instrument_confirmed;
     if (f.result->instrument.redetected) j["impactor_redetected"] = true;
     if (f.result->instrument_foreground_share) {

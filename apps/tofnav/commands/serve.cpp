@@ -57,7 +57,9 @@ class Live {
 
   /// On the processing thread, for every frame taken.
   void frame(sensor::Frame&& frame, int dropped_before) {
+    frame_start_ = clock::now();
     const pipeline::FrameResult r = setup_.pipeline.process(frame);
+    processed_at_ = clock::now();
     dropped_before_ = dropped_before;
     current_ = &frame;
     setup_.run.consume(r);
@@ -71,6 +73,7 @@ class Live {
 
   /// The NavigationRun's report of the frame being processed.
   void report(const pipeline::NavigationFrameReport& f) {
+    const auto report_start = clock::now();
     const auto arrival = current_ ? source_.arrival(current_->index) : std::nullopt;
     const double capture_unix_ms = arrival ? arrival->capture_unix_ms : unix_ms_now();
     json state = navigation_frame_json(f);
@@ -104,7 +107,12 @@ class Live {
         igtl_frame(f, setup_.run, o_.nav.reference, o_.nav.pointer, capture_unix_ms, angles));
     http_.publish_state(state);
     const auto now = clock::now();
-    if (arrival) stats_.frame(ms_between(arrival->delivered, now), dropped_before_, unix_ms_now());
+    if (arrival) {
+      const FrameStages stages{ms_between(frame_start_, processed_at_),
+                               ms_between(processed_at_, report_start),
+                               ms_between(report_start, now)};
+      stats_.frame(ms_between(arrival->delivered, now), dropped_before_, unix_ms_now(), stages);
+    }
     {
       std::lock_guard lock(mutex_);
       last_state_ = std::move(state);
@@ -149,6 +157,7 @@ class Live {
   ServeStats stats_;
   const sensor::Frame* current_ = nullptr;
   int dropped_before_ = 0;
+  clock::time_point frame_start_{}, processed_at_{};
   std::mutex mutex_;
   json last_state_;
   pipeline::Freshness watchdog_sent_ = pipeline::Freshness::current;

@@ -25,9 +25,13 @@ double LatencyHistogram::quantile(double q) const {
   return kBins / 10.0;
 }
 
-void ServeStats::frame(double latency_ms, int dropped_before, double t_wall_ms) {
+void ServeStats::frame(double latency_ms, int dropped_before, double t_wall_ms,
+                       const FrameStages& stages) {
   std::lock_guard lock(mutex_);
   all_.add(latency_ms);
+  process_.add(stages.process_ms);
+  workflow_.add(stages.workflow_ms);
+  publish_.add(stages.publish_ms);
   max_ms_ = std::max(max_ms_, latency_ms);
   ++processed_;
   dropped_ += dropped_before;
@@ -42,9 +46,16 @@ nlohmann::json ServeStats::json() const {
     const double span = recent_wall_ms_.back() - recent_wall_ms_.front();
     if (span > 0) fps = 1000.0 * static_cast<double>(recent_wall_ms_.size() - 1) / span;
   }
+  const auto spread = [](const LatencyHistogram& h) {
+    return nlohmann::json{{"p50", h.quantile(0.5)}, {"p99", h.quantile(0.99)}};
+  };
   return {
       {"fps", fps},
       {"latency_ms", {{"p50", all_.quantile(0.5)}, {"p99", all_.quantile(0.99)}, {"max", max_ms_}}},
+      {"stages_ms",
+       {{"process", spread(process_)},
+        {"workflow", spread(workflow_)},
+        {"publish", spread(publish_)}}},
       {"frames_processed", processed_},
       {"frames_dropped", dropped_}};
 }

@@ -31,18 +31,26 @@ class LatencyHistogram {
   long count_ = 0;
 };
 
+/// Where one frame's latency went, ms: the pipeline, the workflow (journal commit included)
+/// up to its report, and making and publishing the messages.
+struct FrameStages {
+  double process_ms = 0, workflow_ms = 0, publish_ms = 0;
+};
+
 /// Frames, drops and latencies of a serve run; thread-safe.
 class ServeStats {
  public:
-  void frame(double latency_ms, int dropped_before, double t_wall_ms);
-  nlohmann::json json()
-      const;  ///< fps, latency_ms {p50, p99, max}, frames_processed, frames_dropped
+  void frame(double latency_ms, int dropped_before, double t_wall_ms,
+             const FrameStages& stages = {});
+  /// fps, latency_ms {p50, p99, max}, stages_ms {process, workflow, publish: {p50, p99}},
+  /// frames_processed, frames_dropped
+  nlohmann::json json() const;
   long processed() const;
   long dropped() const;
 
  private:
   mutable std::mutex mutex_;
-  LatencyHistogram all_;
+  LatencyHistogram all_, process_, workflow_, publish_;
   long processed_ = 0, dropped_ = 0;
   double max_ms_ = 0;
   std::vector<double> recent_wall_ms_;  ///< the last frames' processing times, for fps
