@@ -39,3 +39,9 @@ target_link_libraries(tofnav_openigtlink INTERFACE "${TOFNAV_OPENIGTLINK_LIBRARY
 # (OpenSSL, zlib, brotli support) must match the ones the library was built with.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(TOFNAV_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+
+# FFmpeg 5.1 (Debian libavformat-dev, libavcodec-dev, libavutil-dev): Azure Kinect / Femto .mkv
+# recordings (src/sensor/mkv_*). OpenNI2 2.2 (Debian libopenni2-dev): openni2:// devices and
+# .oni files (src/sensor/openni2_*).
+pkg_check_modules(TOFNAV_LIBAV REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil)
+pkg_check_modules(TOFNAV_OPENNI2 REQUIRED IMPORTED_TARGET libopenni2)

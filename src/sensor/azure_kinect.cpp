@@ -80,8 +80,13 @@ bool is_azure_calibration(const std::filesystem::path& path) {
 Result<AzureIntrinsics> read_azure_depth_intrinsics(const std::filesystem::path& path) {
   auto text = read_text_file(path);
   if (!text) return text.take_error();
+  return parse_azure_depth_intrinsics(*text, path.string());
+}
+
+Result<AzureIntrinsics> parse_azure_depth_intrinsics(const std::string& text,
+                                                     const std::string& origin) {
   try {
-    const json root = detail::parse_json(*text);
+    const json root = detail::parse_json(text);
     const json& info = require(root, "CalibrationInformation", "");
     const json& cameras = require(info, "Cameras", "CalibrationInformation");
     if (!cameras.is_array())
@@ -97,9 +102,9 @@ Result<AzureIntrinsics> read_azure_depth_intrinsics(const std::filesystem::path&
     detail::field_error("CalibrationInformation.Cameras",
                         "no camera with Purpose CALIBRATION_CameraPurposeDepth");
   } catch (const FieldError& e) {
-    return fail(path.string() + ": " + e.message);
+    return fail(origin + ": " + e.message);
   } catch (const json::exception& e) {
-    return fail(path.string() + ": " + e.what());
+    return fail(origin + ": " + e.what());
   }
 }
 

@@ -37,6 +37,10 @@ struct AzureIntrinsics {
 
 /// The depth camera ("CALIBRATION_CameraPurposeDepth") of a raw calibration file.
 Result<AzureIntrinsics> read_azure_depth_intrinsics(const std::filesystem::path& path);
+/// The same from the file's text (e.g. the calibration.json attachment of a recording);
+/// `origin` names it in errors.
+Result<AzureIntrinsics> parse_azure_depth_intrinsics(const std::string& text,
+                                                     const std::string& origin);
 /// True when the file looks like an Azure Kinect raw calibration (has "CalibrationInformation").
 bool is_azure_calibration(const std::filesystem::path& path);
 

@@ -8,6 +8,7 @@
 #include "sensor/file_util.hpp"
 #include "sensor/image_io.hpp"
 #include "sensor/json_fields.hpp"
+#include "sensor/mkv_source.hpp"
 #include "sensor/recording.hpp"
 #include "sensor/recording_index.hpp"
 
@@ -80,6 +81,12 @@ fs::path amplitude_for(const fs::path& dir, const std::string& depth_name) {
     if (auto p = replaced(from, to); !p.empty()) return p;
   }
   return {};
+}
+
+Result<std::unique_ptr<FrameSource>> as_frame_source(
+    Result<std::unique_ptr<RecordingSource>> source) {
+  if (!source) return source.take_error();
+  return std::unique_ptr<FrameSource>(std::move(*source));
 }
 
 std::string figures(double rms, double max) {
@@ -185,14 +192,16 @@ Result<std::unique_ptr<RecordingSource>> open_png_folder(const fs::path& dir) {
   return std::make_unique<RecordingSource>(std::move(index));
 }
 
-Result<std::unique_ptr<RecordingSource>> open_source(const fs::path& path) {
+Result<std::unique_ptr<FrameSource>> open_source(const fs::path& path) {
   std::error_code ec;
   if (!fs::exists(path, ec)) return fail(path.string() + ": no such file or folder");
+  if (fs::is_regular_file(path, ec) && is_mkv_path(path)) return open_mkv(path);
   if (fs::is_regular_file(path, ec) && path.filename() == "recording.json")
-    return open_recording(path.parent_path().empty() ? fs::path(".") : path.parent_path());
+    return as_frame_source(
+        open_recording(path.parent_path().empty() ? fs::path(".") : path.parent_path()));
   if (!fs::is_directory(path, ec)) return fail(path.string() + ": not a folder");
-  if (fs::exists(path / "recording.json", ec)) return open_recording(path);
-  if (!depth_pngs(path).empty()) return open_png_folder(path);
+  if (fs::exists(path / "recording.json", ec)) return as_frame_source(open_recording(path));
+  if (!depth_pngs(path).empty()) return as_frame_source(open_png_folder(path));
   return fail(path.string() +
               ": neither a recording (no recording.json) nor a folder of *depth*.png files");
 }

@@ -6,7 +6,7 @@
 //   for (...) if (auto s = writer->write(frame); !s) return s.take_error();
 //   if (auto s = writer->finish(); !s) ...
 //
-//   auto source = open_source("out/lab");           // a recording or a plain PNG folder
+//   auto source = open_source("out/lab");   // a recording, a plain PNG folder or an .mkv
 //   while (auto frame = (*source)->next()) {
 //     if (!*frame) { report(frame->error()); continue; }   // damaged frame: skipped
 //     use(frame->value());
@@ -129,7 +129,8 @@ struct FolderIntrinsics {
 Result<FolderIntrinsics> read_intrinsics_json(const std::filesystem::path& path);
 Status write_intrinsics_json(const std::filesystem::path& path, const FolderIntrinsics& intrinsics);
 
-/// A recording folder or a plain PNG folder, whichever `path` is.
-Result<std::unique_ptr<RecordingSource>> open_source(const std::filesystem::path& path);
+/// A recording folder, a plain PNG folder or an Azure Kinect / Femto .mkv (mkv_source.hpp),
+/// whichever `path` is.
+Result<std::unique_ptr<FrameSource>> open_source(const std::filesystem::path& path);
 
 }  // namespace tofnav::sensor

@@ -135,7 +135,7 @@ std::vector<Eigen::Vector3d> valid_points(const camera::OrganizedCloud& cloud) {
 BoardPlane board_plane(const std::string& sub, const std::vector<std::string>& files) {
   BoardPlane out;
   const auto dir = folder_of(sub, files);
-  auto source = open_source(dir);
+  auto source = open_png_folder(dir);
   EXPECT_TRUE(source) << source.error();
   if (!source) return out;
   EXPECT_EQ((*source)->frame_count(), 1);
@@ -226,7 +226,7 @@ TEST(AzureKinect, PlainFolderWithIntrinsicsJson) {
     ASSERT_TRUE(write_png16(dir / name, Image16(32, 24, 1000)));
   ASSERT_TRUE(write_png16(dir / "ir_2.png", Image16(32, 24, 7)));
   ASSERT_TRUE(write_png8(dir / "notes.png", Image8(3, 3)));  // not a depth file: ignored
-  auto source = open_source(dir);
+  auto source = open_png_folder(dir);
   ASSERT_TRUE(source) << source.error();
   EXPECT_EQ((*source)->info().rig.depth, intr.camera);
   EXPECT_EQ((*source)->info().rig.depth_unit_mm, 0.5);
@@ -244,7 +244,7 @@ TEST(AzureKinect, PlainFolderWithIntrinsicsJson) {
 
   // A wrong-size frame is an error for that frame only.
   ASSERT_TRUE(write_png16(dir / "depth_2.png", Image16(8, 8)));
-  auto again = open_source(dir);
+  auto again = open_png_folder(dir);
   ASSERT_TRUE(again);
   auto bad = (*again)->read(1);
   ASSERT_FALSE(bad);
