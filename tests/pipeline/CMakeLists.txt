@@ -30,3 +30,12 @@ tofnav_add_test(track_command_tests
   LABELS slow)
 target_compile_definitions(track_command_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
 add_dependencies(track_command_tests tofnav)
+
+# Issue 24: an Azure Kinect .mkv made from a recording gives the folder's frames, track and
+# navigate results.
+tofnav_add_test(mkv_replay_tests
+  SOURCES mkv_replay_test.cpp
+  DEPS tofnav::sensor tofnav::calib nlohmann_json::nlohmann_json
+  LABELS slow)
+target_compile_definitions(mkv_replay_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
+add_dependencies(mkv_replay_tests tofnav)
