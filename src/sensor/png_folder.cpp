@@ -9,6 +9,7 @@
 #include "sensor/image_io.hpp"
 #include "sensor/json_fields.hpp"
 #include "sensor/mkv_source.hpp"
+#include "sensor/openni2_source.hpp"
 #include "sensor/recording.hpp"
 #include "sensor/recording_index.hpp"
 
@@ -193,6 +194,8 @@ Result<std::unique_ptr<RecordingSource>> open_png_folder(const fs::path& dir) {
 }
 
 Result<std::unique_ptr<FrameSource>> open_source(const fs::path& path) {
+  if (is_openni2_uri(path.string()) || is_oni_path(path.string()))
+    return open_openni2(path.string());
   std::error_code ec;
   if (!fs::exists(path, ec)) return fail(path.string() + ": no such file or folder");
   if (fs::is_regular_file(path, ec) && is_mkv_path(path)) return open_mkv(path);

@@ -129,8 +129,8 @@ struct FolderIntrinsics {
 Result<FolderIntrinsics> read_intrinsics_json(const std::filesystem::path& path);
 Status write_intrinsics_json(const std::filesystem::path& path, const FolderIntrinsics& intrinsics);
 
-/// A recording folder, a plain PNG folder or an Azure Kinect / Femto .mkv (mkv_source.hpp),
-/// whichever `path` is.
+/// A recording folder, a plain PNG folder, an Azure Kinect / Femto .mkv (mkv_source.hpp) or an
+/// OpenNI2 device or .oni file (`openni2://...`, openni2_source.hpp), whichever `path` is.
 Result<std::unique_ptr<FrameSource>> open_source(const std::filesystem::path& path);
 
 }  // namespace tofnav::sensor

@@ -18,7 +18,13 @@ std::unique_ptr<sensor::FrameSource> open_recording(const std::string& dir,
   auto recording = sensor::open_source(dir);
   if (!recording) throw CommandError{recording.error()};
   std::unique_ptr<sensor::FrameSource> source = std::move(*recording);
-  if (calibration_file.empty()) return source;
+  if (calibration_file.empty()) {
+    if (!(source->info().rig.depth.fx > 0)) {
+      throw CommandError{dir + ": no depth camera intrinsics (" + source->info().description +
+                         "): give --calibration RIG.json"};
+    }
+    return source;
+  }
   auto calibration = calib::load_rig_calibration(calibration_file);
   if (!calibration) throw CommandError{"--calibration: " + calibration.error()};
   auto calibrated = calib::with_calibration(std::move(source), std::move(*calibration));
