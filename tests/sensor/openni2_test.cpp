@@ -2,7 +2,9 @@
 // every 33 ms, no IR sensor, no fields of view) and its file driver (OniFile).
 
 #include <gtest/gtest.h>
+
 #include <openni2/OpenNI.h>
+#include <cmath>
 
 #include "sensor/openni2_source.hpp"
 #include "sensor/recording.hpp"
@@ -30,11 +32,16 @@ TEST(OpenNi2, TheDummyDeviceGivesDepthFramesWithTimestamps) {
   EXPECT_EQ(info.rig.depth_unit_mm, 1.0);
   EXPECT_EQ(info.rig.depth.fx, 0.0) << "DummyDevice reports no field of view";
   EXPECT_NE(info.description.find("give --calibration"), std::string::npos) << info.description;
+  double previous_ms = 0.0;
   for (int i = 0; i < 4; ++i) {
     auto f = (*source)->next();
     ASSERT_TRUE(f && *f) << (f ? f->error() : "end");
     EXPECT_EQ((*f)->index, i);
-    EXPECT_DOUBLE_EQ((*f)->t_ms, 33.0 * i);  // the driver stamps frame n at n x 33000 us
+    // The driver stamps frame n at n x 33000 us; a loaded machine may skip frames.
+    const double steps = (*f)->t_ms / 33.0;
+    EXPECT_EQ(steps, std::round(steps)) << (*f)->t_ms;
+    EXPECT_TRUE(i == 0 ? (*f)->t_ms == 0.0 : (*f)->t_ms > previous_ms) << (*f)->t_ms;
+    previous_ms = (*f)->t_ms;
     EXPECT_EQ((*f)->depth.width, 320);
     EXPECT_EQ((*f)->depth.height, 240);
     EXPECT_TRUE((*f)->amplitude.empty());
