@@ -104,6 +104,8 @@ std::string setup_to_json(const SessionSetup& s) {
   const json j = {{"side", to_string(n.side)},
                   {"max_age_ms", n.max_age_ms},
                   {"max_skew_ms", n.max_skew_ms},
+                  {"final_window_ms", n.final_window_ms},
+                  {"final_still_deg", n.final_still_deg},
                   {"cup_axis_in_impactor", to_json(n.cup_axis_in_impactor)},
                   {"safe_zone",
                    {{"inclination_deg", degrees(n.zone.inclination)},
@@ -150,6 +152,10 @@ Result<SessionSetup> setup_from_json(const std::string& text, const std::string&
     n.max_skew_ms = number_or(j, "", "max_skew_ms", n.max_skew_ms);
     if (n.max_age_ms <= 0) throw FieldError{"max_age_ms", "must be > 0"};
     if (n.max_skew_ms < 0) throw FieldError{"max_skew_ms", "must be >= 0"};
+    n.final_window_ms = number_or(j, "", "final_window_ms", n.final_window_ms);
+    n.final_still_deg = number_or(j, "", "final_still_deg", n.final_still_deg);
+    if (n.final_window_ms < 0) throw FieldError{"final_window_ms", "must be >= 0"};
+    if (!(n.final_still_deg > 0)) throw FieldError{"final_still_deg", "must be > 0"};
     if (const json* v = find(j, "", "cup_axis_in_impactor")) {
       n.cup_axis_in_impactor = vec3(*v, "cup_axis_in_impactor");
       if (n.cup_axis_in_impactor.norm() < 1e-9) {

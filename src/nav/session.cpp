@@ -181,12 +181,14 @@ Result<std::int64_t> Session::start_navigation() {
   return event("navigation_started", "{}");
 }
 
-Result<NavigationStep> Session::navigate(const NavigationFrame& frame,
-                                         const MeasurementExtras& extras) {
+Result<NavigationStep> Session::navigate(
+    const NavigationFrame& frame, const MeasurementExtras& extras,
+    const std::function<void(const NavigationDisplay&)>& before_commit) {
   NavigationStep step;
   step.display = workflow_.navigate(frame);
   if (workflow_.phase() != Phase::navigation) return step;
   const NavigationDisplay& d = step.display;
+  if (before_commit) before_commit(d);
   MeasurementRow m;
   m.frame = frame.frame_index;
   m.t_ms = frame.t_ms;

@@ -18,6 +18,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -91,8 +92,11 @@ class Session {
   Result<std::int64_t> register_pelvis(const Registration& registration);
   Result<std::int64_t> start_navigation();
   /// One frame: the display and, in navigation, the acknowledged measurement row.
-  Result<NavigationStep> navigate(const NavigationFrame& frame,
-                                  const MeasurementExtras& extras = {});
+  /// `before_commit`, in navigation: the display, before its row is journaled (a live output
+  /// that must not wait for the commit's fsync; it is not acknowledged yet).
+  Result<NavigationStep> navigate(
+      const NavigationFrame& frame, const MeasurementExtras& extras = {},
+      const std::function<void(const NavigationDisplay&)>& before_commit = {});
   /// Resume: one frame that the journal already holds (replayed from the recording to rebuild
   /// the display); updates the workflow, journals nothing.
   NavigationDisplay replay_navigation(const NavigationFrame& frame) {

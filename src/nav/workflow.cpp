@@ -42,6 +42,9 @@ Status Workflow::begin(const SessionSetup& setup) {
   if (!(setup.navigation.max_age_ms > 0.0) || !(setup.navigation.max_skew_ms >= 0.0)) {
     return fail("workflow: setup: max_age_ms must be > 0 and max_skew_ms >= 0");
   }
+  if (!(setup.navigation.final_window_ms >= 0.0) || !(setup.navigation.final_still_deg > 0.0)) {
+    return fail("workflow: setup: final_window_ms must be >= 0 and final_still_deg > 0");
+  }
   if (!(setup.navigation.cup_axis_in_impactor.norm() > 1e-9)) {
     return fail("workflow: setup: cup_axis_in_impactor must be a non-zero vector");
   }
@@ -115,8 +118,38 @@ NavigationDisplay Workflow::navigate(const NavigationFrame& frame) {
   }
   NavigationDisplay d = navigator_->update(frame);
   last_display_ = d;
+  if (d.is_current() && d.reading &&
+      (recent_current_.empty() || recent_current_.back().frame_index != d.reading->frame_index)) {
+    recent_current_.push_back(*d.reading);
+    const double window = setup_.navigation.final_window_ms;
+    while (recent_current_.front().t_ms < d.reading->t_ms - window) recent_current_.pop_front();
+  }
   return d;
 }
+
+namespace {
+
+// The mean of the readings within `still_deg` of the last one: one reading of the held cup.
+CupReading held_reading(const std::deque<CupReading>& recent, const CupReading& last,
+                        const NavigationParams& params) {
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero(), centre = Eigen::Vector3d::Zero();
+  int n = 0;
+  const double still = std::cos(params.final_still_deg * M_PI / 180.0);
+  for (const CupReading& r : recent) {
+    if (r.t_ms < last.t_ms - params.final_window_ms || r.t_ms > last.t_ms) continue;
+    if (r.axis_in_pelvis.dot(last.axis_in_pelvis) < still) continue;
+    axis += r.axis_in_pelvis;
+    centre += r.centre_in_pelvis;
+    ++n;
+  }
+  if (n == 0 || !(axis.norm() > 0)) return last;
+  CupReading held = make_reading(axis.normalized(), centre / n, params);
+  held.frame_index = last.frame_index;
+  held.t_ms = last.t_ms;
+  return held;
+}
+
+}  // namespace
 
 Result<FinalRecord> Workflow::record_final() {
   if (Status s = require(Phase::navigation, "record the final cup position"); !s) {
@@ -129,7 +162,8 @@ Result<FinalRecord> Workflow::record_final() {
     return fail("final record: the cup reading is not current (" + last_display_->reason +
                 "): hold the impactor in view and record again");
   }
-  final_ = FinalRecord{*last_display_->reading, last_display_->t_ms};
+  const CupReading held = held_reading(recent_current_, *last_display_->reading, setup_.navigation);
+  final_ = FinalRecord{held, last_display_->t_ms};
   phase_ = Phase::final_record;
   return *final_;
 }
@@ -146,6 +180,7 @@ Status Workflow::reregister() {
   registration_.reset();
   navigator_.reset();
   last_display_.reset();
+  recent_current_.clear();
   phase_ = Phase::pelvic_registration;
   return ok_status();
 }

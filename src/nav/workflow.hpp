@@ -6,6 +6,7 @@
 // message; navigation never starts without a valid registration. Pure logic: the caller
 // journals (nav_io's Session does both).
 
+#include <deque>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -68,7 +69,9 @@ class Workflow {
   Status start_navigation();
   /// One frame in navigation; outside navigation the display has validity `none` and says why.
   NavigationDisplay navigate(const NavigationFrame& frame);
-  /// navigation -> final_record with the last display, which must be current.
+  /// navigation -> final_record with the last display, which must be current: its reading
+  /// averaged with the current readings before it while the cup was held still
+  /// (NavigationParams::final_window_ms, final_still_deg).
   Result<FinalRecord> record_final();
   /// final_record -> navigation.
   Status reopen_navigation();
@@ -92,6 +95,8 @@ class Workflow {
   std::optional<CupNavigator> navigator_;
   std::optional<NavigationDisplay> last_display_;
   std::optional<FinalRecord> final_;
+  /// The current readings of the last final_window_ms, oldest first.
+  std::deque<CupReading> recent_current_;
 };
 
 }  // namespace tofnav::nav

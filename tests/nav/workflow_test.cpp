@@ -59,6 +59,41 @@ TEST(Workflow, HappyPathThroughEveryPhase) {
   EXPECT_EQ(w.phase(), Phase::report);
 }
 
+// The final record averages the held cup: readings alternating 40 +- 0.3 deg of inclination
+// give 40 (the mean axis of symmetric tilts); a swing from 30 deg before the hold and readings
+// older than the window are left out.
+TEST(Workflow, FinalRecordIsTheMeanOfTheHeldCup) {
+  Workflow w = at_registration();
+  ASSERT_TRUE(w.register_pelvis(valid_registration()).ok());
+  ASSERT_TRUE(w.start_navigation().ok());
+  int frame = 0;
+  double t = 0;
+  const auto show = [&](double inclination_deg) {
+    const NavigationDisplay d = w.navigate(tracked_frame(
+        frame++, t, impactor_pose(radians(inclination_deg), radians(15), HipSide::right)));
+    t += 33.3;
+    return d;
+  };
+  for (int k = 0; k < 40; ++k) show(25);  // long before: outside the 1 s window
+  for (int k = 0; k < 5; ++k) show(30);   // the swing: more than 1 deg from the hold
+  for (int k = 0; k < 20; ++k) show(k % 2 ? 40.3 : 39.7);
+  const NavigationDisplay last = show(40.3);
+  ASSERT_TRUE(last.is_current()) << last.reason;
+  const Result<FinalRecord> f = w.record_final();
+  ASSERT_TRUE(f.ok()) << f.error();
+  // 21 readings, 11 at 40.3 and 10 at 39.7: their mean axis is 40 + 0.3 / 21 deg within the
+  // small tilt's second-order error.
+  EXPECT_NEAR(degrees(f->reading.angles.radiographic_inclination), 40.0 + 0.3 / 21.0, 2e-3);
+  EXPECT_NEAR(degrees(f->reading.angles.radiographic_anteversion), 15.0, 2e-3);
+  EXPECT_EQ(f->reading.frame_index, last.reading->frame_index);
+  // A single current reading is recorded as it is.
+  Workflow one = at_registration();
+  ASSERT_TRUE(one.register_pelvis(valid_registration()).ok());
+  ASSERT_TRUE(one.start_navigation().ok());
+  one.navigate(tracked_frame(0, 500, impactor_pose(radians(41), radians(16), HipSide::right)));
+  ASSERT_NEAR(degrees(one.record_final()->reading.angles.radiographic_inclination), 41, 1e-9);
+}
+
 TEST(Workflow, NavigationRefusesToStartWithoutAValidRegistration) {
   Workflow w;
   Status s = w.start_navigation();
