@@ -314,7 +314,14 @@ void NavigationRun::navigate(const FrameResult& r, NavigationFrameReport& report
       {"pose_ms", r.times.pose_ms},       {"total_ms", r.times.total_ms},
       {"pose_score", r.instrument.score}, {"pose_rms_mm", r.instrument.inlier_rms_mm}};
   extras.extra_json = timing.dump();
-  Result<nav::NavigationStep> step = session_.navigate(f, extras);
+  const auto before_commit = [&](const nav::NavigationDisplay& d) {
+    if (!on_display_) return;
+    NavigationFrameReport early = report;
+    early.display = d;
+    early.phase = session_.phase();
+    on_display_(early);
+  };
+  Result<nav::NavigationStep> step = session_.navigate(f, extras, before_commit);
   if (!step) {
     if (!error_) error_ = step.error();
     return;

@@ -112,6 +112,12 @@ class NavigationRun final : public ResultSink {
   void on_frame(std::function<void(const NavigationFrameReport&)> callback) {
     on_frame_ = std::move(callback);
   }
+  /// In navigation, before the frame's measurement is journaled: the report with its display
+  /// and no acknowledgement yet (on_frame follows after the commit). For outputs that must not
+  /// wait for the journal's fsync.
+  void on_display(std::function<void(const NavigationFrameReport&)> callback) {
+    on_display_ = std::move(callback);
+  }
   /// At the end of the stream: final record, report, summary.
   Result<NavigationSummary> finish();
   const nav::Session& session() const { return session_; }
@@ -136,7 +142,7 @@ class NavigationRun final : public ResultSink {
   std::optional<std::string> error_;
   std::unique_ptr<std::atomic<bool>> stop_ = std::make_unique<std::atomic<bool>>(false);
   Stage stage_ = Stage::tools;
-  std::function<void(const NavigationFrameReport&)> on_frame_;
+  std::function<void(const NavigationFrameReport&)> on_frame_, on_display_;
   // Tool check.
   bool seen_reference_ = false, seen_impactor_ = false, seen_pointer_ = false;
   struct PointerSample {

@@ -187,8 +187,10 @@ TEST_F(Serve, TwentyClientsGetNavigatesPosesAndCupAnglesOnEveryFrameAndGarbageIs
     json j = json::parse(line, nullptr, false);
     if (j.is_object() && j.contains("index")) {
       json want = navigate_.at(j["index"].get<int>());
-      j.erase("ms");  // timings aside
-      want.erase("ms");
+      for (const char* timing : {"ms", "stages_ms"}) {  // timings aside
+        j.erase(timing);
+        want.erase(timing);
+      }
       EXPECT_EQ(j, want) << "serve --speed 0 prints navigate's lines";
     }
   }

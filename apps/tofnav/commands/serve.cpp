@@ -71,47 +71,33 @@ class Live {
     }
   }
 
-  /// The NavigationRun's report of the frame being processed.
+  /// In navigation, before the frame's journal commit: the OpenIGTLink messages leave now
+  /// (the commit's fsync is no reason to hold a navigation value back).
+  void display(const pipeline::NavigationFrameReport& f) {
+    const json state = frame_state(f);
+    send_igtl(f, state);
+  }
+
+  /// The NavigationRun's report of the frame being processed (after its commit).
   void report(const pipeline::NavigationFrameReport& f) {
     const auto report_start = clock::now();
-    const auto arrival = current_ ? source_.arrival(current_->index) : std::nullopt;
-    const double capture_unix_ms = arrival ? arrival->capture_unix_ms : unix_ms_now();
-    json state = navigation_frame_json(f);
-    // The age of a value: the display's reading may be older than this frame.
-    const double reading_age_ms = f.display ? f.display->age_ms : 0.0;
-    state["frame_capture_unix_ms"] = capture_unix_ms;
-    state["capture_unix_ms"] = capture_unix_ms - reading_age_ms;
-    state["next_step"] = setup_.run.next_step();
-    const auto& target = setup_.run.session().workflow().setup().navigation.target;
-    state["target"] = {{"radiographic_inclination_deg", nav::degrees(target.inclination)},
-                       {"radiographic_anteversion_deg", nav::degrees(target.anteversion)}};
+    json state = frame_state(f);
+    if (igtl_sent_index_ != f.index) send_igtl(f, state);
     if (f.result) {
       state["overlay"] =
           frame_overlay(*f.result, setup_.pipeline.config(), setup_.pipeline.rig().depth);
       state["overlay"]["image_index"] = f.index;
     }
-    state["source"] = "running";
     state["stats"] = stats_.json();
-    const double age_ms = unix_ms_now() - state["capture_unix_ms"].get<double>();
-    // Live, a reading the pipeline delivers late is not current, whatever the stream's own
-    // clock says (a replay as fast as possible has no wall-clock age to judge).
-    const double max_age_ms = setup_.run.session().workflow().setup().navigation.max_age_ms;
-    if (o_.speed > 0 && state.value("validity", std::string()) == "current" &&
-        age_ms > max_age_ms) {
-      state["validity"] = "stale";
-      state["reason"] = "shown " + std::to_string(static_cast<long>(age_ms)) +
-                        " ms after capture: processing is behind";
-    }
-    const std::string angles = cup_angles_message(state, age_ms).dump();
-    igtl_.publish(
-        igtl_frame(f, setup_.run, o_.nav.reference, o_.nav.pointer, capture_unix_ms, angles));
     http_.publish_state(state);
     const auto now = clock::now();
-    if (arrival) {
-      const FrameStages stages{ms_between(frame_start_, processed_at_),
-                               ms_between(processed_at_, report_start),
-                               ms_between(report_start, now)};
-      stats_.frame(ms_between(arrival->delivered, now), dropped_before_, unix_ms_now(), stages);
+    if (const auto arrival = current_ ? source_.arrival(current_->index) : std::nullopt) {
+      FrameLatency l;
+      l.igtl_ms = ms_between(arrival->delivered, igtl_sent_at_);
+      l.state_ms = ms_between(arrival->delivered, now);
+      l.stages = {ms_between(frame_start_, processed_at_), ms_between(processed_at_, report_start),
+                  ms_between(report_start, now)};
+      stats_.frame(l, dropped_before_, unix_ms_now());
     }
     {
       std::lock_guard lock(mutex_);
@@ -149,6 +135,43 @@ class Live {
   const ServeStats& stats() const { return stats_; }
 
  private:
+  /// The browser view's state of a frame (no overlay, no stats): values with their validity,
+  /// a reading delivered later than the navigation's age limit turned stale.
+  json frame_state(const pipeline::NavigationFrameReport& f) const {
+    const auto arrival = current_ ? source_.arrival(current_->index) : std::nullopt;
+    const double capture_unix_ms = arrival ? arrival->capture_unix_ms : unix_ms_now();
+    json state = navigation_frame_json(f);
+    // The age of a value: the display's reading may be older than this frame.
+    const double reading_age_ms = f.display ? f.display->age_ms : 0.0;
+    state["frame_capture_unix_ms"] = capture_unix_ms;
+    state["capture_unix_ms"] = capture_unix_ms - reading_age_ms;
+    state["next_step"] = setup_.run.next_step();
+    const auto& target = setup_.run.session().workflow().setup().navigation.target;
+    state["target"] = {{"radiographic_inclination_deg", nav::degrees(target.inclination)},
+                       {"radiographic_anteversion_deg", nav::degrees(target.anteversion)}};
+    state["source"] = "running";
+    const double age_ms = unix_ms_now() - state["capture_unix_ms"].get<double>();
+    // Live, a reading the pipeline delivers late is not current, whatever the stream's own
+    // clock says (a replay as fast as possible has no wall-clock age to judge).
+    const double max_age_ms = setup_.run.session().workflow().setup().navigation.max_age_ms;
+    if (o_.speed > 0 && state.value("validity", std::string()) == "current" &&
+        age_ms > max_age_ms) {
+      state["validity"] = "stale";
+      state["reason"] = "shown " + std::to_string(static_cast<long>(age_ms)) +
+                        " ms after capture: processing is behind";
+    }
+    return state;
+  }
+
+  void send_igtl(const pipeline::NavigationFrameReport& f, const json& state) {
+    const double age_ms = unix_ms_now() - state["capture_unix_ms"].get<double>();
+    const std::string angles = cup_angles_message(state, age_ms).dump();
+    igtl_.publish(igtl_frame(f, setup_.run, o_.nav.reference, o_.nav.pointer,
+                             state["frame_capture_unix_ms"].get<double>(), angles));
+    igtl_sent_index_ = f.index;
+    igtl_sent_at_ = clock::now();
+  }
+
   const Options& o_;
   NavigationSetup& setup_;
   net::IgtlServer& igtl_;
@@ -157,7 +180,8 @@ class Live {
   ServeStats stats_;
   const sensor::Frame* current_ = nullptr;
   int dropped_before_ = 0;
-  clock::time_point frame_start_{}, processed_at_{};
+  clock::time_point frame_start_{}, processed_at_{}, igtl_sent_at_{};
+  int igtl_sent_index_ = -1;
   std::mutex mutex_;
   json last_state_;
   pipeline::Freshness watchdog_sent_ = pipeline::Freshness::current;
@@ -328,6 +352,7 @@ int run_serve(const ServeOptions& o) {
 
   pipeline::PacedSource source(*recording, o.speed);
   Live live(o, setup, *servers.igtl, *servers.http, source);
+  setup.run.on_display([&live](const pipeline::NavigationFrameReport& f) { live.display(f); });
   setup.run.on_frame([&live](const pipeline::NavigationFrameReport& f) { live.report(f); });
 
   const auto start = clock::now();

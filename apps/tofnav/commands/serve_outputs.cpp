@@ -25,14 +25,15 @@ double LatencyHistogram::quantile(double q) const {
   return kBins / 10.0;
 }
 
-void ServeStats::frame(double latency_ms, int dropped_before, double t_wall_ms,
-                       const FrameStages& stages) {
+void ServeStats::frame(const FrameLatency& latency, int dropped_before, double t_wall_ms) {
   std::lock_guard lock(mutex_);
-  all_.add(latency_ms);
-  process_.add(stages.process_ms);
-  workflow_.add(stages.workflow_ms);
-  publish_.add(stages.publish_ms);
-  max_ms_ = std::max(max_ms_, latency_ms);
+  all_.add(latency.igtl_ms);
+  state_.add(latency.state_ms);
+  process_.add(latency.stages.process_ms);
+  workflow_.add(latency.stages.workflow_ms);
+  publish_.add(latency.stages.publish_ms);
+  max_ms_ = std::max(max_ms_, latency.igtl_ms);
+  state_max_ms_ = std::max(state_max_ms_, latency.state_ms);
   ++processed_;
   dropped_ += dropped_before;
   recent_wall_ms_.push_back(t_wall_ms);
@@ -52,6 +53,8 @@ nlohmann::json ServeStats::json() const {
   return {
       {"fps", fps},
       {"latency_ms", {{"p50", all_.quantile(0.5)}, {"p99", all_.quantile(0.99)}, {"max", max_ms_}}},
+      {"state_latency_ms",
+       {{"p50", state_.quantile(0.5)}, {"p99", state_.quantile(0.99)}, {"max", state_max_ms_}}},
       {"stages_ms",
        {{"process", spread(process_)},
         {"workflow", spread(workflow_)},

@@ -37,12 +37,19 @@ struct FrameStages {
   double process_ms = 0, workflow_ms = 0, publish_ms = 0;
 };
 
+/// One frame's latencies from its delivery by the source, ms: to its OpenIGTLink messages
+/// (sent before the journal commit in navigation), to its browser state (after it).
+struct FrameLatency {
+  double igtl_ms = 0, state_ms = 0;
+  FrameStages stages;
+};
+
 /// Frames, drops and latencies of a serve run; thread-safe.
 class ServeStats {
  public:
-  void frame(double latency_ms, int dropped_before, double t_wall_ms,
-             const FrameStages& stages = {});
-  /// fps, latency_ms {p50, p99, max}, stages_ms {process, workflow, publish: {p50, p99}},
+  void frame(const FrameLatency& latency, int dropped_before, double t_wall_ms);
+  /// fps, latency_ms {p50, p99, max} (to the OpenIGTLink messages), state_latency_ms {p50,
+  /// p99, max} (to the browser state), stages_ms {process, workflow, publish: {p50, p99}},
   /// frames_processed, frames_dropped
   nlohmann::json json() const;
   long processed() const;
@@ -50,9 +57,9 @@ class ServeStats {
 
  private:
   mutable std::mutex mutex_;
-  LatencyHistogram all_, process_, workflow_, publish_;
+  LatencyHistogram all_, state_, process_, workflow_, publish_;
   long processed_ = 0, dropped_ = 0;
-  double max_ms_ = 0;
+  double max_ms_ = 0, state_max_ms_ = 0;
   std::vector<double> recent_wall_ms_;  ///< the last frames' processing times, for fps
 };
 
