@@ -24,6 +24,9 @@ struct SourceInfo {
   /// Meshes of the objects in view, by object name ("impactor" -> ".../models/impactor.ply").
   /// A recording reader gives absolute paths; a writer copies each file into the recording.
   std::map<std::string, std::filesystem::path> models;
+  /// Frames arrive in real time (a device, a network stream): a consumer takes them as they
+  /// come and must not pace them by t_ms as it paces a recording's replay.
+  bool live = false;
 };
 
 class FrameSource {
