@@ -27,6 +27,7 @@
 #include "calib/rig_calibration.hpp"
 #include "calib/stereo.hpp"
 #include "command.hpp"
+#include "commands/live_source_options.hpp"
 #include "core/stats.hpp"
 #include "nav/gnuplot.hpp"
 #include "sensor/recording.hpp"
@@ -348,7 +349,18 @@ struct DistanceCmd {
   std::string board, truth, rig, out, plot;
   double knot_spacing = 40;
   DetectFlags detect;
+  LiveSourceOptions live;
 };
+
+/// A recording or PNG folder, or a live source (igtl://...: its camera from --rig, raw depth).
+std::unique_ptr<sensor::FrameSource> open_distance_source(const DistanceCmd& o,
+                                                          const std::string& dir) {
+  if (!is_live_source(dir)) return take(sensor::open_source(dir));
+  if (o.rig.empty())
+    throw CommandError{dir +
+                       ": a live source needs --rig RIG.json (IMAGE carries no camera model)"};
+  return open_live_source(dir, o.rig, o.live, false);
+}
 
 int run_distance(const DistanceCmd& o) {
   if (o.board.empty() == o.truth.empty()) {
@@ -367,7 +379,7 @@ int run_distance(const DistanceCmd& o) {
   std::vector<std::vector<calib::DistanceSample>> planes;
   for (std::size_t i = 0; i < o.recordings.size(); ++i) {
     const std::string& dir = o.recordings[i];
-    auto source = take(sensor::open_source(dir));
+    auto source = open_distance_source(o, dir);
     if (i == 0 && o.rig.empty()) c.rig = source->info().rig;  // else the rig file's
     const auto start = std::chrono::steady_clock::now();
     auto p = calib::distance_planes(
@@ -478,8 +490,8 @@ const bool registered = register_command(
        CLI::App* d = cmd.add_subcommand(
            "distance", "ToF distance correction from a recording of a plane at many distances");
        d->add_option("RECORDING", di->recordings,
-                     "Recording folders (tofnav recording or PNG folder): e.g. sweeps at "
-                     "several distances, to cover the working range")
+                     "Recording folders (tofnav recording or PNG folder) or igtl:// sources (with "
+                     "--rig): e.g. sweeps at several distances, to cover the working range")
            ->required();
        d->add_option("--board", di->board, "Board on the plane: pose from the amplitude image");
        d->add_option("--truth", di->truth, "Or: the plane object's ground-truth pose");
@@ -489,6 +501,7 @@ const bool registered = register_command(
        d->add_option("-o,--out", di->out, "Output rig calibration JSON")->required();
        d->add_option("--plot", di->plot, "Also plot the error curve to this PNG (gnuplot)");
        add_detect_flags(*d, di->detect);
+       add_live_source_options(*d, di->live, true);
 
        auto ri = std::make_shared<RigCmd>();
        CLI::App* r = cmd.add_subcommand(

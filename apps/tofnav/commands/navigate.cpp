@@ -160,13 +160,19 @@ void print_frame_text(const pipeline::NavigationFrameReport& f) {
 }  // namespace navigate_command
 
 int run_navigate(const NavigateOptions& o) {
-  const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration);
-  return run_navigate(o, *source, simulation_metadata(std::filesystem::path(o.dir)));
+  const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration, o.live);
+  const json meta =
+      is_live_source(o.dir) ? json::object() : simulation_metadata(std::filesystem::path(o.dir));
+  return run_navigate(o, *source, meta);
 }
 
 NavigationSetup prepare_navigation(const NavigateOptions& o, const sensor::SourceInfo& info,
                                    const nlohmann::json& meta, bool detect_on_worker) {
   const fs::path dir = o.dir;
+  if (o.session.empty() && is_live_source(o.dir))
+    throw CommandError{
+        "--session: a live source has no folder for the journal; give --session "
+        "FILE.db"};
   const fs::path session =
       o.session.empty() ? dir / "navigation" / "session.db" : fs::path(o.session);
   const fs::path report = o.report.empty() ? session.parent_path() / "report" : fs::path(o.report);
@@ -353,7 +359,8 @@ const bool registered = register_command(
     {"navigate", "Run the hip-navigation workflow on a recording (journaled session)", 40,
      [](CLI::App& cmd) {
        auto o = std::make_shared<NavigateOptions>();
-       cmd.add_option("DIR", o->dir, "Recording folder")->required();
+       cmd.add_option("DIR", o->dir, "Recording folder, or igtl://HOST:PORT?depth=NAME")
+           ->required();
        cmd.add_option("--session", o->session,
                       "Session journal (SQLite); default DIR/navigation/session.db");
        cmd.add_option("--report", o->report, "Report folder; default beside the journal");
@@ -380,6 +387,7 @@ const bool registered = register_command(
        cmd.add_flag("--json", o->json,
                     "One JSON object per frame; the last line is the final summary object");
        cmd.add_flag("--resume", o->resume, "Continue the journal's unfinished session");
+       add_live_source_options(cmd, o->live, true);
        return [o] { return run_navigate(*o); };
      }});
 

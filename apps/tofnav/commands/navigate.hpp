@@ -10,6 +10,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "commands/live_source_options.hpp"
 #include "nav/cup_angles.hpp"
 #include "pipeline/navigation_run.hpp"
 #include "pipeline/pipeline.hpp"
@@ -36,7 +37,8 @@ struct NavigateOptions {
   std::string params;       ///< instrument tracker parameters JSON (`tofnav params`)
   bool json = false;
   bool resume = false;
-  bool quiet = false;  ///< no per-frame lines (demo)
+  bool quiet = false;      ///< no per-frame lines (demo)
+  LiveSourceOptions live;  ///< how a live source (igtl://...) ends
 };
 
 /// Runs the workflow; prints per-frame lines and the final summary (JSON last line with

@@ -51,9 +51,10 @@ double unix_ms_now() {
 /// The frame path and the watchdog of one serve run; publishes to both servers.
 class Live {
  public:
+  /// `realtime`: frames come at their own rate (a paced replay or a live source).
   Live(const Options& o, NavigationSetup& setup, net::IgtlServer& igtl, net::HttpServer& http,
-       pipeline::PacedSource& source)
-      : o_(o), setup_(setup), igtl_(igtl), http_(http), source_(source) {}
+       pipeline::PacedSource& source, bool realtime)
+      : o_(o), setup_(setup), igtl_(igtl), http_(http), source_(source), realtime_(realtime) {}
 
   /// On the processing thread, for every frame taken.
   void frame(sensor::Frame&& frame, int dropped_before) {
@@ -93,8 +94,7 @@ class Live {
     // Live, a reading the pipeline delivers late is not current, whatever the stream's own
     // clock says (a replay as fast as possible has no wall-clock age to judge).
     const double max_age_ms = setup_.run.session().workflow().setup().navigation.max_age_ms;
-    if (o_.speed > 0 && state.value("validity", std::string()) == "current" &&
-        age_ms > max_age_ms) {
+    if (realtime_ && state.value("validity", std::string()) == "current" && age_ms > max_age_ms) {
       state["validity"] = "stale";
       state["reason"] = "shown " + std::to_string(static_cast<long>(age_ms)) +
                         " ms after capture: processing is behind";
@@ -146,6 +146,7 @@ class Live {
   net::IgtlServer& igtl_;
   net::HttpServer& http_;
   pipeline::PacedSource& source_;
+  bool realtime_;
   ServeStats stats_;
   const sensor::Frame* current_ = nullptr;
   int dropped_before_ = 0;
@@ -156,6 +157,13 @@ class Live {
 };
 
 std::unique_ptr<sensor::FrameSource> open_source(const Options& o) {
+  if (is_live_source(o.nav.dir)) {
+    if (o.loop) throw CommandError{"--loop: a live source cannot be replayed"};
+    LiveSourceOptions live = o.nav.live;
+    live.duration_s = o.duration_s;
+    live.stop = &g_stop;  // SIGINT ends the stream, then serve finishes as at its end
+    return open_recording(o.nav.dir, o.nav.calibration, live);
+  }
   if (!o.loop) return open_recording(o.nav.dir, o.nav.calibration);
   const std::string dir = o.nav.dir, calibration = o.nav.calibration;
   return std::make_unique<pipeline::LoopingSource>(
@@ -192,12 +200,12 @@ void announce(const Servers& servers) {
 
 /// The source through the pipeline and the workflow until it ends or `stop` is set; each
 /// damaged frame journaled under its own index.
-void replay(const ServeOptions& o, NavigationSetup& setup, pipeline::PacedSource& source,
-            Live& live, std::atomic<bool>& stop) {
+void replay(bool realtime, NavigationSetup& setup, pipeline::PacedSource& source, Live& live,
+            std::atomic<bool>& stop) {
   std::mutex errors_mutex;
   std::vector<std::pair<int, std::string>> errors;
   pipeline::LoopOptions loop;
-  loop.drop_when_behind = o.speed > 0;
+  loop.drop_when_behind = realtime;
   pipeline::run_frame_loop(
       source,
       [&](sensor::Frame&& frame, int dropped) {
@@ -246,7 +254,9 @@ const bool registered = register_command(
     {"serve", "Run the navigation live: OpenIGTLink server and browser view", 45,
      [](CLI::App& cmd) {
        auto o = std::make_shared<Options>();
-       cmd.add_option("SOURCE", o->nav.dir, "Recording folder (replayed at its own rate)")
+       cmd.add_option("SOURCE", o->nav.dir,
+                      "Recording folder (replayed at its own rate), or a live source "
+                      "igtl://HOST:PORT?depth=NAME[&amplitude=NAME] (needs --calibration)")
            ->required();
        cmd.add_option("--speed", o->speed,
                       "Replay speed: 1 = the recording's rate, 0 = every frame as fast as "
@@ -290,6 +300,7 @@ const bool registered = register_command(
        cmd.add_flag("--json", o->nav.json, "One JSON object per frame; the last line the summary");
        cmd.add_flag("--resume", o->nav.resume, "Continue the journal's unfinished session");
        add_params_option(cmd, o->nav.params);
+       add_live_source_options(cmd, o->nav.live, false);  // --duration is serve's own
        return [o] { return run_serve(*o); };
      }});
 
@@ -303,9 +314,11 @@ int run_serve(const ServeOptions& o) {
   if (!(o.speed >= 0)) throw CommandError{"--speed: must be >= 0 (0 = as fast as possible)"};
   if (o.wait_clients < 0) throw CommandError{"--wait-clients: must be >= 0"};
   const std::unique_ptr<sensor::FrameSource> recording = open_source(o);
-  const json meta = simulation_metadata(o.nav.dir);
+  const bool live_source = recording->info().live;  // frames as they come: never paced
+  const bool realtime = live_source || o.speed > 0;
+  const json meta = live_source ? json::object() : simulation_metadata(o.nav.dir);
   // Live (paced) replays detect on a worker; --speed 0 replays every frame as navigate does.
-  NavigationSetup setup = prepare_navigation(o.nav, recording->info(), meta, o.speed > 0);
+  NavigationSetup setup = prepare_navigation(o.nav, recording->info(), meta, realtime);
   Servers servers = start_servers(o);
   announce(servers);
 
@@ -317,8 +330,8 @@ int run_serve(const ServeOptions& o) {
                        " OpenIGTLink clients"};
   }
 
-  pipeline::PacedSource source(*recording, o.speed);
-  Live live(o, setup, *servers.igtl, *servers.http, source);
+  pipeline::PacedSource source(*recording, live_source ? 0.0 : o.speed);
+  Live live(o, setup, *servers.igtl, *servers.http, source, realtime);
   setup.run.on_frame([&live](const pipeline::NavigationFrameReport& f) { live.report(f); });
 
   const auto start = clock::now();
@@ -335,7 +348,7 @@ int run_serve(const ServeOptions& o) {
     }
   });
   try {
-    replay(o, setup, source, live, stop_loop);
+    replay(realtime, setup, source, live, stop_loop);
   } catch (...) {
     loop_done.store(true);
     watchdog.join();

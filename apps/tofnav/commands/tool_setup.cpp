@@ -14,7 +14,9 @@
 namespace tofnav::app {
 
 std::unique_ptr<sensor::FrameSource> open_recording(const std::string& dir,
-                                                    const std::string& calibration_file) {
+                                                    const std::string& calibration_file,
+                                                    const LiveSourceOptions& live) {
+  if (is_live_source(dir)) return open_live_source(dir, calibration_file, live);
   auto recording = sensor::open_source(dir);
   if (!recording) throw CommandError{recording.error()};
   std::unique_ptr<sensor::FrameSource> source = std::move(*recording);

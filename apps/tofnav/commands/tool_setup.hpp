@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "commands/live_source_options.hpp"
 #include "drf/marker_geometry.hpp"
 #include "pose/model.hpp"
 #include "sensor/frame_source.hpp"
@@ -16,8 +17,10 @@ namespace tofnav::app {
 
 /// The recording `dir`; with a rig calibration file (`tofnav calibrate rig | distance`), its
 /// rig replaces the recording's and every depth frame is corrected for the ToF distance error.
+/// A live source URI (igtl://...) opens that source instead, ended as `live` says.
 std::unique_ptr<sensor::FrameSource> open_recording(const std::string& dir,
-                                                    const std::string& calibration_file);
+                                                    const std::string& calibration_file,
+                                                    const LiveSourceOptions& live = {});
 
 /// The built-in marker geometry `name` (data/markers/<name>.json).
 drf::MarkerGeometry built_in_tool(const std::string& name);

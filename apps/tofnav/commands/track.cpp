@@ -33,6 +33,7 @@ struct Options {
   std::string dir, model, json, report, calibration, params;
   std::vector<std::string> tools;
   std::string reference = "pelvic-drf";
+  LiveSourceOptions live;
 };
 
 nlohmann::ordered_json stats_json(const ErrorStats& s) {
@@ -65,7 +66,7 @@ struct ToolErrors {
 };
 
 int run(const Options& o) {
-  const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration);
+  const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration, o.live);
   const sensor::SourceInfo& info = source->info();
   pipeline::PipelineConfig config;
   config.tools = load_tools(o.tools, {"pelvic-drf", "femoral-drf", "pointer"});
@@ -219,7 +220,8 @@ const bool registered = register_command(
      "truth)",
      40, [](CLI::App& cmd) {
        auto o = std::make_shared<Options>();
-       cmd.add_option("DIR", o->dir, "Recording folder")->required();
+       cmd.add_option("DIR", o->dir, "Recording folder, or igtl://HOST:PORT?depth=NAME")
+           ->required();
        cmd.add_option("--model", o->model,
                       "Impactor mesh (default: the recording's, else the built-in one)");
        cmd.add_option("--json", o->json, "Write one JSON line per frame to this file");
@@ -233,6 +235,7 @@ const bool registered = register_command(
                       "Rig calibration JSON (tofnav calibrate rig/distance): replaces the "
                       "recording's rig and corrects every depth frame");
        add_params_option(cmd, o->params);
+       add_live_source_options(cmd, o->live, true);
        return [o] { return run(*o); };
      }});
 
