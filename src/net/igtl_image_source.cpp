@@ -90,7 +90,6 @@ bool IgtlImageSource::connect_until(Clock::time_point deadline, std::string& las
 void IgtlImageSource::disconnect(const std::string& why) {
   fd_.reset();
   parser_.reset();
-  inbox_.clear();
   pairer_.clear();  // half a frame from before the gap is never completed after it
   disconnected_at_ = Clock::now();
   event("disconnected (" + why + "); reconnecting for up to " + seconds_text(options_.reconnect_s));
@@ -104,17 +103,34 @@ Status IgtlImageSource::receive(bool& bad_bytes) {
   if (!got) return got.take_error();
   if (got->closed) return fail("the server closed the connection");
   if (got->bytes == 0) return ok_status();
-  auto messages = parser_->feed(buffer_.data(), got->bytes);
-  if (!messages) {
-    bad_bytes = true;
-    return messages.take_error();
+  // A part at a time: the messages before a bad one are still taken.
+  for (std::size_t at = 0; at < got->bytes;) {
+    const std::size_t n =
+        std::min(got->bytes - at, std::max<std::size_t>(1, parser_->bytes_to_next_part()));
+    auto messages = parser_->feed(buffer_.data() + at, n);
+    if (!messages) {
+      bad_bytes = true;
+      return messages.take_error();
+    }
+    for (IgtlIncomingMessage& m : *messages) inbox_.push_back(std::move(m));
+    at += n;
   }
-  for (IgtlIncomingMessage& m : *messages) inbox_.push_back(std::move(m));
   return ok_status();
 }
 
 std::optional<Result<sensor::Frame>> IgtlImageSource::next() {
   while (!ended_ && !should_stop()) {
+    // The messages completed before anything else: a break after them does not lose them.
+    while (!inbox_.empty()) {
+      IgtlIncomingMessage m = std::move(inbox_.front());
+      inbox_.pop_front();
+      if (auto frame = take(m)) return frame;
+    }
+    if (broken_) {
+      const std::string why = std::move(*broken_);
+      broken_.reset();
+      return Result<sensor::Frame>(fail(why));
+    }
     if (fd_.get() < 0) {
       const auto deadline = disconnected_at_ + std::chrono::microseconds(static_cast<long long>(
                                                    std::max(0.0, options_.reconnect_s) * 1e6));
@@ -127,15 +143,10 @@ std::optional<Result<sensor::Frame>> IgtlImageSource::next() {
       }
       break;
     }
-    while (!inbox_.empty()) {
-      IgtlIncomingMessage m = std::move(inbox_.front());
-      inbox_.pop_front();
-      if (auto frame = take(m)) return frame;
-    }
     bool bad_bytes = false;
     if (Status s = receive(bad_bytes); !s) {
       disconnect(s.error());
-      if (bad_bytes) return Result<sensor::Frame>(fail(uri_.text + ": " + s.error()));
+      if (bad_bytes) broken_ = uri_.text + ": " + s.error();
     }
   }
   return std::nullopt;

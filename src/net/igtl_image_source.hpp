@@ -81,6 +81,7 @@ class IgtlImageSource final : public sensor::FrameSource {
   std::optional<double> first_t_s_, last_t_s_;
   int delivered_ = 0, connections_ = 0;
   bool ended_ = false;
+  std::optional<std::string> broken_;  ///< a broken stream, reported after the inbox
 };
 
 }  // namespace tofnav::net

@@ -32,11 +32,18 @@ class IgtlInputParser {
 
   /// Bytes of the message in progress (header or body) held so far.
   std::size_t pending_bytes() const { return header_.size() + body_.size(); }
+  /// Bytes that complete the current header or body: feeding no more than this completes at
+  /// most one message, so that a bad message does not take the good ones before it along.
+  std::size_t bytes_to_next_part() const {
+    return in_body_ ? static_cast<std::size_t>(body_size_) - body_.size()
+                    : kHeaderBytes - header_.size();
+  }
 
  private:
   Status parse_header();
   Status check_body();
 
+  static constexpr std::size_t kHeaderBytes = 58;
   std::size_t max_body_bytes_;
   std::vector<std::uint8_t> header_;  ///< up to 58 bytes of the current header
   std::vector<std::uint8_t> body_;    ///< the current body so far

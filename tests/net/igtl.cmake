@@ -6,3 +6,9 @@ tofnav_add_test(igtl_server_tests
     igtl_send_queue_test.cpp
     igtl_server_test.cpp
   DEPS tofnav::net tofnav_openigtlink)
+
+# The IMAGE client source (igtl:// URIs): messages packed by the real library, a test server
+# on 127.0.0.1 (igtl_image_server.hpp).
+tofnav_add_test(igtl_image_tests
+  SOURCES igtl_image_test.cpp igtl_image_source_test.cpp
+  DEPS tofnav::net tofnav::sensor tofnav_openigtlink)
