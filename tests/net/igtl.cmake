@@ -12,3 +12,11 @@ tofnav_add_test(igtl_server_tests
 tofnav_add_test(igtl_image_tests
   SOURCES igtl_image_test.cpp igtl_image_source_test.cpp
   DEPS tofnav::net tofnav::sensor tofnav_openigtlink)
+
+# The whole `tofnav` on an igtl:// stream against the same commands on the recording's folder.
+tofnav_add_test(igtl_source_app_tests
+  SOURCES igtl_source_app_test.cpp
+  DEPS tofnav::net tofnav::sensor tofnav::calib tofnav_openigtlink nlohmann_json::nlohmann_json
+  LABELS slow TIMEOUT 1200)
+target_compile_definitions(igtl_source_app_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
+add_dependencies(igtl_source_app_tests tofnav)

@@ -33,6 +33,13 @@ bool is_live_source(const std::string& source) {
   return net::is_igtl_uri(source);
 }
 
+void require_session_for_live(const std::string& source, const std::string& session) {
+  if (session.empty() && is_live_source(source))
+    throw CommandError{
+        "--session: a live source has no folder for the journal; give --session "
+        "FILE.db"};
+}
+
 std::unique_ptr<sensor::FrameSource> open_live_source(const std::string& uri,
                                                       const std::string& calibration_file,
                                                       const LiveSourceOptions& o,

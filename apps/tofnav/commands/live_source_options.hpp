@@ -30,6 +30,10 @@ void add_live_source_options(CLI::App& cmd, LiveSourceOptions& options, bool wit
 /// Whether `source` names a live source (igtl://...) rather than a folder.
 bool is_live_source(const std::string& source);
 
+/// Throws CommandError when `source` is live and no --session is given (a journal needs a
+/// place; a folder source keeps it beside the recording).
+void require_session_for_live(const std::string& source, const std::string& session);
+
 /// The live source `uri`, its rig from `calibration_file` (required: IMAGE carries no
 /// intrinsics); with `correct_depth`, its ToF distance correction applied to every frame.
 /// Throws CommandError naming the URI, the file or the server's problem.

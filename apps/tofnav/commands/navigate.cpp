@@ -160,6 +160,7 @@ void print_frame_text(const pipeline::NavigationFrameReport& f) {
 }  // namespace navigate_command
 
 int run_navigate(const NavigateOptions& o) {
+  require_session_for_live(o.dir, o.session);
   const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration, o.live);
   const json meta =
       is_live_source(o.dir) ? json::object() : simulation_metadata(std::filesystem::path(o.dir));
@@ -169,10 +170,7 @@ int run_navigate(const NavigateOptions& o) {
 NavigationSetup prepare_navigation(const NavigateOptions& o, const sensor::SourceInfo& info,
                                    const nlohmann::json& meta, bool detect_on_worker) {
   const fs::path dir = o.dir;
-  if (o.session.empty() && is_live_source(o.dir))
-    throw CommandError{
-        "--session: a live source has no folder for the journal; give --session "
-        "FILE.db"};
+  require_session_for_live(o.dir, o.session);
   const fs::path session =
       o.session.empty() ? dir / "navigation" / "session.db" : fs::path(o.session);
   const fs::path report = o.report.empty() ? session.parent_path() / "report" : fs::path(o.report);

@@ -313,6 +313,7 @@ int run_serve(const ServeOptions& o) {
   using namespace serve_command;
   if (!(o.speed >= 0)) throw CommandError{"--speed: must be >= 0 (0 = as fast as possible)"};
   if (o.wait_clients < 0) throw CommandError{"--wait-clients: must be >= 0"};
+  require_session_for_live(o.nav.dir, o.nav.session);
   const std::unique_ptr<sensor::FrameSource> recording = open_source(o);
   const bool live_source = recording->info().live;  // frames as they come: never paced
   const bool realtime = live_source || o.speed > 0;

@@ -1,0 +1,293 @@
+// `tofnav track` and `tofnav navigate` on a simulated recording streamed as IMAGE messages
+// (packed by the real libopenigtlink) against the same commands on the folder: the same
+// per-frame poses and results, timings aside. Also the ends of a live stream (--frames, SIGINT,
+// the server gone) and the command-line failures (no server, no calibration, bad URI).
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "calib/rig_calibration.hpp"
+#include "net/igtl_image_server.hpp"
+#include "sensor/recording.hpp"
+#include "support/child_process.hpp"
+#include "support/data.hpp"
+
+namespace tofnav::net {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using nlohmann::json;
+const std::string kExe = TOFNAV_EXE;
+constexpr double kT0 = 1700000000.0;  // the stream's clock: seconds since the epoch
+
+/// The recording's frames as the test server sends them: depth and amplitude IMAGEs, one
+/// timestamp (kT0 + t_ms) per frame.
+std::vector<test::Bytes> recording_messages(const fs::path& rec) {
+  std::vector<test::Bytes> out;
+  auto source = sensor::open_recording(rec);
+  if (!source) return out;
+  while (auto next = (*source)->next()) {
+    if (!*next) continue;
+    const sensor::Frame& f = next->value();
+    const double t = kT0 + f.t_ms / 1000.0;
+    out.push_back(test::pack_image16("Depth", f.depth, t));
+    out.push_back(test::pack_image16("Amplitude", f.amplitude, t));
+  }
+  return out;
+}
+
+/// Streams `messages` to the first client, then keeps the connection `hold` long (or until
+/// destroyed) and closes.
+class Streamer {
+ public:
+  Streamer(const std::vector<test::Bytes>& messages, std::chrono::milliseconds hold)
+      : thread_([this, &messages, hold](std::stop_token stop) {
+          bool accepted = false;
+          for (int i = 0; i < 1200 && !accepted && !stop.stop_requested(); ++i)
+            accepted = server_.accept(100ms);
+          if (!accepted) return;
+          for (const test::Bytes& m : messages)
+            if (!server_.send(m)) return;
+          const auto until = std::chrono::steady_clock::now() + hold;
+          while (std::chrono::steady_clock::now() < until && !stop.stop_requested())
+            std::this_thread::sleep_for(20ms);
+          server_.stop();
+        }) {}
+  std::string uri() const {
+    return "igtl://127.0.0.1:" + std::to_string(server_.port()) +
+           "?depth=Depth&amplitude=Amplitude";
+  }
+
+ private:
+  test::ImageServer server_;
+  std::jthread thread_;
+};
+
+std::vector<json> json_lines(const std::string& text) {
+  std::vector<json> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    const json j = json::parse(line, nullptr, false);
+    if (j.is_object() && j.contains("index")) out.push_back(j);
+  }
+  return out;
+}
+
+std::string file_text(const fs::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+/// Whether `a` and `b` agree: numbers within `tolerance` (relative above 1), the rest exactly.
+bool same(const json& a, const json& b, double tolerance) {
+  if (a.is_number() && b.is_number()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    return std::abs(x - y) <= tolerance * std::max(1.0, std::abs(x));
+  }
+  if (a.type() != b.type() || a.size() != b.size()) return false;
+  if (a.is_array()) {
+    for (std::size_t i = 0; i < a.size(); ++i)
+      if (!same(a[i], b[i], tolerance)) return false;
+    return true;
+  }
+  if (a.is_object()) {
+    for (const auto& [k, v] : a.items())
+      if (!b.contains(k) || !same(v, b[k], tolerance)) return false;
+    return true;
+  }
+  return a == b;
+}
+
+/// Compares per-frame lines field by field; `skip`: timings; `truth_only`: fields only a
+/// recording with ground truth has (the stream carries none). The stream's t_ms differ from the
+/// folder's by up to 1e-4 ms (libopenigtlink 1.11 turns nanoseconds into 32.32 fixed point to
+/// about 0.1 us), and filters that take the frame interval carry that on, far below `tolerance`.
+void expect_same_frames(const std::vector<json>& folder, const std::vector<json>& stream,
+                        const std::set<std::string>& skip, const std::set<std::string>& truth_only,
+                        double tolerance) {
+  ASSERT_EQ(folder.size(), stream.size());
+  for (std::size_t i = 0; i < folder.size(); ++i) {
+    const json& a = folder[i];
+    const json& b = stream[i];
+    EXPECT_NEAR(a["t_ms"].get<double>(), b["t_ms"].get<double>(), 1e-3) << "frame " << i;
+    for (const auto& [key, value] : a.items()) {
+      if (skip.count(key) || key == "t_ms") continue;
+      if (truth_only.count(key)) {
+        EXPECT_FALSE(b.contains(key)) << key;
+        continue;
+      }
+      ASSERT_TRUE(b.contains(key)) << "frame " << i << ": " << key;
+      EXPECT_TRUE(same(value, b[key], tolerance)) << "frame " << i << " " << key << ": folder "
+                                                  << value.dump() << ", stream " << b[key].dump();
+    }
+  }
+}
+
+class IgtlSourceApp : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = test::scratch_dir("igtl-source-" + std::to_string(::getpid()));
+    rec_ = dir_ / "thr";
+    const std::string simulate = kExe +
+                                 " simulate --scene thr --frames 30 --supersampling 1 --no-color "
+                                 "--overwrite -o " +
+                                 rec_.string() + " > /dev/null 2>&1";
+    if (std::system(simulate.c_str()) != 0) {
+      setup_error_ = "cannot simulate: " + simulate;
+      return;
+    }
+    // The rig calibration a lab would have: the recording's own rig, no distance correction.
+    auto recording = sensor::open_recording(rec_);
+    calib::RigCalibration c;
+    c.rig = (*recording)->info().rig;
+    if (Status s = calib::save_rig_calibration(rig_file(), c); !s) setup_error_ = s.error();
+    messages_ = recording_messages(rec_);
+    if (messages_.size() != 60) setup_error_ = "the recording's frames did not pack";
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  void SetUp() override { ASSERT_TRUE(setup_error_.empty()) << setup_error_; }
+
+  static fs::path rig_file() { return dir_ / "rig.json"; }
+  static std::string model() { return (rec_ / "models" / "impactor.ply").string(); }
+
+  static fs::path dir_, rec_;
+  static std::string setup_error_;
+  static std::vector<test::Bytes> messages_;
+};
+fs::path IgtlSourceApp::dir_, IgtlSourceApp::rec_;
+std::string IgtlSourceApp::setup_error_;
+std::vector<test::Bytes> IgtlSourceApp::messages_;
+
+TEST_F(IgtlSourceApp, TrackOnTheStreamGivesTheFoldersPosesFrameByFrame) {
+  const std::vector<std::string> common = {"--calibration", rig_file().string(), "--model",
+                                           model()};
+  std::vector<std::string> folder = {kExe, "track", rec_.string(), "--json",
+                                     (dir_ / "folder.jsonl").string()};
+  folder.insert(folder.end(), common.begin(), common.end());
+  test::ChildProcess a(folder);
+  ASSERT_EQ(a.wait_exit(10min), 0) << a.err();
+
+  Streamer streamer(messages_, 0ms);
+  std::vector<std::string> stream = {kExe,
+                                     "track",
+                                     streamer.uri(),
+                                     "--reconnect",
+                                     "1",
+                                     "--json",
+                                     (dir_ / "stream.jsonl").string()};
+  stream.insert(stream.end(), common.begin(), common.end());
+  test::ChildProcess b(stream);
+  ASSERT_EQ(b.wait_exit(10min), 0) << b.err();
+  EXPECT_NE(b.err().find("no reconnect within 1.0 s"), std::string::npos) << b.err();
+  EXPECT_NE(b.err().find("track: 30 frames (0 damaged)"), std::string::npos) << b.err();
+
+  const auto fa = json_lines(file_text(dir_ / "folder.jsonl"));
+  const auto fb = json_lines(file_text(dir_ / "stream.jsonl"));
+  ASSERT_EQ(fa.size(), 30u);
+  expect_same_frames(fa, fb, {"ms", "drf_ms", "cloud_ms", "pose_ms", "background_ms"}, {}, 1e-6);
+  int tracking = 0;
+  for (const json& f : fb) tracking += f["status"] == "tracking";
+  EXPECT_GT(tracking, 10) << "the comparison covers tracked frames";
+}
+
+TEST_F(IgtlSourceApp, NavigateOnTheStreamGivesTheFoldersResultsFrameByFrame) {
+  const std::vector<std::string> common = {"--json", "--calibration", rig_file().string(),
+                                           "--model", model()};
+  std::vector<std::string> folder = {kExe, "navigate", rec_.string(), "--session",
+                                     (dir_ / "folder.db").string()};
+  folder.insert(folder.end(), common.begin(), common.end());
+  test::ChildProcess a(folder);
+  const int folder_code = a.wait_exit(10min);
+
+  Streamer streamer(messages_, 0ms);
+  std::vector<std::string> stream = {kExe,
+                                     "navigate",
+                                     streamer.uri(),
+                                     "--reconnect",
+                                     "1",
+                                     "--session",
+                                     (dir_ / "stream.db").string()};
+  stream.insert(stream.end(), common.begin(), common.end());
+  test::ChildProcess b(stream);
+  EXPECT_EQ(b.wait_exit(10min), folder_code) << b.err();
+  // 30 frames end in the tool check: both say so alike.
+  EXPECT_NE(b.err().find("the stream ended in phase tool_check"), std::string::npos) << b.err();
+
+  std::string la, lb;
+  for (const auto& l : a.lines()) la += l + "\n";
+  for (const auto& l : b.lines()) lb += l + "\n";
+  const auto fa = json_lines(la), fb = json_lines(lb);
+  ASSERT_EQ(fa.size(), 30u);
+  expect_same_frames(
+      fa, fb, {"ms"},
+      {"truth", "impactor_axis_error_deg", "impactor_position_error_mm", "impactor_visible"}, 1e-4);
+}
+
+TEST_F(IgtlSourceApp, FramesLimitAndSigintEndALiveStreamAndTrackFinishes) {
+  Streamer limited(messages_, 60s);  // the server stays: only --frames ends the stream
+  test::ChildProcess a({kExe, "track", limited.uri(), "--frames", "4", "--calibration",
+                        rig_file().string(), "--model", model(), "--json",
+                        (dir_ / "four.jsonl").string()});
+  ASSERT_EQ(a.wait_exit(5min), 0) << a.err();
+  EXPECT_EQ(json_lines(file_text(dir_ / "four.jsonl")).size(), 4u);
+
+  const std::vector<test::Bytes> first(messages_.begin(), messages_.begin() + 6);
+  Streamer held(first, 120s);  // three frames, then silence with the connection open
+  test::ChildProcess b({kExe, "track", held.uri(), "--calibration", rig_file().string(), "--model",
+                        model(), "--json", (dir_ / "sigint.jsonl").string()});
+  for (int i = 0; i < 600 && json_lines(file_text(dir_ / "sigint.jsonl")).size() < 3; ++i)
+    std::this_thread::sleep_for(100ms);
+  b.signal(SIGINT);
+  ASSERT_EQ(b.wait_exit(2min), 0) << b.err();
+  EXPECT_NE(b.err().find("track: 3 frames"), std::string::npos) << b.err();
+}
+
+TEST_F(IgtlSourceApp, NoServerNoCalibrationAndBadUrisAreClearFailures) {
+  int port = 0;
+  {
+    test::ImageServer probe;
+    port = probe.port();
+  }
+  const std::string uri = "igtl://127.0.0.1:" + std::to_string(port) + "?depth=Depth";
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  for (const Case& c : {
+           Case{{"track", uri, "--calibration", rig_file().string(), "--reconnect", "0.3"},
+                "no OpenIGTLink server: 127.0.0.1:" + std::to_string(port) +
+                    ": Connection refused (tried for 0.3 s)"},
+           Case{{"track", uri}, "IMAGE messages carry no camera model: give --calibration"},
+           Case{{"track", "igtl://127.0.0.1?depth=Depth", "--calibration", rig_file().string()},
+                "no port"},
+           Case{{"navigate", uri, "--calibration", rig_file().string()},
+                "--session: a live source has no folder for the journal"},
+           Case{{"serve", uri, "--loop", "--calibration", rig_file().string(), "--session",
+                 (dir_ / "x.db").string()},
+                "--loop: a live source cannot be replayed"},
+       }) {
+    std::vector<std::string> argv = {kExe};
+    argv.insert(argv.end(), c.args.begin(), c.args.end());
+    test::ChildProcess p(argv);
+    EXPECT_EQ(p.wait_exit(2min), 1) << c.says;
+    EXPECT_NE(p.err().find(c.says), std::string::npos) << p.err();
+  }
+}
+
+}  // namespace
+}  // namespace tofnav::net
