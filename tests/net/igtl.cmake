@@ -17,6 +17,7 @@ tofnav_add_test(igtl_image_tests
 tofnav_add_test(igtl_source_app_tests
   SOURCES igtl_source_app_test.cpp
   DEPS tofnav::net tofnav::sensor tofnav::calib tofnav_openigtlink nlohmann_json::nlohmann_json
+       PkgConfig::TOFNAV_HTTPLIB
   LABELS slow TIMEOUT 1200)
 target_compile_definitions(igtl_source_app_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
 add_dependencies(igtl_source_app_tests tofnav)

@@ -23,6 +23,9 @@
 #include "support/child_process.hpp"
 #include "support/data.hpp"
 
+// After Eigen (through the tofnav headers): a macro of its includes breaks Eigen's products.
+#include <httplib.h>
+
 namespace tofnav::net {
 namespace {
 
@@ -255,6 +258,77 @@ TEST_F(IgtlSourceApp, FramesLimitAndSigintEndALiveStreamAndTrackFinishes) {
   b.signal(SIGINT);
   ASSERT_EQ(b.wait_exit(2min), 0) << b.err();
   EXPECT_NE(b.err().find("track: 3 frames"), std::string::npos) << b.err();
+}
+
+/// Sends frames [from, to) of the recording at 30 Hz; false when the client is gone.
+bool send_paced(test::ImageServer& server, const std::vector<test::Bytes>& messages, int from,
+                int to) {
+  for (int k = from; k < to; ++k) {
+    if (!server.send(messages[2 * k]) || !server.send(messages[2 * k + 1])) return false;
+    std::this_thread::sleep_for(33ms);
+  }
+  return true;
+}
+
+TEST_F(IgtlSourceApp, ServeShowsFramesMissingWhileTheServerIsDownAsStaleThenLostNeverRepeated) {
+  test::ImageServer server;
+  const std::string uri =
+      "igtl://127.0.0.1:" + std::to_string(server.port()) + "?depth=Depth&amplitude=Amplitude";
+  test::ChildProcess serve({kExe, "serve", uri, "--calibration", rig_file().string(), "--model",
+                            model(), "--reconnect", "3", "--igtl-port", "0", "--http-port", "0",
+                            "--session", (dir_ / "serve.db").string()});
+  ASSERT_TRUE(server.accept(60s)) << serve.err();
+  const auto first = serve.wait_line(120s);
+  ASSERT_TRUE(first) << serve.err();
+  const std::string http = json::parse(*first)["http"];
+  httplib::Client view(http.substr(0, http.size() - 1));
+  struct Seen {
+    int index;
+    std::string validity, source;
+  };
+  std::vector<Seen> seen;
+  std::atomic<bool> done{false};
+  std::jthread poller([&] {
+    while (!done) {
+      if (auto res = view.Get("/api/state"); res && res->status == 200) {
+        const json s = json::parse(res->body, nullptr, false);
+        if (s.is_object())
+          seen.push_back({s.value("index", -1), s.value("validity", std::string()),
+                          s.value("source", std::string())});
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+  });
+  ASSERT_TRUE(send_paced(server, messages_, 0, 15));
+  server.stop();  // down for 1.5 s: a camera server that restarts
+  std::this_thread::sleep_for(1500ms);
+  server.restart();
+  ASSERT_TRUE(server.accept(10s)) << "serve reconnected";
+  ASSERT_TRUE(send_paced(server, messages_, 15, 30));
+  server.stop();  // gone for good: serve ends 3 s later
+  serve.wait_exit(5min);
+  done = true;
+  poller.join();
+
+  EXPECT_NE(serve.err().find("disconnected (the server closed the connection)"), std::string::npos)
+      << serve.err();
+  int last_before_gap = -1, first_after = -1, previous = -1;
+  std::set<std::string> gap_kinds;
+  for (const Seen& s : seen) {
+    EXPECT_GE(s.index, previous) << "a frame index never goes back: no frame is shown again";
+    previous = s.index;
+    if (s.source == "stalled" && first_after < 0) {
+      gap_kinds.insert(s.validity);
+      last_before_gap = s.index;
+    }
+    if (s.source == "running" && last_before_gap >= 0 && s.index > last_before_gap &&
+        first_after < 0)
+      first_after = s.index;
+  }
+  ASSERT_GE(last_before_gap, 0) << "the watchdog published the stalled stream";
+  EXPECT_TRUE(gap_kinds.count("stale")) << "stale while the server was down";
+  EXPECT_TRUE(gap_kinds.count("lost")) << "lost while the server was down";
+  EXPECT_GT(first_after, last_before_gap) << "frames after the restart are served as running";
 }
 
 TEST_F(IgtlSourceApp, NoServerNoCalibrationAndBadUrisAreClearFailures) {
