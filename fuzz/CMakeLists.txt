@@ -3,7 +3,8 @@
 set(TOFNAV_FUZZ_TARGETS
     ply:io stl:io vtk:io pcd:io plus_mha:io
     recording_json:sensor groundtruth:sensor png:sensor azure_calibration:sensor
-    marker_geometry:drf plan:nav_io calibration:calib scenario:sim igtl_input:net)
+    marker_geometry:drf plan:nav_io calibration:calib scenario:sim igtl_input:net
+    igtl_image:net)
 foreach(entry IN LISTS TOFNAV_FUZZ_TARGETS)
   string(REPLACE ":" ";" parts "${entry}")
   list(GET parts 0 name)
