@@ -65,6 +65,122 @@ struct ToolErrors {
   std::vector<double> rotation_deg, translation_mm;
 };
 
+/// One frame's JSON line.
+nlohmann::ordered_json frame_line(const sensor::Frame& frame, const pipeline::FrameResult& f) {
+  const pose::PoseResult& r = f.instrument;
+  nlohmann::ordered_json line = {
+      {"index", frame.index},
+      {"t_ms", frame.t_ms},
+      {"status", std::string(to_string(r.status))},
+      {"impactor_to_camera", pose_json(r.model_to_camera)},
+      {"axis_camera", {r.axis_camera.x(), r.axis_camera.y(), r.axis_camera.z()}},
+      {"score", r.score},
+      {"inlier_rms_mm", r.inlier_rms_mm},
+      {"ms", r.ms},
+      {"rejected", std::string(r.rejected)},
+      {"confirmed", f.instrument_confirmed},
+      {"reference_status", std::string(to_string(f.reference_status))},
+      {"reference_to_camera", pose_json(f.reference_to_camera)},
+      {"reference_fre_mm", f.reference_fre_mm},
+      {"reference_markers", f.reference_markers}};
+  line["impactor_to_reference"] =
+      f.impactor_to_reference ? pose_json(*f.impactor_to_reference) : nlohmann::ordered_json();
+  nlohmann::ordered_json tool_lines = nlohmann::ordered_json::object();
+  for (const pipeline::ToolPose& t : f.tools) {
+    tool_lines[t.name] = {{"status", std::string(to_string(t.status))},
+                          {"to_camera", pose_json(t.to_camera)},
+                          {"markers", t.markers_used},
+                          {"fre_mm", t.fre_mm}};
+  }
+  line["tools"] = std::move(tool_lines);
+  line["drf_ms"] = f.times.drf_ms;
+  line["cloud_ms"] = f.times.cloud_ms;
+  line["pose_ms"] = f.times.pose_ms;
+  line["background_ms"] = f.times.background_ms;
+  // The pipeline's checks of the instrument pose, when they ran (see pipeline::FrameResult).
+  line["foreground_used"] = f.foreground_used;
+  if (f.instrument_foreground_share) line["foreground_share"] = *f.instrument_foreground_share;
+  if (f.instrument_flip_ratio) line["flip_ratio"] = *f.instrument_flip_ratio;
+  return line;
+}
+
+/// What the run measures against the truth, frame by frame.
+struct Accuracy {
+  pose::PoseEvaluation evaluation;
+  std::map<std::string, ToolErrors> tool_errors;
+  bool any_truth = false;
+};
+
+void add_frame(Accuracy& acc, const sensor::Frame& frame, const pipeline::FrameResult& f,
+               const std::string& reference) {
+  const pose::PoseResult& r = f.instrument;
+  const sensor::ObjectTruth* truth = nullptr;
+  if (frame.truth) {
+    if (auto it = frame.truth->objects.find("impactor"); it != frame.truth->objects.end()) {
+      truth = &it->second;
+      acc.any_truth = true;
+    }
+    for (const pipeline::ToolPose& t : f.tools) {
+      const sensor::ObjectTruth* tt = tool_truth(*frame.truth, t.name, t.name == reference);
+      if (!tt) continue;
+      ToolErrors& e = acc.tool_errors[t.name];
+      ++e.frames_with_truth;
+      if (t.status != TrackStatus::tracking) continue;
+      ++e.tracking;
+      const drf::PoseError err = drf::pose_error(t.to_camera, tt->to_camera);
+      e.rotation_deg.push_back(err.rotation_deg);
+      e.translation_mm.push_back(err.translation_mm);
+    }
+  }
+  acc.evaluation.add(r.status, r.model_to_camera, truth ? &truth->to_camera : nullptr,
+                     truth ? truth->visible_fraction : 0.0, r.ms);
+}
+
+/// The accuracy report (--report): the impactor's, then the marker tools', the reference first.
+void write_report(const Options& o, const Accuracy& acc, const pose::EvaluationReport& rep,
+                  const std::vector<drf::MarkerGeometry>& tools) {
+  if (!acc.any_truth) {
+    throw CommandError{o.dir + ": no ground truth for \"impactor\" in the recording; no report"};
+  }
+  nlohmann::ordered_json report = {
+      {"frames", rep.frames},
+      {"visible_frames", rep.visible_frames},
+      {"recognition_rate", rep.recognition_rate},
+      {"false_pose_rate", rep.false_pose_rate},
+      {"axis_error_deg", stats_json(rep.axis_error_deg)},
+      {"position_error_mm", stats_json(rep.position_error_mm)},
+      {"ms_per_frame", {{"median", rep.ms_median}, {"p95", rep.ms_p95}}}};
+  // The marker tools, the reference first: errors of the filtered pose over `tracking` frames.
+  nlohmann::ordered_json tool_report = nlohmann::ordered_json::object();
+  for (const drf::MarkerGeometry& g : tools) {
+    const auto it = acc.tool_errors.find(g.name);
+    if (it == acc.tool_errors.end()) continue;
+    const ToolErrors& e = it->second;
+    const ErrorStats rot = summarize(e.rotation_deg), trans = summarize(e.translation_mm);
+    const nlohmann::ordered_json entry = {{"frames_with_truth", e.frames_with_truth},
+                                          {"tracking_frames", e.tracking},
+                                          {"rotation_error_deg", stats_json(rot)},
+                                          {"translation_error_mm", stats_json(trans)}};
+    if (g.name == o.reference) {
+      report["reference_rotation_error_deg"] = stats_json(rot);
+      report["reference_translation_error_mm"] = stats_json(trans);
+      report["reference_tracking_frames"] = e.tracking;
+      std::fprintf(stderr,
+                   "track: reference %s tracking in %d frames, rotation RMS %.3f deg, "
+                   "translation RMS %.3f mm\n",
+                   g.name.c_str(), e.tracking, rot.rms, trans.rms);
+    }
+    tool_report[g.name] = entry;
+  }
+  report["tools"] = std::move(tool_report);
+  std::ofstream out(o.report);
+  if (!out) throw CommandError{o.report + ": cannot open for writing"};
+  out << report.dump(2) << '\n';
+  std::fprintf(
+      stderr, "track: recognition %.4f, false poses %.4f, axis RMS %.3f deg, centre RMS %.3f mm\n",
+      rep.recognition_rate, rep.false_pose_rate, rep.axis_error_deg.rms, rep.position_error_mm.rms);
+}
+
 int run(const Options& o) {
   const std::unique_ptr<sensor::FrameSource> source = open_recording(o.dir, o.calibration, o.live);
   const sensor::SourceInfo& info = source->info();
@@ -77,16 +193,13 @@ int run(const Options& o) {
   config.pose = tracker_params_from(o.params);
   auto pipe = pipeline::Pipeline::create(info, std::move(config));
   if (!pipe) throw CommandError{pipe.error()};
-  const std::vector<drf::MarkerGeometry>& tools = pipe->config().tools;
 
   std::ofstream json;
   if (!o.json.empty()) {
     json.open(o.json);
     if (!json) throw CommandError{o.json + ": cannot open for writing"};
   }
-  pose::PoseEvaluation evaluation;
-  std::map<std::string, ToolErrors> tool_errors;
-  bool any_truth = false;
+  Accuracy accuracy;
   int frames = 0, damaged = 0;
   while (auto next = source->next()) {
     if (!next->ok()) {
@@ -101,116 +214,17 @@ int run(const Options& o) {
                          std::to_string(frame.depth.height) + " differs from the camera's"};
     }
     const pipeline::FrameResult f = pipe->process(frame);
-    const pose::PoseResult& r = f.instrument;
     ++frames;
-    if (json.is_open()) {
-      nlohmann::ordered_json line = {
-          {"index", frame.index},
-          {"t_ms", frame.t_ms},
-          {"status", std::string(to_string(r.status))},
-          {"impactor_to_camera", pose_json(r.model_to_camera)},
-          {"axis_camera", {r.axis_camera.x(), r.axis_camera.y(), r.axis_camera.z()}},
-          {"score", r.score},
-          {"inlier_rms_mm", r.inlier_rms_mm},
-          {"ms", r.ms},
-          {"rejected", std::string(r.rejected)},
-          {"confirmed", f.instrument_confirmed},
-          {"reference_status", std::string(to_string(f.reference_status))},
-          {"reference_to_camera", pose_json(f.reference_to_camera)},
-          {"reference_fre_mm", f.reference_fre_mm},
-          {"reference_markers", f.reference_markers}};
-      line["impactor_to_reference"] =
-          f.impactor_to_reference ? pose_json(*f.impactor_to_reference) : nlohmann::ordered_json();
-      nlohmann::ordered_json tool_lines = nlohmann::ordered_json::object();
-      for (const pipeline::ToolPose& t : f.tools) {
-        tool_lines[t.name] = {{"status", std::string(to_string(t.status))},
-                              {"to_camera", pose_json(t.to_camera)},
-                              {"markers", t.markers_used},
-                              {"fre_mm", t.fre_mm}};
-      }
-      line["tools"] = std::move(tool_lines);
-      line["drf_ms"] = f.times.drf_ms;
-      line["cloud_ms"] = f.times.cloud_ms;
-      line["pose_ms"] = f.times.pose_ms;
-      line["background_ms"] = f.times.background_ms;
-      // The pipeline's checks of the instrument pose, when they ran (see pipeline::FrameResult).
-      line["foreground_used"] = f.foreground_used;
-      if (f.instrument_foreground_share) line["foreground_share"] = *f.instrument_foreground_share;
-      if (f.instrument_flip_ratio) line["flip_ratio"] = *f.instrument_flip_ratio;
-      json << line.dump() << '\n';
-    }
-    const sensor::ObjectTruth* truth = nullptr;
-    if (frame.truth) {
-      if (auto it = frame.truth->objects.find("impactor"); it != frame.truth->objects.end()) {
-        truth = &it->second;
-        any_truth = true;
-      }
-      for (std::size_t k = 0; k < f.tools.size(); ++k) {
-        const pipeline::ToolPose& t = f.tools[k];
-        const sensor::ObjectTruth* tt = tool_truth(*frame.truth, t.name, t.name == o.reference);
-        if (!tt) continue;
-        ToolErrors& e = tool_errors[t.name];
-        ++e.frames_with_truth;
-        if (t.status != TrackStatus::tracking) continue;
-        ++e.tracking;
-        const drf::PoseError err = drf::pose_error(t.to_camera, tt->to_camera);
-        e.rotation_deg.push_back(err.rotation_deg);
-        e.translation_mm.push_back(err.translation_mm);
-      }
-    }
-    evaluation.add(r.status, r.model_to_camera, truth ? &truth->to_camera : nullptr,
-                   truth ? truth->visible_fraction : 0.0, r.ms);
+    if (json.is_open()) json << frame_line(frame, f).dump() << '\n';
+    add_frame(accuracy, frame, f, o.reference);
   }
-  const pose::EvaluationReport rep = evaluation.report();
+  const pose::EvaluationReport rep = accuracy.evaluation.report();
   std::fprintf(stderr, "track: %d frames (%d damaged), %d verified, median %.1f ms/frame\n", frames,
                damaged, rep.verified, rep.ms_median);
   if (frames == 0)
     throw CommandError{o.dir + ": no frame could be read (" + std::to_string(damaged) +
                        " damaged)"};
-  if (!o.report.empty()) {
-    if (!any_truth) {
-      throw CommandError{o.dir + ": no ground truth for \"impactor\" in the recording; no report"};
-    }
-    nlohmann::ordered_json report = {
-        {"frames", rep.frames},
-        {"visible_frames", rep.visible_frames},
-        {"recognition_rate", rep.recognition_rate},
-        {"false_pose_rate", rep.false_pose_rate},
-        {"axis_error_deg", stats_json(rep.axis_error_deg)},
-        {"position_error_mm", stats_json(rep.position_error_mm)},
-        {"ms_per_frame", {{"median", rep.ms_median}, {"p95", rep.ms_p95}}}};
-    // The marker tools, the reference first: errors of the filtered pose over `tracking` frames.
-    nlohmann::ordered_json tool_report = nlohmann::ordered_json::object();
-    for (const drf::MarkerGeometry& g : tools) {
-      const auto it = tool_errors.find(g.name);
-      if (it == tool_errors.end()) continue;
-      const ToolErrors& e = it->second;
-      const ErrorStats rot = summarize(e.rotation_deg), trans = summarize(e.translation_mm);
-      const nlohmann::ordered_json entry = {{"frames_with_truth", e.frames_with_truth},
-                                            {"tracking_frames", e.tracking},
-                                            {"rotation_error_deg", stats_json(rot)},
-                                            {"translation_error_mm", stats_json(trans)}};
-      if (g.name == o.reference) {
-        report["reference_rotation_error_deg"] = stats_json(rot);
-        report["reference_translation_error_mm"] = stats_json(trans);
-        report["reference_tracking_frames"] = e.tracking;
-        std::fprintf(stderr,
-                     "track: reference %s tracking in %d frames, rotation RMS %.3f deg, "
-                     "translation RMS %.3f mm\n",
-                     g.name.c_str(), e.tracking, rot.rms, trans.rms);
-      }
-      tool_report[g.name] = entry;
-    }
-    report["tools"] = std::move(tool_report);
-    std::ofstream out(o.report);
-    if (!out) throw CommandError{o.report + ": cannot open for writing"};
-    out << report.dump(2) << '\n';
-    std::fprintf(
-        stderr,
-        "track: recognition %.4f, false poses %.4f, axis RMS %.3f deg, centre RMS %.3f mm\n",
-        rep.recognition_rate, rep.false_pose_rate, rep.axis_error_deg.rms,
-        rep.position_error_mm.rms);
-  }
+  if (!o.report.empty()) write_report(o, accuracy, rep, pipe->config().tools);
   return 0;
 }
 
