@@ -37,7 +37,7 @@ struct IgtlSourceOptions {
   double max_retry_ms = 2000;      ///< ... doubled up to this, ms
   int connect_timeout_ms = 1000;   ///< one connection attempt, ms
   double pair_tolerance_ms = 0.5;  ///< depth and amplitude this close are one frame
-  std::size_t max_body_bytes = 256u << 20;  ///< a larger message breaks the stream, bytes
+  std::size_t max_body_bytes = 64u << 20;   ///< a larger message breaks the stream, bytes
   const std::atomic<bool>* stop = nullptr;  ///< when set (SIGINT), next() ends the stream
   /// Connection events in words ("connected to ...", "disconnected: ...; reconnecting").
   std::function<void(const std::string&)> on_event;
