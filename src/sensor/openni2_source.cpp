@@ -113,6 +113,7 @@ Status OpenNi2Source::open(const std::string& device_uri) {
   info_.rig.depth = camera_from(depth_);
   info_.rig.depth_unit_mm = *unit;
   if (frames_in_file_ >= 0) info_.frame_count = frames_in_file_;
+  info_.live = frames_in_file_ < 0;  // a device, not a file
   const openni::DeviceInfo& d = device_.getDeviceInfo();
   info_.description =
       std::string("OpenNI2 ") + (device_.isFile() ? "file " : "device ") + uri_ + " (" +
