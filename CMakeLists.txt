@@ -47,7 +47,7 @@ include(TofnavHelpers)
 enable_testing()
 
 # Modules, bottom-up (DESIGN.md): each folder defines tofnav_<module> and tofnav::<module>.
-set(TOFNAV_MODULES core geometry camera io sensor sim calib segment pose drf nav pipeline eval net)
+set(TOFNAV_MODULES core geometry camera io model sensor sim calib segment pose drf nav pipeline eval net)
 foreach(module IN LISTS TOFNAV_MODULES)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/src/${module}/CMakeLists.txt")
     add_subdirectory(src/${module})
