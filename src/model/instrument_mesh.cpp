@@ -100,9 +100,10 @@ std::string frame_message(const InstrumentMesh& m) {
         f.centre_offset_mm, f.axis_angle_deg);
   }
   return format(
-      "frame: kept as in the file although the %s is %.2f mm from the origin and the "
-      "%s %.2f deg from +Z",
-      where.c_str(), f.centre_offset_mm, axis.c_str(), f.axis_angle_deg);
+      "frame: %s the file: the %s is %.2f mm from the origin and the %s %.2f deg from "
+      "+Z",
+      m.frame_checked_only ? "off in" : "kept as in", where.c_str(), f.centre_offset_mm,
+      axis.c_str(), f.axis_angle_deg);
 }
 
 }  // namespace
@@ -115,10 +116,13 @@ std::optional<FrameMode> parse_frame_mode(std::string_view text) {
 
 std::vector<std::string> InstrumentMesh::messages() const {
   std::vector<std::string> out;
-  out.push_back(format("units: %s%s (size %.4g in the file, %.1f mm across)",
-                       std::string(to_string(units.units)).c_str(),
-                       units.guessed ? ", guessed from the size (set --model-units to say)" : "",
-                       units.size_file, units.size_mm));
+  const std::string unit(to_string(units.units));
+  out.push_back(units.guessed
+                    ? format("units: %s, guessed from the size (%.4g in the file = %.1f mm "
+                             "across; --model-units sets them)",
+                             unit.c_str(), units.size_file, units.size_mm)
+                    : format("units: %s (--model-units): %.4g in the file = %.1f mm across",
+                             unit.c_str(), units.size_file, units.size_mm));
   if (clean.non_finite + clean.degenerate > 0) {
     out.push_back(
         format("triangles: dropped %zu with a non-finite vertex and %zu of zero area, "
@@ -171,11 +175,12 @@ Result<InstrumentMesh> prepare_instrument_mesh(geometry::Mesh mesh,
   if (options.cup_centre) hints.cup_centre = *options.cup_centre * scale;
   out.frame = check_frame(mesh, hints, options.frame_params);
   const bool by_hand = options.axis || options.cup_centre;
-  if (out.frame.frame_known && !out.frame.frame_ok &&
+  if (options.apply_frame && out.frame.frame_known && !out.frame.frame_ok &&
       (by_hand || options.frame == FrameMode::automatic)) {
     transform_mesh(mesh, out.frame.mesh_to_model);
     out.frame_moved = true;
   }
+  out.frame_checked_only = !options.apply_frame;
   out.mesh = std::move(mesh);
   return out;
 }

@@ -32,6 +32,7 @@ struct InstrumentMeshOptions {
   /// By hand, in the file's coordinates and unit (model check --axis, --cup-centre); a hint
   /// moves the mesh into the frame it sets, whatever `frame` says.
   std::optional<Eigen::Vector3d> axis, cup_centre;
+  bool apply_frame = true;  ///< false: the frame is only checked, never moved (model check)
   std::size_t max_faces = 4'000'000;  ///< more triangles are refused (decimate the mesh)
   UnitsParams units_params;
   OrientationParams orientation;
@@ -52,6 +53,7 @@ struct InstrumentMesh {
   OrientationReport orientation;
   FrameCheck frame;  ///< of the mesh in mm, before it was moved
   bool frame_moved = false;
+  bool frame_checked_only = false;  ///< apply_frame was off
   /// What was found and done, one line each ("winding: 412 of 1584 faces reversed ...").
   std::vector<std::string> messages() const;
 };

@@ -79,7 +79,7 @@ TEST(InstrumentMesh, TheFilesFrameIsKeptWhenAsked) {
       prepare_instrument_mesh(test::moved(sim::impactor_mesh(), test::off_centre_pose()), o);
   ASSERT_TRUE(m);
   EXPECT_FALSE(m->frame_moved);
-  EXPECT_NE(joined(*m).find("kept as in the file although"), std::string::npos) << joined(*m);
+  EXPECT_NE(joined(*m).find("kept as in the file: the cup centre is 33."), std::string::npos) << joined(*m);
 }
 
 TEST(InstrumentMesh, AnEmptyMeshIsRefused) {

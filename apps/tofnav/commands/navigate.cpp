@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "commands/model_option.hpp"
 #include "commands/params_option.hpp"
 #include "commands/tool_setup.hpp"
 #include "pipeline/frame_loop.hpp"
@@ -201,7 +202,7 @@ NavigationSetup prepare_navigation(const NavigateOptions& o, const sensor::Sourc
   pipeline::PipelineConfig config;
   config.tools = load_tools(o.tools, {o.reference, o.pointer});
   config.reference = o.reference;
-  config.instrument = load_impactor_model(o.model, info);
+  config.instrument = load_impactor_model(o.model, info, o.model_options);
   config.detect_on_worker = detect_on_worker;
   config.pose = tracker_params_from(o.params);
 
@@ -373,6 +374,7 @@ const bool registered = register_command(
                       "Landmarks (DRF coordinates) from a plan JSON instead of digitising them "
                       "with the pointer");
        cmd.add_option("--model", o->model, "Impactor mesh (PLY/STL); default the recording's");
+       add_model_options(cmd, o->model_options);
        cmd.add_option("--calibration", o->calibration,
                       "Rig calibration JSON (tofnav calibrate rig/distance): replaces the "
                       "recording's rig and corrects every depth frame");

@@ -12,6 +12,7 @@
 
 #include "nav/cup_angles.hpp"
 #include "pipeline/navigation_run.hpp"
+#include "commands/tool_setup.hpp"
 #include "pipeline/pipeline.hpp"
 
 namespace tofnav::sensor {
@@ -32,6 +33,7 @@ struct NavigateOptions {
   std::string pointer = "pointer";
   std::string plan;         ///< landmarks from a plan JSON instead of the pointer
   std::string model;        ///< impactor mesh; default the recording's / built-in
+  ModelOptions model_options;  ///< --model-units, --model-frame
   std::string calibration;  ///< rig calibration JSON (`tofnav calibrate`): rig + depth correction
   std::string params;       ///< instrument tracker parameters JSON (`tofnav params`)
   bool json = false;

@@ -15,6 +15,7 @@
 
 #include "command.hpp"
 #include "commands/navigate.hpp"
+#include "commands/model_option.hpp"
 #include "commands/params_option.hpp"
 #include "commands/serve.hpp"
 #include "commands/serve_outputs.hpp"
@@ -271,6 +272,7 @@ const bool registered = register_command(
        cmd.add_option("--pointer", o->nav.pointer, "Name of the digitising pointer")
            ->capture_default_str();
        cmd.add_option("--model", o->nav.model, "Impactor mesh (PLY/STL); default the recording's");
+       add_model_options(cmd, o->nav.model_options);
        cmd.add_option("--plan", o->nav.plan, "Landmarks from a plan JSON instead of the pointer");
        cmd.add_option("--side", o->nav.side,
                       "Operated hip: right or left (default the recording's)");

@@ -1,5 +1,6 @@
 #include "commands/tool_setup.hpp"
 
+#include <cstdio>
 #include <filesystem>
 
 #include "calib/calibrated_source.hpp"
@@ -51,8 +52,33 @@ std::vector<drf::MarkerGeometry> load_tools(const std::vector<std::string>& file
   return tools;
 }
 
+model::InstrumentMeshOptions instrument_mesh_options(const ModelOptions& options) {
+  model::InstrumentMeshOptions o;
+  if (!options.units.empty()) {
+    o.units = model::parse_units(options.units);
+    if (!o.units) throw CommandError{"--model-units: '" + options.units + "' is not mm, m or in"};
+  }
+  const auto frame = model::parse_frame_mode(options.frame);
+  if (!frame) throw CommandError{"--model-frame: '" + options.frame + "' is not auto or file"};
+  o.frame = *frame;
+  return o;
+}
+
+model::InstrumentMesh load_instrument_mesh(const std::string& file,
+                                           const model::InstrumentMeshOptions& options) {
+  auto mesh = io::read_mesh(file);
+  if (!mesh) throw CommandError{mesh.error()};
+  auto prepared = model::prepare_instrument_mesh(std::move(*mesh), options);
+  if (!prepared) throw CommandError{"model " + file + ": " + prepared.error()};
+  for (const std::string& line : prepared->messages()) {
+    std::fprintf(stderr, "model %s: %s\n", file.c_str(), line.c_str());
+  }
+  return std::move(*prepared);
+}
+
 std::shared_ptr<const pose::Model> load_impactor_model(const std::string& mesh_file,
-                                                       const sensor::SourceInfo& info) {
+                                                       const sensor::SourceInfo& info,
+                                                       const ModelOptions& options) {
   std::filesystem::path path = mesh_file;
   if (path.empty()) {
     if (auto it = info.models.find("impactor"); it != info.models.end()) path = it->second;
@@ -60,10 +86,8 @@ std::shared_ptr<const pose::Model> load_impactor_model(const std::string& mesh_f
   geometry::Mesh mesh;
   std::string name = "built-in impactor";
   if (!path.empty()) {
-    auto m = io::read_mesh(path);
-    if (!m) throw CommandError{m.error()};
-    mesh = std::move(*m);
     name = path.string();
+    mesh = load_instrument_mesh(name, instrument_mesh_options(options)).mesh;
   } else {
     mesh = sim::impactor_mesh();
   }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "drf/marker_geometry.hpp"
+#include "model/instrument_mesh.hpp"
 #include "pose/model.hpp"
 #include "sensor/frame_source.hpp"
 
@@ -27,9 +28,25 @@ drf::MarkerGeometry built_in_tool(const std::string& name);
 std::vector<drf::MarkerGeometry> load_tools(const std::vector<std::string>& files,
                                             const std::vector<std::string>& defaults);
 
-/// The impactor model from `mesh_file`, else the source's `impactor` model, else the
-/// built-in impactor mesh.
+/// How a user's model mesh is taken (`--model-units`, `--model-frame`; see model_option.hpp).
+struct ModelOptions {
+  std::string units;           ///< mm, m or in; empty: guessed from the size
+  std::string frame = "auto";  ///< auto: moved into the frame found about the cup; file: kept
+};
+
+/// The options of model::prepare_instrument_mesh from the command line's; throws CommandError
+/// on a unit or frame mode it does not know.
+model::InstrumentMeshOptions instrument_mesh_options(const ModelOptions& options);
+
+/// The mesh file read and made fit for tracking (model::prepare_instrument_mesh: winding,
+/// units, frame); what was done is printed to stderr, one "model FILE: ..." line each.
+model::InstrumentMesh load_instrument_mesh(const std::string& file,
+                                           const model::InstrumentMeshOptions& options);
+
+/// The impactor model from `mesh_file`, else the source's `impactor` model (both through
+/// load_instrument_mesh), else the built-in impactor mesh.
 std::shared_ptr<const pose::Model> load_impactor_model(const std::string& mesh_file,
-                                                       const sensor::SourceInfo& info);
+                                                       const sensor::SourceInfo& info,
+                                                       const ModelOptions& options = {});
 
 }  // namespace tofnav::app

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "commands/model_option.hpp"
 #include "commands/params_option.hpp"
 #include "commands/tool_setup.hpp"
 #include "drf/pose_error.hpp"
@@ -33,6 +34,7 @@ struct Options {
   std::string dir, model, json, report, calibration, params;
   std::vector<std::string> tools;
   std::string reference = "pelvic-drf";
+  ModelOptions model_options;
 };
 
 nlohmann::ordered_json stats_json(const ErrorStats& s) {
@@ -72,7 +74,7 @@ int run(const Options& o) {
   config.reference = o.reference;
   // Without rim depth a centre lies its plate offset in front of the ring around its blob: the
   // tracker takes the reference's plate offset (CenterParams::fallback_offset).
-  config.instrument = load_impactor_model(o.model, info);
+  config.instrument = load_impactor_model(o.model, info, o.model_options);
   config.pose = tracker_params_from(o.params);
   auto pipe = pipeline::Pipeline::create(info, std::move(config));
   if (!pipe) throw CommandError{pipe.error()};
@@ -222,6 +224,7 @@ const bool registered = register_command(
        cmd.add_option("DIR", o->dir, "Recording folder")->required();
        cmd.add_option("--model", o->model,
                       "Impactor mesh (default: the recording's, else the built-in one)");
+       add_model_options(cmd, o->model_options);
        cmd.add_option("--json", o->json, "Write one JSON line per frame to this file");
        cmd.add_option("--report", o->report, "Write the accuracy report (needs ground truth)");
        cmd.add_option("--tools", o->tools,
