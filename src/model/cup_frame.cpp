@@ -184,6 +184,19 @@ double asymmetry(const geometry::Mesh& mesh, const Eigen::Isometry3d& to_model,
   return spreads[static_cast<std::size_t>(0.95 * double(spreads.size() - 1) + 0.5)];
 }
 
+/// The spin about Z, which a symmetric model leaves free, fixed by the mesh itself: its first
+/// vertex off the axis (by more than 1 mm) on +X. The same mesh moved anywhere is then moved
+/// back to the same place.
+Eigen::Isometry3d canonical_spin(const geometry::Mesh& mesh, const Eigen::Isometry3d& to_model) {
+  for (const Eigen::Vector3f& v : mesh.vertices) {
+    const Vector3d p = to_model * v.cast<double>();
+    if (std::hypot(p.x(), p.y()) > 1.0) {
+      return Eigen::AngleAxisd(-std::atan2(p.y(), p.x()), Vector3d::UnitZ()) * to_model;
+    }
+  }
+  return to_model;
+}
+
 }  // namespace
 
 FrameCheck check_frame(const geometry::Mesh& mesh, const FrameHints& hints,
@@ -224,7 +237,8 @@ FrameCheck check_frame(const geometry::Mesh& mesh, const FrameHints& hints,
   const Vector3d d = c.centre - m.centroid;
   c.centre_off_axis_mm = (d - d.dot(axis) * axis).norm();
   c.mesh_to_model =
-      Eigen::Quaterniond::FromTwoVectors(axis, Vector3d::UnitZ()) * Eigen::Translation3d(-c.centre);
+      canonical_spin(mesh, Eigen::Quaterniond::FromTwoVectors(axis, Vector3d::UnitZ()) *
+                               Eigen::Translation3d(-c.centre));
   c.asymmetry_mm = asymmetry(mesh, c.mesh_to_model, params);
   c.symmetric = c.asymmetry_mm >= 0 && c.asymmetry_mm <= params.symmetric_tolerance_mm;
   c.frame_ok = c.frame_known && c.centre_offset_mm <= params.centre_tolerance_mm &&

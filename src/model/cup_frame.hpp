@@ -52,7 +52,8 @@ struct FrameCheck {
   bool symmetric = false;
   bool frame_known = false;  ///< a centre was found or given
   bool frame_ok = false;     ///< frame_known and within the tolerances
-  /// Mesh -> model frame: centre to the origin, the axis onto +Z (the smallest rotation).
+  /// Mesh -> model frame: centre to the origin, the axis onto +Z (the smallest rotation), then
+  /// the spin about Z that puts the first vertex off the axis on +X (reproducible).
   Eigen::Isometry3d mesh_to_model = Eigen::Isometry3d::Identity();
 };
 

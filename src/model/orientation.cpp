@@ -168,7 +168,11 @@ OrientationReport orient_outward(geometry::Mesh& mesh, const OrientationParams& 
   }
   for (std::size_t f = 0; f < mesh.faces.size(); ++f) {
     if (!reverse[f]) continue;
-    std::swap(mesh.faces[f][1], mesh.faces[f][2]);
+    auto& face = mesh.faces[f];
+    std::swap(face[1], face[2]);
+    // A reversed face starts at its smallest index: a mesh whose faces do and that was
+    // reversed in any way comes back with the same faces (the model's samples depend on it).
+    std::rotate(face.begin(), std::min_element(face.begin(), face.end()), face.end());
     ++report.reversed;
   }
   return report;

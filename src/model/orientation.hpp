@@ -37,7 +37,8 @@ struct OrientationReport {
 };
 
 /// Reverses the faces that point inward, in place. The mesh must be clean: indices in range,
-/// finite vertices, no zero-area face. Vertex normals, if any, are left as they are.
+/// finite vertices, no zero-area face. Vertex normals, if any, are left as they are. A reversed
+/// face is written from its smallest vertex index on.
 OrientationReport orient_outward(geometry::Mesh& mesh, const OrientationParams& params = {});
 
 }  // namespace tofnav::model

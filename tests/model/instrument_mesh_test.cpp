@@ -20,14 +20,11 @@ std::string joined(const InstrumentMesh& m) {
   return s;
 }
 
-/// Largest distance of a vertex of `a` from the same vertex of `b` after a spin about Z that
-/// best aligns them (a corrected frame is free in that spin): compared through radius and z.
+/// Largest distance of a vertex of `a` from the same vertex of `b`.
 double max_vertex_error(const geometry::Mesh& a, const geometry::Mesh& b) {
   double worst = 0;
   for (std::size_t i = 0; i < a.vertices.size(); ++i) {
-    const Eigen::Vector3d p = a.vertices[i].cast<double>(), q = b.vertices[i].cast<double>();
-    worst = std::max(
-        worst, std::hypot(std::hypot(p.x(), p.y()) - std::hypot(q.x(), q.y()), p.z() - q.z()));
+    worst = std::max(worst, double((a.vertices[i] - b.vertices[i]).norm()));
   }
   return worst;
 }
@@ -65,7 +62,14 @@ TEST(InstrumentMesh, EachMisMadeVariantComesOutAsTheBuiltInSayingWhatWasDone) {
     ASSERT_TRUE(m) << c.name << ": " << m.error();
     const std::string said = joined(*m);
     EXPECT_NE(said.find(c.says), std::string::npos) << c.name << ":\n" << said;
-    EXPECT_LT(max_vertex_error(m->mesh, original), 0.01) << c.name;
+    // The same vertices (the spin about Z is fixed by the first vertex off the axis) and the
+    // same triangles wound the same way.
+    ASSERT_EQ(m->mesh.vertices.size(), original.vertices.size()) << c.name;
+    EXPECT_LT(max_vertex_error(m->mesh, original), 1e-3) << c.name;
+    std::size_t same_faces = 0;
+    for (std::size_t i = 0; i < original.faces.size(); ++i)
+      same_faces += m->mesh.faces[i] == original.faces[i];
+    EXPECT_GT(same_faces, original.faces.size() * 95 / 100) << c.name;
     // Outward: the enclosed volume is the built-in's.
     EXPECT_GT(m->orientation.closed_volume, 0) << c.name;
     EXPECT_TRUE(m->frame.symmetric) << c.name;
@@ -79,7 +83,8 @@ TEST(InstrumentMesh, TheFilesFrameIsKeptWhenAsked) {
       prepare_instrument_mesh(test::moved(sim::impactor_mesh(), test::off_centre_pose()), o);
   ASSERT_TRUE(m);
   EXPECT_FALSE(m->frame_moved);
-  EXPECT_NE(joined(*m).find("kept as in the file: the cup centre is 33."), std::string::npos) << joined(*m);
+  EXPECT_NE(joined(*m).find("kept as in the file: the cup centre is 33."), std::string::npos)
+      << joined(*m);
 }
 
 TEST(InstrumentMesh, AnEmptyMeshIsRefused) {
