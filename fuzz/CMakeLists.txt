@@ -3,7 +3,8 @@
 set(TOFNAV_FUZZ_TARGETS
     ply:io stl:io vtk:io pcd:io plus_mha:io
     recording_json:sensor groundtruth:sensor png:sensor azure_calibration:sensor
-    marker_geometry:drf plan:nav_io calibration:calib scenario:sim igtl_input:net)
+    marker_geometry:drf plan:nav_io calibration:calib scenario:sim igtl_input:net
+    instrument_model:model)
 foreach(entry IN LISTS TOFNAV_FUZZ_TARGETS)
   string(REPLACE ":" ";" parts "${entry}")
   list(GET parts 0 name)
@@ -16,4 +17,8 @@ foreach(entry IN LISTS TOFNAV_FUZZ_TARGETS)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   list(APPEND built fuzz_${name})
 endforeach()
+# The instrument model's harness parses its input as a mesh first.
+if(TARGET fuzz_instrument_model)
+  target_link_libraries(fuzz_instrument_model PRIVATE tofnav::io)
+endif()
 add_custom_target(fuzz_targets DEPENDS ${built})

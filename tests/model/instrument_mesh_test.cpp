@@ -2,6 +2,7 @@
 // impactor, saying what was done; hostile meshes are refused or cleaned, never crash.
 #include <cmath>
 #include <limits>
+#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -152,6 +153,42 @@ TEST(InstrumentMesh, ASizeNoUnitMakesPlausibleIsRefusedNamingIt) {
   const auto given = prepare_instrument_mesh(test::scaled(sim::impactor_mesh(), 0.001), o);
   ASSERT_FALSE(given);
   EXPECT_NE(given.error().find("0.4028 mm"), std::string::npos) << given.error();
+}
+
+TEST(InstrumentMesh, RandomHostileMeshesAreRefusedOrComeOutFiniteAndPlausible) {
+  // Vertices anywhere (NaN, inf, 1e30, coincident), indices in and out of range: every
+  // result is an error or a finite mesh of a plausible size (the fuzz target's law, run here).
+  std::mt19937 rng(3);
+  const float specials[] = {std::numeric_limits<float>::quiet_NaN(),
+                            std::numeric_limits<float>::infinity(), 1e30f, -1e30f, 0.0f};
+  int prepared = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    geometry::Mesh m;
+    const int n = 3 + int(rng() % 40);
+    const float scale = std::pow(10.0f, float(int(rng() % 9) - 4));  // 1e-4 .. 1e4
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector3f v = Eigen::Vector3f::Random() * scale;
+      if (rng() % 10 == 0) v[rng() % 3] = specials[rng() % 5];
+      m.vertices.push_back(v);
+    }
+    const int faces = int(rng() % 60);
+    for (int f = 0; f < faces; ++f) {
+      const auto pick = [&] { return std::int32_t(rng() % (n + (rng() % 20 == 0 ? 5 : 0))); };
+      m.faces.push_back({pick(), pick(), pick()});
+    }
+    const auto r = prepare_instrument_mesh(m);
+    if (!r) continue;
+    ++prepared;
+    double reach = 0;  // from the first vertex: at most the diameter, unchanged by a move
+    for (const auto& v : r->mesh.vertices) {
+      ASSERT_TRUE(v.allFinite()) << "trial " << trial;
+      reach = std::max(reach, double((v - r->mesh.vertices[0]).norm()));
+    }
+    EXPECT_LE(reach, 1500.1) << "trial " << trial;
+    EXPECT_GE(r->units.size_mm, 20.0) << "trial " << trial;
+    EXPECT_LE(r->orientation.reversed, r->mesh.faces.size());
+  }
+  EXPECT_GT(prepared, 30);  // the law was tested on prepared meshes, not only on refusals
 }
 
 }  // namespace
