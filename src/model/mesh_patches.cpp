@@ -73,6 +73,10 @@ MeshPatches find_patches(const std::vector<Eigen::Vector3f>& vertices,
       out.faces[patch].push_back(f);
       for (int k = 0; k < 3; ++k) {
         const std::int32_t a = canonical[faces[f][k]], b = canonical[faces[f][(k + 1) % 3]];
+        if (a == b) {  // an edge shorter than the weld tolerance: no neighbour across it
+          closed = false;
+          continue;
+        }
         const std::vector<EdgeUse>& uses = edges.at(edge_key(a, b));
         if (uses.size() != 2) {
           closed = false;

@@ -120,5 +120,18 @@ TEST(Orientation, ACavityInsideASolidFacesIntoTheCavity) {
   EXPECT_NEAR(r.closed_volume, 100.0 * 100 * 100 - 50.0 * 50 * 50, 1.0);
 }
 
+TEST(Orientation, ASliverShorterThanTheWeldToleranceIsAPatchOfItsOwn) {
+  // Found by fuzz_instrument_model: two vertices of a face welded into one.
+  geometry::Mesh m = sim::box({40, 60, 200});
+  const auto base = static_cast<std::int32_t>(m.vertices.size());
+  m.vertices.push_back({0, 0, 150});
+  m.vertices.push_back({1e-5f, 0, 150});
+  m.vertices.push_back({0, 5, 150});
+  m.faces.push_back({base, base + 1, base + 2});
+  const OrientationReport r = orient_outward(m);
+  EXPECT_EQ(r.closed_patches, 1);
+  EXPECT_EQ(r.open_patches, 1);
+}
+
 }  // namespace
 }  // namespace tofnav::model
