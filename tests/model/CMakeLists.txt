@@ -21,3 +21,10 @@ tofnav_add_test(model_guide_tests
 target_compile_definitions(model_guide_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>"
                            TOFNAV_GUIDE="${PROJECT_SOURCE_DIR}/docs/guide-own-instrument.md")
 add_dependencies(model_guide_tests tofnav)
+
+# `tofnav model check` end to end (runs the built binary).
+tofnav_add_test(model_command_tests
+  SOURCES check_command_test.cpp
+  DEPS tofnav::model tofnav::sim tofnav::io nlohmann_json::nlohmann_json)
+target_compile_definitions(model_command_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
+add_dependencies(model_command_tests tofnav)
