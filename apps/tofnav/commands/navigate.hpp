@@ -10,9 +10,9 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "commands/tool_setup.hpp"
 #include "nav/cup_angles.hpp"
 #include "pipeline/navigation_run.hpp"
-#include "commands/tool_setup.hpp"
 #include "pipeline/pipeline.hpp"
 
 namespace tofnav::sensor {
@@ -31,8 +31,8 @@ struct NavigateOptions {
   std::vector<std::string> tools;  ///< marker geometry files; default the built-ins
   std::string reference = "pelvic-drf";
   std::string pointer = "pointer";
-  std::string plan;         ///< landmarks from a plan JSON instead of the pointer
-  std::string model;        ///< impactor mesh; default the recording's / built-in
+  std::string plan;            ///< landmarks from a plan JSON instead of the pointer
+  std::string model;           ///< impactor mesh; default the recording's / built-in
   ModelOptions model_options;  ///< --model-units, --model-frame
   std::string calibration;  ///< rig calibration JSON (`tofnav calibrate`): rig + depth correction
   std::string params;       ///< instrument tracker parameters JSON (`tofnav params`)

@@ -14,8 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "commands/navigate.hpp"
 #include "commands/model_option.hpp"
+#include "commands/navigate.hpp"
 #include "commands/params_option.hpp"
 #include "commands/serve.hpp"
 #include "commands/serve_outputs.hpp"
