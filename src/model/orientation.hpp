@@ -22,7 +22,7 @@ struct OrientationParams {
   int visibility_rays = 16;       ///< open patch: rays per side of a sampled face
   double close_vote_share = 0.2;  ///< closed patch: a parity vote within this share -> volume sign
   double ambiguous_share = 0.1;   ///< open patch: sides within this share of escapes: ambiguous
-  double weld_frac = 1e-6;        ///< vertices closer than this x diagonal share an edge
+  double weld_frac = 1e-8;        ///< vertices this close (x diagonal) are one: float noise
   double offset_frac = 1e-5;      ///< ray origins this x diagonal in front of (behind) a face
   std::uint64_t seed = 7;         ///< same seed, same result
 };

@@ -125,7 +125,7 @@ TEST(Orientation, ASliverShorterThanTheWeldToleranceIsAPatchOfItsOwn) {
   geometry::Mesh m = sim::box({40, 60, 200});
   const auto base = static_cast<std::int32_t>(m.vertices.size());
   m.vertices.push_back({0, 0, 150});
-  m.vertices.push_back({1e-5f, 0, 150});
+  m.vertices.push_back({1e-7f, 0, 150});
   m.vertices.push_back({0, 5, 150});
   m.faces.push_back({base, base + 1, base + 2});
   const OrientationReport r = orient_outward(m);
