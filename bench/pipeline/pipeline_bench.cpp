@@ -47,7 +47,8 @@ const Frames& frames() {
       std::exit(1);
     }
     f.info = (*source)->info();
-    (*source)->seek(g_skip);
+    for (int k = 0; k < g_skip && (*source)->next(); ++k) {
+    }
     while (static_cast<int>(f.frames.size()) < g_frames) {
       auto next = (*source)->next();
       if (!next) break;

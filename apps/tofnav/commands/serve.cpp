@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "commands/model_option.hpp"
 #include "commands/navigate.hpp"
 #include "commands/params_option.hpp"
 #include "commands/serve.hpp"
@@ -315,6 +316,7 @@ const bool registered = register_command(
        cmd.add_option("--pointer", o->nav.pointer, "Name of the digitising pointer")
            ->capture_default_str();
        cmd.add_option("--model", o->nav.model, "Impactor mesh (PLY/STL); default the recording's");
+       add_model_options(cmd, o->nav.model_options);
        cmd.add_option("--plan", o->nav.plan, "Landmarks from a plan JSON instead of the pointer");
        cmd.add_option("--side", o->nav.side,
                       "Operated hip: right or left (default the recording's)");
