@@ -44,8 +44,9 @@ struct NavigationParams {
   HipSide side = HipSide::right;
   double max_age_ms = 200.0;   ///< older readings are stale
   double max_skew_ms = 100.0;  ///< impactor and DRF poses further apart are not one reading
-  /// The final record: the mean of the current readings of this long up to the last one (ms)
-  /// that lie within `final_still_deg` of it (the cup held still, not the swing before).
+  /// The final record: the current readings of this long up to the last one (ms) that lie
+  /// within `final_still_deg` of it (the cup held still, not the swing before), fitted with a
+  /// straight line through time and read at the last one's time (0: the last reading alone).
   double final_window_ms = 1000.0;
   double final_still_deg = 1.0;
   Eigen::Vector3d cup_axis_in_impactor = Eigen::Vector3d::UnitZ();

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdio>
+#include <vector>
 
 namespace tofnav::nav {
 namespace {
@@ -129,24 +130,45 @@ NavigationDisplay Workflow::navigate(const NavigationFrame& frame) {
 
 namespace {
 
-// The mean of the readings within `still_deg` of the last one: one reading of the held cup.
+// The held cup at the last reading's time: a straight line through time fitted to the
+// readings within `still_deg` of the last one (each axis and centre component), read at the
+// last reading's time. Averages the frames' noise and does not lag a cup still drifting.
 CupReading held_reading(const std::deque<CupReading>& recent, const CupReading& last,
                         const NavigationParams& params) {
-  Eigen::Vector3d axis = Eigen::Vector3d::Zero(), centre = Eigen::Vector3d::Zero();
-  int n = 0;
   const double still = std::cos(params.final_still_deg * M_PI / 180.0);
+  std::vector<const CupReading*> held;
   for (const CupReading& r : recent) {
     if (r.t_ms < last.t_ms - params.final_window_ms || r.t_ms > last.t_ms) continue;
-    if (r.axis_in_pelvis.dot(last.axis_in_pelvis) < still) continue;
-    axis += r.axis_in_pelvis;
-    centre += r.centre_in_pelvis;
-    ++n;
+    if (r.axis_in_pelvis.dot(last.axis_in_pelvis) >= still) held.push_back(&r);
   }
-  if (n == 0 || !(axis.norm() > 0)) return last;
-  CupReading held = make_reading(axis.normalized(), centre / n, params);
-  held.frame_index = last.frame_index;
-  held.t_ms = last.t_ms;
-  return held;
+  if (held.size() < 2) return last;
+  double mean_t = 0;
+  Eigen::Matrix<double, 6, 1> mean_x = Eigen::Matrix<double, 6, 1>::Zero();
+  const auto x_of = [](const CupReading& r) {
+    Eigen::Matrix<double, 6, 1> x;
+    x << r.axis_in_pelvis, r.centre_in_pelvis;
+    return x;
+  };
+  for (const CupReading* r : held) mean_t += r->t_ms - last.t_ms, mean_x += x_of(*r);
+  const double n = static_cast<double>(held.size());
+  mean_t /= n;
+  mean_x /= n;
+  double var_t = 0;
+  Eigen::Matrix<double, 6, 1> cov = Eigen::Matrix<double, 6, 1>::Zero();
+  for (const CupReading* r : held) {
+    const double dt = r->t_ms - last.t_ms - mean_t;
+    var_t += dt * dt;
+    cov += dt * (x_of(*r) - mean_x);
+  }
+  // At the last reading's time (0): the mean moved along the fitted slope.
+  const Eigen::Matrix<double, 6, 1> at_last =
+      var_t > 1e-9 ? Eigen::Matrix<double, 6, 1>(mean_x - (cov / var_t) * mean_t) : mean_x;
+  const Eigen::Vector3d axis = at_last.head<3>();
+  if (!(axis.norm() > 0)) return last;
+  CupReading out = make_reading(axis.normalized(), at_last.tail<3>(), params);
+  out.frame_index = last.frame_index;
+  out.t_ms = last.t_ms;
+  return out;
 }
 
 }  // namespace

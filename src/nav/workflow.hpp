@@ -70,7 +70,7 @@ class Workflow {
   /// One frame in navigation; outside navigation the display has validity `none` and says why.
   NavigationDisplay navigate(const NavigationFrame& frame);
   /// navigation -> final_record with the last display, which must be current: its reading
-  /// averaged with the current readings before it while the cup was held still
+  /// fitted with the current readings before it while the cup was held still
   /// (NavigationParams::final_window_ms, final_still_deg).
   Result<FinalRecord> record_final();
   /// final_record -> navigation.

@@ -12,6 +12,9 @@ namespace tofnav::nav::writer {
 inline SessionSetup setup() {
   SessionSetup s;
   s.navigation.side = HipSide::right;
+  // The cup sweeps on every frame (below): the final record is the last reading itself, which
+  // the tests check exactly (the fit over a held cup: Workflow.FinalRecordIs...).
+  s.navigation.final_window_ms = 0;
   return s;
 }
 

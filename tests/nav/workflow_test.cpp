@@ -1,5 +1,8 @@
 #include "nav/workflow.hpp"
 
+#include <cmath>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 #include "nav/nav_fixtures.hpp"
@@ -59,10 +62,10 @@ TEST(Workflow, HappyPathThroughEveryPhase) {
   EXPECT_EQ(w.phase(), Phase::report);
 }
 
-// The final record averages the held cup: readings alternating 40 +- 0.3 deg of inclination
-// give 40 (the mean axis of symmetric tilts); a swing from 30 deg before the hold and readings
-// older than the window are left out.
-TEST(Workflow, FinalRecordIsTheMeanOfTheHeldCup) {
+// The final record fits the held cup: readings alternating 40 +- 0.3 deg of inclination give
+// 40 (symmetric tilts, no trend); a swing from 30 deg before the hold and readings older than
+// the window are left out; a cup drifting at a constant rate is read where it is now.
+TEST(Workflow, FinalRecordIsTheHeldCupFittedThroughTime) {
   Workflow w = at_registration();
   ASSERT_TRUE(w.register_pelvis(valid_registration()).ok());
   ASSERT_TRUE(w.start_navigation().ok());
@@ -81,11 +84,34 @@ TEST(Workflow, FinalRecordIsTheMeanOfTheHeldCup) {
   ASSERT_TRUE(last.is_current()) << last.reason;
   const Result<FinalRecord> f = w.record_final();
   ASSERT_TRUE(f.ok()) << f.error();
-  // 21 readings, 11 at 40.3 and 10 at 39.7: their mean axis is 40 + 0.3 / 21 deg within the
-  // small tilt's second-order error.
-  EXPECT_NEAR(degrees(f->reading.angles.radiographic_inclination), 40.0 + 0.3 / 21.0, 2e-3);
+  // 21 readings, alternating 39.7 / 40.3 and the last two high: the least-squares line through
+  // the angles themselves, at the last time (the axis fit agrees to second order).
+  std::vector<double> ts, ys;
+  for (int k = 0; k < 21; ++k) {
+    ts.push_back(33.3 * k);
+    ys.push_back(k == 20 || k % 2 ? 40.3 : 39.7);
+  }
+  double mt = 0, my = 0;
+  for (int k = 0; k < 21; ++k) mt += ts[k] / 21, my += ys[k] / 21;
+  double sty = 0, stt = 0;
+  for (int k = 0; k < 21; ++k)
+    sty += (ts[k] - mt) * (ys[k] - my), stt += (ts[k] - mt) * (ts[k] - mt);
+  const double line_at_last = my + sty / stt * (ts[20] - mt);
+  EXPECT_NEAR(degrees(f->reading.angles.radiographic_inclination), line_at_last, 2e-3);
+  EXPECT_LT(std::abs(line_at_last - 40.0), 0.1) << "the held cup, not the last frame's 40.3";
   EXPECT_NEAR(degrees(f->reading.angles.radiographic_anteversion), 15.0, 2e-3);
   EXPECT_EQ(f->reading.frame_index, last.reading->frame_index);
+
+  // A drift of 0.02 deg per frame over the last second: read at the last frame, not 0.3 deg
+  // behind it as a mean would be.
+  Workflow drift = at_registration();
+  ASSERT_TRUE(drift.register_pelvis(valid_registration()).ok());
+  ASSERT_TRUE(drift.start_navigation().ok());
+  for (int k = 0; k <= 30; ++k) {
+    drift.navigate(tracked_frame(
+        k, 33.3 * k, impactor_pose(radians(40 + 0.02 * k), radians(15), HipSide::right)));
+  }
+  EXPECT_NEAR(degrees(drift.record_final()->reading.angles.radiographic_inclination), 40.6, 2e-3);
   // A single current reading is recorded as it is.
   Workflow one = at_registration();
   ASSERT_TRUE(one.register_pelvis(valid_registration()).ok());
