@@ -185,6 +185,7 @@ std::optional<DetectionFound> Pipeline::track_instrument(
   // Worker mode: the tracker only tracks; a finished detection is its prediction here, when
   // there is no pose of its own to track from.
   hints.allow_detection = false;
+  job_submitted_ = false;
   std::optional<DetectionFound> found = worker_->take();
   const bool use_found = found && found->found && !instrument_was_tracking_;
   if (use_found) {
@@ -201,7 +202,7 @@ std::optional<DetectionFound> Pipeline::track_instrument(
     if (drf_ && r.reference_status == TrackStatus::tracking) {
       job.camera_to_reference = camera_to_reference;
     }
-    worker_->submit(std::move(job));
+    job_submitted_ = worker_->submit(std::move(job));
   }
   return found;
 }
@@ -312,13 +313,24 @@ void Pipeline::learn_background_worker(const camera::OrganizedCloud& cloud, cons
                                        bool weak_acquisition, bool reference,
                                        std::optional<DetectionFound>& found) {
   if (!background_) return;
+  if (found && !found->found && found->camera_to_reference) {
+    deferred_empty_ = std::move(found);
+    found.reset();
+  }
   const bool posed = r.instrument.status == TrackStatus::tracking ||
                      (r.instrument.status == TrackStatus::unverified && !weak_acquisition);
   if (posed && reference && reference_frames_++ % config_.background.learn_every == 0) {
-    learn_background(cloud, r, camera_to_reference, weak_acquisition);
+    learn_due_ = true;
   }
-  if (found && !found->found && found->camera_to_reference) {
-    background_->learn(found->cloud, rig_.depth, *found->camera_to_reference);
+  if (job_submitted_) return;  // this frame's heavy step was the job's mask
+  if (deferred_empty_) {
+    background_->learn(deferred_empty_->cloud, rig_.depth, *deferred_empty_->camera_to_reference);
+    deferred_empty_.reset();
+    return;
+  }
+  if (learn_due_ && posed && reference) {
+    learn_background(cloud, r, camera_to_reference, weak_acquisition);
+    learn_due_ = false;
   }
 }
 

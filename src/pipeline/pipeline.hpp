@@ -213,7 +213,9 @@ class Pipeline {
                         const Eigen::Isometry3d& camera_to_reference, bool weak_acquisition);
   /// Worker mode: a frame whose instrument is not known yet (its detection is pending) is not
   /// learnt, or a still instrument would be learnt as static scene before it is ever found;
-  /// a frame the worker found empty is learnt when its outcome arrives.
+  /// a frame the worker found empty is learnt when its outcome arrives. One heavy step per
+  /// frame beside the tracking (a detection job's mask, or one learnt frame: the found-empty
+  /// one first, then the cadence's), so no frame pays for two.
   void learn_background_worker(const camera::OrganizedCloud& cloud, const FrameResult& r,
                                const Eigen::Isometry3d& camera_to_reference, bool weak_acquisition,
                                bool reference, std::optional<DetectionFound>& found);
@@ -226,6 +228,9 @@ class Pipeline {
   std::unique_ptr<DetectionWorker> worker_;  ///< with PipelineConfig::detect_on_worker
   bool instrument_was_tracking_ = false;     ///< the previous frame's pose was `tracking`
   int reference_frames_ = 0;    ///< frames with the reference tracked (learning cadence)
+  bool job_submitted_ = false;  ///< worker mode: this frame handed a detection job over
+  bool learn_due_ = false;      ///< worker mode: the cadence's learning waits for a free frame
+  std::optional<DetectionFound> deferred_empty_;  ///< worker mode: found empty, to be learnt
   int detection_cooldown_ = 0;  ///< frames until detection from scratch may run again
   int failed_detections_ = 0;   ///< detections in a row that found nothing to track
   /// The last accepted instrument axis in the reference frame, and its time.
