@@ -237,7 +237,7 @@ TEST_F(IgtlSourceApp, NavigateOnTheStreamGivesTheFoldersResultsFrameByFrame) {
   const auto fa = json_lines(la), fb = json_lines(lb);
   ASSERT_EQ(fa.size(), 30u);
   expect_same_frames(
-      fa, fb, {"ms"},
+      fa, fb, {"ms", "stages_ms"},
       {"truth", "impactor_axis_error_deg", "impactor_position_error_mm", "impactor_visible"}, 1e-4);
 }
 

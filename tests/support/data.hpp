@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <string>
 
+#include <unistd.h>
+#include <string>
+
 #include <gtest/gtest.h>
 
 namespace tofnav::test {
@@ -23,7 +26,9 @@ inline std::filesystem::path data_file(const std::string& relative) {
 /// A fresh empty folder under the build tree for one test's output.
 inline std::filesystem::path scratch_dir(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  std::string tag = name;
+  // Outside a test (a suite's setup) the process's id keeps the parallel processes of ctest,
+  // one per test, out of each other's folders.
+  std::string tag = name + "." + std::to_string(::getpid());
   if (info) tag = std::string(info->test_suite_name()) + "." + info->name() + "." + name;
   const auto p = std::filesystem::path(TOFNAV_BINARY_DIR) / "test-scratch" / tag;
   std::filesystem::remove_all(p);
