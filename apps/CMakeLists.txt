@@ -12,7 +12,9 @@ add_custom_target(tofnav_version
   VERBATIM)
 
 file(GLOB TOFNAV_COMMAND_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/tofnav/commands/*.cpp")
-add_executable(tofnav tofnav/main.cpp tofnav/command.cpp ${TOFNAV_COMMAND_SOURCES})
+add_executable(tofnav tofnav/main.cpp tofnav/command.cpp tofnav/log.cpp tofnav/progress.cpp
+               tofnav/json_output.cpp
+               ${TOFNAV_COMMAND_SOURCES})
 target_include_directories(tofnav PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/tofnav"
                                           "${CMAKE_CURRENT_BINARY_DIR}/generated")
 set(TOFNAV_APP_LIBS CLI11::CLI11 spdlog::spdlog fmt::fmt nlohmann_json::nlohmann_json)

@@ -20,3 +20,12 @@ if(TOFNAV_NODE)
   set_tests_properties(apps.serve_browser_view PROPERTIES LABELS "browser;acceptance" TIMEOUT 600
                                                           RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endif()
+
+# The command line itself (logging, progress, --json, exit codes, inspect, session, install):
+# the real binary on a short simulated recording.
+tofnav_add_test(cli_tests
+  SOURCES cli_test.cpp
+  DEPS nlohmann_json::nlohmann_json
+  LABELS slow TIMEOUT 900)
+target_compile_definitions(cli_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
+add_dependencies(cli_tests tofnav)

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -29,6 +30,7 @@
 #include "command.hpp"
 #include "core/stats.hpp"
 #include "nav/gnuplot.hpp"
+#include "progress.hpp"
 #include "sensor/recording.hpp"
 
 namespace tofnav::app::calibrate_command {
@@ -37,15 +39,6 @@ namespace {
 using nlohmann::ordered_json;
 
 constexpr double kPi = 3.14159265358979323846;
-
-void progress(const char* what, int done, int total, std::chrono::steady_clock::time_point start) {
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const int width = 30, filled = total > 0 ? width * done / total : width;
-  std::fprintf(stderr, "\r%s [%.*s%*s] %d/%d, %.1f s", what, filled,
-               "##############################", width - filled, "", done, total, s);
-  if (done == total) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
-}
 
 template <class T>
 T take(Result<T> r) {
@@ -177,7 +170,7 @@ std::vector<calib::BoardView> detect_images(const std::vector<std::string>& imag
                                             const calib::DetectOptions& options, int& width,
                                             int& height, const char* what) {
   std::vector<calib::BoardView> views;
-  const auto start = std::chrono::steady_clock::now();
+  Progress bar(what, static_cast<int>(images.size()));
   for (std::size_t i = 0; i < images.size(); ++i) {
     const Image8 gray = take(calib::read_gray(images[i]));
     if (i == 0) width = gray.width, height = gray.height;
@@ -187,7 +180,7 @@ std::vector<calib::BoardView> detect_images(const std::vector<std::string>& imag
                          std::to_string(width) + "x" + std::to_string(height)};
     }
     views.push_back({images[i], calib::detect_board(gray, board, options)});
-    progress(what, static_cast<int>(i + 1), static_cast<int>(images.size()), start);
+    bar.update(static_cast<int>(i + 1));
   }
   return views;
 }
@@ -199,7 +192,7 @@ int run_intrinsics(const IntrinsicsCmd& o) {
   const auto r = take(calib::calibrate_intrinsics(views, board, w, h, o.flags.options()));
   print_intrinsics("camera", r);
   write_json(o.out, intrinsics_json(r, board));
-  std::fprintf(stderr, "calibrate intrinsics: wrote %s\n", o.out.c_str());
+  spdlog::info("calibrate intrinsics: wrote {}", o.out);
   return 0;
 }
 
@@ -251,7 +244,7 @@ int run_stereo(const StereoCmd& o) {
                     {"pairs", s.used},
                     {"pair_rms_px", s.view_rms_px}};
   write_json(o.out, j);
-  std::fprintf(stderr, "calibrate stereo: wrote %s\n", o.out.c_str());
+  spdlog::info("calibrate stereo: wrote {}", o.out);
   return 0;
 }
 
@@ -269,11 +262,11 @@ RecordingViews read_recording(const std::string& dir, const calib::Board* board,
   RecordingViews out;
   out.info = source->info();
   const int total = out.info.frame_count.value_or(0);
-  const auto start = std::chrono::steady_clock::now();
+  Progress bar("read + detect", total);
   int n = 0;
   while (auto f = source->next()) {
     if (!f->ok()) {
-      std::fprintf(stderr, "\ncalibrate: skipping a frame: %s\n", f->error().c_str());
+      spdlog::warn("calibrate: skipping a frame: {}", f->error());
       continue;
     }
     sensor::Frame frame = std::move(f->value());
@@ -293,7 +286,7 @@ RecordingViews read_recording(const std::string& dir, const calib::Board* board,
     frame.color = {};
     out.frames.push_back(std::move(frame));
     ++n;
-    progress("read + detect", n, std::max(total, n), start);
+    bar.update(n);
   }
   if (out.frames.empty()) throw CommandError{dir + ": no readable frames"};
   return out;
@@ -312,7 +305,7 @@ void plot_curve(const calib::DistanceCorrection& c, const std::string& png) {
       "set xlabel 'true radial distance (mm)'\nset ylabel 'measured - true (mm)'\n"
       "set grid\nplot 'curve.dat' with lines lw 2 title 'ToF distance error e(d)'\n";
   if (Status s = nav::plot_png(job, png); !s) throw CommandError{s.error()};
-  std::fprintf(stderr, "calibrate: wrote the error curve plot %s\n", png.c_str());
+  spdlog::info("calibrate: wrote the error curve plot {}", png);
 }
 
 // Prints the fit's residuals and error curve; its report JSON for the calibration file.
@@ -369,13 +362,14 @@ int run_distance(const DistanceCmd& o) {
     const std::string& dir = o.recordings[i];
     auto source = take(sensor::open_source(dir));
     if (i == 0 && o.rig.empty()) c.rig = source->info().rig;  // else the rig file's
-    const auto start = std::chrono::steady_clock::now();
+    std::unique_ptr<Progress> bar;                            // made when the total is known
     auto p = calib::distance_planes(
         *source, target, c.rig.depth, c.rig.depth_unit_mm,
-        [&](int done, int total) { progress(dir.c_str(), done, total, start); },
-        [](const std::string& m) {
-          std::fprintf(stderr, "\ncalibrate: skipping %s\n", m.c_str());
-        });
+        [&](int done, int total) {
+          if (!bar) bar = std::make_unique<Progress>(dir, total);
+          bar->update(done);
+        },
+        [](const std::string& m) { spdlog::warn("calibrate: skipping {}", m); });
     if (!p) throw CommandError{dir + ": " + p.error()};
     for (auto& v : *p) planes.push_back(std::move(v));
   }
@@ -388,7 +382,7 @@ int run_distance(const DistanceCmd& o) {
   ordered_json report = {{"distance", distance_report(fit)}};
   if (auto s = calib::save_rig_calibration(o.out, c, report.dump()); !s)
     throw CommandError{s.error()};
-  std::fprintf(stderr, "calibrate distance: wrote %s\n", o.out.c_str());
+  spdlog::info("calibrate distance: wrote {}", o.out);
   return 0;
 }
 
@@ -443,7 +437,7 @@ int run_rig(const RigCmd& o) {
   }
   if (auto s = calib::save_rig_calibration(o.out, c, report.dump()); !s)
     throw CommandError{s.error()};
-  std::fprintf(stderr, "calibrate rig: wrote %s\n", o.out.c_str());
+  spdlog::info("calibrate rig: wrote {}", o.out);
   return 0;
 }
 

@@ -10,6 +10,7 @@
 #include <memory>
 #include <string>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -31,7 +32,7 @@ struct Options {
   int frames = 560;
   bool color = false;
   int supersampling = 3;
-  bool json = false;
+  JsonOutput json;
   bool serve = false;
   int http_port = 8080, igtl_port = 18944;
 };
@@ -59,8 +60,7 @@ int serve_demo(const Options& o, const fs::path& recording) {
     ro.generator = "tofnav demo";
     auto recorded = sim::make_recording_source(std::move(*source), recording, ro);
     if (!recorded) throw CommandError{recorded.error()};
-    std::fprintf(stderr, "demo: simulating %s into %s first\n", req.scene.c_str(),
-                 recording.string().c_str());
+    spdlog::info("demo: simulating {} into {} first", req.scene, recording.string());
     while (auto frame = (*recorded)->next()) {
       if (!*frame) throw CommandError{frame->error()};
     }
@@ -77,10 +77,10 @@ int serve_demo(const Options& o, const fs::path& recording) {
   so.loop = true;
   so.http_port = o.http_port;
   so.igtl_port = o.igtl_port;
-  std::fprintf(stderr,
-               "demo: serving %s in a loop; open the browser view at the URL below, connect 3D "
-               "Slicer's OpenIGTLinkIF to the OpenIGTLink port; Ctrl-C to stop\n",
-               recording.string().c_str());
+  spdlog::info(
+      "demo: serving {} in a loop; open the browser view at the URL below, connect 3D "
+      "Slicer's OpenIGTLinkIF to the OpenIGTLink port; Ctrl-C to stop",
+      recording.string());
   return run_serve(so);
 }
 
@@ -101,11 +101,11 @@ int run(const Options& o) {
   const std::string& text = (*source)->metadata_json();
   const nlohmann::json metadata =
       text.empty() ? nlohmann::json::object() : nlohmann::json::parse(text);
-  std::fprintf(stderr,
-               "demo: simulating %s (%d frames, %s, %dx%d supersampling%s) into %s and "
-               "navigating it (tool check, pivot, landmarks, cup)\n",
-               req.scene.c_str(), req.frames, req.preset.c_str(), req.supersampling,
-               req.supersampling, req.color ? ", colour" : "", recording.string().c_str());
+  spdlog::info(
+      "demo: simulating {} ({} frames, {}, {}x{} supersampling{}) into {} and navigating it "
+      "(tool check, pivot, landmarks, cup)",
+      req.scene, req.frames, req.preset, req.supersampling, req.supersampling,
+      req.color ? ", colour" : "", recording.string());
   sim::RecordOptions ro;
   ro.overwrite = true;
   ro.generator = "tofnav demo";
@@ -119,9 +119,10 @@ int run(const Options& o) {
   nav.session = session.string();
   nav.report = (out / "report").string();
   nav.json = o.json;
+  nav.json_writer = std::make_shared<JsonWriter>(nav.json);
   nav.quiet = true;
   const int rc = run_navigate(nav, **recorded, metadata);
-  std::fprintf(stderr, "demo: done in %.0f s\n",
+  spdlog::info("demo: done in {:.0f} s",
                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return rc;
 }
@@ -143,7 +144,7 @@ const bool registered = register_command(
            ->check(CLI::Range(1, 8));
        cmd.add_flag("--color", o->color,
                     "Also render the colour camera (the DRF's second cue; +40 % simulation time)");
-       cmd.add_flag("--json", o->json, "Print the final summary as one JSON object");
+       add_json_options(cmd, o->json, "the final summary as one object");
        cmd.add_flag("--serve", o->serve,
                     "Serve the demo's recording live in a loop (tofnav serve): browser view and "
                     "OpenIGTLink; simulated first if absent");

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -112,7 +113,7 @@ int run(const Options& opt) {
       mesh = io::read_mesh(file);
     }
     if (!mesh) {
-      std::fprintf(stderr, "tofnav inspect: %s\n", mesh.error().c_str());
+      spdlog::error("tofnav inspect: {}", mesh.error());
       ++failed;
       continue;
     }

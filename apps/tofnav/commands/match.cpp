@@ -15,6 +15,7 @@
 
 #include "command.hpp"
 #include "io/mesh_io.hpp"
+#include "json_output.hpp"
 #include "pose/cloud_match.hpp"
 
 namespace tofnav::app::match_command {
@@ -22,7 +23,7 @@ namespace {
 
 struct Options {
   std::string model, scene, truth, model_unit = "auto", scene_unit = "auto";
-  bool json = false;
+  JsonOutput json;
   double inlier_mm = 2.0;
   int iterations = 0;
   std::uint64_t seed = 7;
@@ -166,9 +167,9 @@ int run(const Options& o) {
                   {"translation_mm", (pose.translation() - truth_mm.translation()).norm()},
                   {"centre_mm", (pose * m.model.centre - truth_mm * m.model.centre).norm()}};
   }
-  if (o.json) {
-    std::printf("%s\n", j.dump(2).c_str());
-    return 0;
+  if (o.json.enabled()) {
+    JsonWriter(o.json).write(j.dump(2));
+    if (o.json.to_stdout) return 0;
   }
   std::printf("model_to_scene (scene units):\n");
   for (int r = 0; r < 4; ++r) {
@@ -196,7 +197,7 @@ const bool registered = register_command(
        auto o = std::make_shared<Options>();
        cmd.add_option("MODEL", o->model, "Model mesh or cloud (PLY, PCD, STL, VTK)")->required();
        cmd.add_option("SCENE", o->scene, "Scene cloud or mesh (PLY, PCD, ...)")->required();
-       cmd.add_flag("--json", o->json, "Print the result as JSON");
+       add_json_options(cmd, o->json, "the result as one object");
        cmd.add_option("--truth", o->truth,
                       "True model-to-scene pose: \"identity\", 16 numbers row-major, or a file");
        cmd.add_option("--model-unit", o->model_unit, "auto, mm or m (auto: m when < 20 across)");

@@ -1,4 +1,4 @@
-// tofnav navigate DIR [--session FILE.db] [--side right|left] [--json] [--resume]
+// tofnav navigate DIR [--session FILE.db] [--side right|left] [--json | --json-out F] [--resume]
 // The whole hip-navigation workflow on a recording: tool check (pointer pivot), landmark
 // digitisation, cup angles per frame with status and age, final record, report; every step
 // journaled in the session database as it happens (kill -9 safe, --resume continues).
@@ -13,15 +13,18 @@
 #include <memory>
 #include <mutex>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "commands/frame_log.hpp"
 #include "commands/params_option.hpp"
 #include "commands/tool_setup.hpp"
 #include "pipeline/frame_loop.hpp"
 #include "pipeline/navigation_run.hpp"
 #include "pipeline/pipeline.hpp"
+#include "progress.hpp"
 
 namespace tofnav::app {
 namespace navigate_command {
@@ -210,20 +213,19 @@ NavigationSetup prepare_navigation(const NavigateOptions& o, const sensor::Sourc
   auto nav_run = pipeline::NavigationRun::start(run);
   if (!nav_run) throw CommandError{nav_run.error()};
   if (nav_run->session().resume_point().resumed) {
-    std::fprintf(stderr, "navigate: resumed session %lld of %s in phase %s\n",
-                 static_cast<long long>(nav_run->session().id()), session.string().c_str(),
-                 std::string(nav::to_string(nav_run->session().phase())).c_str());
+    spdlog::info("navigate: resumed session {} of {} in phase {}", nav_run->session().id(),
+                 session.string(), nav::to_string(nav_run->session().phase()));
   }
   return NavigationSetup{std::move(*pipe), std::move(*nav_run), session, report, side};
 }
 
 void print_navigation_frame(const NavigateOptions& o, const pipeline::NavigationFrameReport& f) {
-  if (o.json) {
-    std::printf("%s\n", navigation_frame_json(f).dump().c_str());
-  } else {
+  if (o.json_writer && o.json_writer->enabled())
+    o.json_writer->write(navigation_frame_json(f).dump());
+  if (!o.json.to_stdout) {
     navigate_command::print_frame_text(f);
+    std::fflush(stdout);
   }
-  std::fflush(stdout);
 }
 
 int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
@@ -239,7 +241,7 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
   std::mutex errors_mutex;
   std::vector<std::pair<int, std::string>> errors;
   const auto start = std::chrono::steady_clock::now();
-  const int total = source.info().frame_count.value_or(0);
+  Progress progress("navigate", source.info().frame_count.value_or(0));
   pipeline::LoopOptions loop;  // a replay: every frame, in order
   pipeline::run_frame_loop(
       source,
@@ -250,23 +252,19 @@ int run_navigate(const NavigateOptions& o, sensor::FrameSource& source,
           errors.clear();
         }
         const pipeline::FrameResult r = pipe.process(frame);
+        log_frame_stages(r);
         nav_run.consume(r);
-        if (o.quiet && total > 0 && (r.index % 20 == 0 || r.index + 1 == total)) {
-          const double s =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          std::fprintf(stderr, "\rnavigate %d/%d frames, %.1f s, phase %s        ", r.index + 1,
-                       total, s, std::string(nav::to_string(nav_run.session().phase())).c_str());
-        }
+        progress.update(r.index + 1,
+                        "phase " + std::string(nav::to_string(nav_run.session().phase())));
       },
       [&](int index, const std::string& message) {
-        std::fprintf(stderr, "navigate: %s\n", message.c_str());
+        spdlog::warn("navigate: {}", message);
         std::lock_guard lock(errors_mutex);
         errors.emplace_back(index, message);
       },
       loop, nav_run.stop_flag());
   // The errors of the last frames, after which no frame came to flush them.
   for (const auto& [index, e] : errors) nav_run.frame_error(index, e);
-  if (o.quiet) std::fprintf(stderr, "\n");
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   print_navigation_summary(o, setup, seconds, json());
@@ -309,11 +307,8 @@ void print_navigation_summary(const NavigateOptions& o, NavigationSetup& setup, 
   if (extra.is_object()) {
     for (const auto& [key, value] : extra.items()) out[key] = value;
   }
-  if (o.json) {
-    std::printf("%s\n", out.dump().c_str());
-    std::fflush(stdout);
-    return;
-  }
+  if (o.json_writer && o.json_writer->enabled()) o.json_writer->write(out.dump());
+  if (o.json.to_stdout) return;
   std::printf("\nfinal cup (%s hip): radiographic inclination %.2f deg, anteversion %.2f deg\n",
               side.c_str(), nav::degrees(a.radiographic_inclination),
               nav::degrees(a.radiographic_anteversion));
@@ -377,10 +372,13 @@ const bool registered = register_command(
                       "Rig calibration JSON (tofnav calibrate rig/distance): replaces the "
                       "recording's rig and corrects every depth frame");
        add_params_option(cmd, o->params);
-       cmd.add_flag("--json", o->json,
-                    "One JSON object per frame; the last line is the final summary object");
+       add_json_options(cmd, o->json,
+                        "one object per frame; the last line is the final summary object");
        cmd.add_flag("--resume", o->resume, "Continue the journal's unfinished session");
-       return [o] { return run_navigate(*o); };
+       return [o] {
+         o->json_writer = std::make_shared<JsonWriter>(o->json);
+         return run_navigate(*o);
+       };
      }});
 
 }  // namespace

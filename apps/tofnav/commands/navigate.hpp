@@ -2,6 +2,7 @@
 // `tofnav navigate` as a function, so that `tofnav demo` runs exactly the same workflow.
 
 #include <cstdio>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -9,6 +10,8 @@
 #include <filesystem>
 
 #include <nlohmann/json_fwd.hpp>
+
+#include "json_output.hpp"
 
 #include "nav/cup_angles.hpp"
 #include "pipeline/navigation_run.hpp"
@@ -34,7 +37,8 @@ struct NavigateOptions {
   std::string model;        ///< impactor mesh; default the recording's / built-in
   std::string calibration;  ///< rig calibration JSON (`tofnav calibrate`): rig + depth correction
   std::string params;       ///< instrument tracker parameters JSON (`tofnav params`)
-  bool json = false;
+  JsonOutput json;          ///< --json (stdout) / --json-out FILE: per-frame objects, summary last
+  std::shared_ptr<JsonWriter> json_writer;  ///< opened from `json` before the run
   bool resume = false;
   bool quiet = false;  ///< no per-frame lines (demo)
 };
@@ -60,7 +64,7 @@ struct NavigationSetup {
 };
 NavigationSetup prepare_navigation(const NavigateOptions& options, const sensor::SourceInfo& info,
                                    const nlohmann::json& metadata, bool detect_on_worker);
-/// One frame's line: JSON (`options.json`) or text.
+/// One frame's line: JSON (`options.json_writer`) and/or text (stdout, unless --json).
 void print_navigation_frame(const NavigateOptions& options,
                             const pipeline::NavigationFrameReport& frame);
 /// Finishes the run (final record, report) and prints the summary; `extra` fields (an object)

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <thread>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -186,8 +187,8 @@ void announce(const Servers& servers) {
       "%s\n",
       json{{"igtl", servers.igtl->address()}, {"http", servers.http->url()}}.dump().c_str());
   std::fflush(stdout);
-  std::fprintf(stderr, "serve: browser view %s, OpenIGTLink %s\n", servers.http->url().c_str(),
-               servers.igtl->address().c_str());
+  spdlog::info("serve: browser view {}, OpenIGTLink {}", servers.http->url(),
+               servers.igtl->address());
 }
 
 /// The source through the pipeline and the workflow until it ends or `stop` is set; each
@@ -210,7 +211,7 @@ void replay(const ServeOptions& o, NavigationSetup& setup, pipeline::PacedSource
         if (setup.run.error()) stop.store(true);
       },
       [&](int index, const std::string& message) {
-        std::fprintf(stderr, "serve: %s\n", message.c_str());
+        spdlog::warn("serve: {}", message);
         std::lock_guard lock(errors_mutex);
         errors.emplace_back(index, message);
       },
@@ -287,10 +288,13 @@ const bool registered = register_command(
        cmd.add_option("--image-every", o->image_every,
                       "Send every n-th frame's image to the browser view (0 = none)")
            ->capture_default_str();
-       cmd.add_flag("--json", o->nav.json, "One JSON object per frame; the last line the summary");
+       add_json_options(cmd, o->nav.json, "one object per frame; the last line the summary");
        cmd.add_flag("--resume", o->nav.resume, "Continue the journal's unfinished session");
        add_params_option(cmd, o->nav.params);
-       return [o] { return run_serve(*o); };
+       return [o] {
+         o->nav.json_writer = std::make_shared<JsonWriter>(o->nav.json);
+         return run_serve(*o);
+       };
      }});
 
 }  // namespace
@@ -346,7 +350,7 @@ int run_serve(const ServeOptions& o) {
   watchdog.join();
 
   const json extra = serve_summary(servers, live);
-  std::fprintf(stderr, "serve: %s\n", extra["serve"].dump().c_str());
+  spdlog::info("serve: {}", extra["serve"].dump());
   print_navigation_summary(o.nav, setup,
                            std::chrono::duration<double>(clock::now() - start).count(), extra);
   return 0;

@@ -7,9 +7,11 @@
 #include <memory>
 #include <string>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 
 #include "command.hpp"
+#include "progress.hpp"
 #include "sim/record.hpp"
 #include "sim/simulator.hpp"
 
@@ -32,15 +34,6 @@ struct Options {
   std::string data_dir;
   std::string out;
 };
-
-void progress_bar(int done, int total, std::chrono::steady_clock::time_point start) {
-  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const int width = 30, filled = total > 0 ? width * done / total : width;
-  std::fprintf(stderr, "\rsimulate [%.*s%*s] %d/%d frames, %.1f s", filled,
-               "##############################", width - filled, "", done, total, s);
-  if (done == total) std::fprintf(stderr, "\n");
-  std::fflush(stderr);
-}
 
 int run(const Options& o) {
   if (o.scenario.empty() == o.scene.empty()) {
@@ -80,11 +73,14 @@ int run(const Options& o) {
   }
   sim::RecordOptions ro;
   ro.overwrite = o.overwrite;
-  const auto start = std::chrono::steady_clock::now();
-  ro.progress = [start](int done, int total) { progress_bar(done, total, start); };
+  std::shared_ptr<Progress> bar;  // made when the total is known
+  ro.progress = [&bar](int done, int total) {
+    if (!bar) bar = std::make_shared<Progress>("simulate", total);
+    bar->update(done);
+  };
   if (auto s = sim::record_simulation(*source, o.out, ro); !s) throw CommandError{s.error()};
-  std::fprintf(stderr, "simulate: wrote %s (%s)\n", o.out.c_str(),
-               source->info().description.c_str());
+  bar.reset();
+  spdlog::info("simulate: wrote {} ({})", o.out, source->info().description);
   return 0;
 }
 

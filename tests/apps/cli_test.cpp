@@ -1,0 +1,162 @@
+// The `tofnav` command line as a user meets it, through the real binary on a short simulated
+// recording (40 frames of the thr scene, made once for the suite): the logger's levels (-q,
+// -v, --log-file), progress lines when piped, the one --json convention, exit codes.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "support/command.hpp"
+#include "support/data.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using tofnav::test::run_command;
+
+const std::string kExe = TOFNAV_EXE;
+constexpr int kFrames = 40;
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+class Cli : public testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = tofnav::test::scratch_dir("cli-" + std::to_string(::getpid()));
+    rec_ = dir_ / "rec";
+    const auto r =
+        run_command(kExe + " simulate --scene thr --frames " + std::to_string(kFrames) +
+                    " --supersampling 1 --no-color --overwrite -o " + rec_.string() + " 2>&1");
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+  }
+  /// `tofnav ARGS` with stdout to a file, stderr captured (a pipe, not a terminal).
+  static tofnav::test::CommandRun run_stderr(const std::string& args, const std::string& out) {
+    return run_command(kExe + " " + args + " 2>&1 >" + (dir_ / out).string());
+  }
+  static fs::path dir_, rec_;
+};
+fs::path Cli::dir_, Cli::rec_;
+
+int count_matching(const std::vector<std::string>& lines, const std::regex& re) {
+  int n = 0;
+  for (const auto& l : lines) n += std::regex_search(l, re) ? 1 : 0;
+  return n;
+}
+
+TEST_F(Cli, APipedNavigateWritesOneProgressLinePerTenPercentAndNoCarriageReturn) {
+  const auto r =
+      run_stderr("navigate " + rec_.string() + " --session " + (dir_ / "progress.db").string(),
+                 "progress.out");
+  EXPECT_EQ(r.out.find('\r'), std::string::npos) << r.out;
+  const auto lines = lines_of(r.out);
+  const std::regex progress(R"(^navigate (\d+)/40 \((\d+) %\))");
+  EXPECT_EQ(count_matching(lines, progress), 10) << r.out;
+  std::smatch m;
+  std::vector<int> percents;
+  for (const auto& l : lines)
+    if (std::regex_search(l, m, progress)) percents.push_back(std::stoi(m[2]));
+  for (std::size_t k = 0; k < percents.size(); ++k)
+    EXPECT_EQ(percents[k], 10 * static_cast<int>(k + 1)) << r.out;
+}
+
+TEST_F(Cli, QuietPrintsNothingButTheErrorOnStderr) {
+  // 40 frames end in the tool check: the workflow's error is the one thing -q shows.
+  const auto r = run_stderr(
+      "-q navigate " + rec_.string() + " --json --session " + (dir_ / "quiet.db").string(),
+      "quiet.out");
+  EXPECT_EQ(r.exit_code, 1);
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 1u) << r.out;
+  EXPECT_EQ(lines[0].rfind("tofnav navigate: the stream ended in phase tool_check", 0), 0u)
+      << lines[0];
+  // The results still go to stdout: a JSON object per frame.
+  EXPECT_EQ(lines_of(read_file(dir_ / "quiet.out")).size(), static_cast<std::size_t>(kFrames));
+}
+
+TEST_F(Cli, VerbosePrintsEveryFramesStages) {
+  const auto r = run_stderr("-v track " + rec_.string(), "verbose.out");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  const auto lines = lines_of(r.out);
+  const std::regex stage(
+      R"(^frame \d+ .*reference (tracking|lost|unverified).*impactor .*stages cloud)");
+  EXPECT_EQ(count_matching(lines, stage), kFrames) << r.out;
+  // Without -v none.
+  const auto plain = run_stderr("track " + rec_.string(), "plain.out");
+  EXPECT_EQ(count_matching(lines_of(plain.out), stage), 0) << plain.out;
+}
+
+TEST_F(Cli, TheLogFileHoldsTimedLevelledLinesEvenWithQuiet) {
+  const fs::path log = dir_ / "quiet.log";
+  const auto r = run_stderr("-q --log-file " + log.string() + " track " + rec_.string(), "log.out");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.out, "");
+  const auto lines = lines_of(read_file(log));
+  const std::regex info(
+      R"(^\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d{3} \[info\] track: 40 frames \(0 damaged\))");
+  EXPECT_EQ(count_matching(lines, info), 1) << read_file(log);
+  EXPECT_EQ(count_matching(lines, std::regex(R"(\[info\] track \d+/40 )")), 10);
+  // A folder is no log file.
+  const auto bad =
+      run_command(kExe + " --log-file " + dir_.string() + " track " + rec_.string() + " 2>&1");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.out.find("--log-file"), std::string::npos) << bad.out;
+}
+
+TEST_F(Cli, JsonPrintsToStdoutJsonOutWritesAndTheOldTrackSpellingStillWrites) {
+  const fs::path out = dir_ / "track.jsonl", legacy = dir_ / "legacy.jsonl";
+  const auto printed = run_command(kExe + " -q track " + rec_.string() + " --json");
+  ASSERT_EQ(printed.exit_code, 0);
+  const auto lines = lines_of(printed.out);
+  ASSERT_EQ(lines.size(), static_cast<std::size_t>(kFrames));
+  for (const auto& l : lines) EXPECT_TRUE(nlohmann::json::parse(l).contains("impactor_to_camera"));
+  ASSERT_EQ(run_command(kExe + " -q track " + rec_.string() + " --json-out " + out.string()).out,
+            "");
+  // The deprecated `--json FILE`, before and after DIR.
+  ASSERT_EQ(run_command(kExe + " -q track --json " + legacy.string() + " " + rec_.string()).out,
+            "");
+  // The same frames, statuses and poses (the times differ run to run).
+  const auto same_frames = [&](const fs::path& file) {
+    const auto written = lines_of(read_file(file));
+    ASSERT_EQ(written.size(), lines.size()) << file;
+    for (std::size_t k = 0; k < lines.size(); ++k) {
+      const auto a = nlohmann::json::parse(lines[k]), b = nlohmann::json::parse(written[k]);
+      for (const char* key : {"index", "status", "reference_status", "reference_to_camera"})
+        EXPECT_EQ(a[key], b[key]) << file << " line " << k << " " << key;
+    }
+  };
+  same_frames(out);
+  same_frames(legacy);
+  const auto help = run_command(kExe + " track --help");
+  EXPECT_NE(help.out.find("deprecated: --json FILE"), std::string::npos) << help.out;
+}
+
+TEST(CliExitCodes, UsageAndInputErrorsAreOneAndTheHelpSaysSo) {
+  const auto help = run_command(kExe + " --help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("Exit codes: 0 success; 1 usage or input error"), std::string::npos);
+  EXPECT_NE(help.out.find("2 internal error"), std::string::npos);
+  EXPECT_EQ(run_command(kExe + " track --no-such-option x 2>/dev/null").exit_code, 1);
+  EXPECT_EQ(run_command(kExe + " 2>/dev/null").exit_code, 1);
+  const auto missing = run_command(kExe + " track /no/such/recording 2>&1");
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_NE(missing.out.find("/no/such/recording"), std::string::npos) << missing.out;
+}
+
+}  // namespace
