@@ -3,6 +3,7 @@
 // -v, --log-file), progress lines when piped, the one --json convention, exit codes.
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -157,6 +158,53 @@ TEST(CliExitCodes, UsageAndInputErrorsAreOneAndTheHelpSaysSo) {
   const auto missing = run_command(kExe + " track /no/such/recording 2>&1");
   EXPECT_EQ(missing.exit_code, 1);
   EXPECT_NE(missing.out.find("/no/such/recording"), std::string::npos) << missing.out;
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Cli, InspectTellsWhatARecordingHoldsAndNamesItsDamagedFrames) {
+  // A copy with one depth frame cut short.
+  const fs::path damaged = dir_ / "damaged";
+  fs::remove_all(damaged);
+  fs::copy(rec_, damaged, fs::copy_options::recursive);
+  const fs::path cut = damaged / "depth" / "000007.png";
+  ASSERT_TRUE(fs::exists(cut));
+  fs::resize_file(cut, 100);
+
+  const auto r = run_command(kExe + " -q inspect --json " + rec_.string() + " " + damaged.string());
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const auto lines = lines_of(r.out);
+  ASSERT_EQ(lines.size(), 2u) << r.out;
+  const auto clean = nlohmann::json::parse(lines[0]), bad = nlohmann::json::parse(lines[1]);
+  EXPECT_EQ(clean["cameras"]["depth"]["width"], 640);  // azure-nfov, the thr scene's preset
+  EXPECT_EQ(clean["cameras"]["depth"]["height"], 576);
+  EXPECT_EQ(clean["frames"]["read"], kFrames);
+  EXPECT_EQ(clean["frames"]["damaged"], 0);
+  EXPECT_NEAR(clean["time_span_ms"]["span"].get<double>(), (kFrames - 1) * 1000.0 / 30, 1e-6);
+  EXPECT_TRUE(clean["ground_truth"]["present"].get<bool>());
+  EXPECT_NE(std::find(clean["ground_truth"]["objects"].begin(),
+                      clean["ground_truth"]["objects"].end(), "impactor"),
+            clean["ground_truth"]["objects"].end());
+  // The scene lies between the impactor (about 0.5 m) and the floor and walls (under 4 m).
+  const auto& depth = clean["depth"];
+  EXPECT_GT(depth["valid_share"].get<double>(), 0.3);
+  EXPECT_LE(depth["min_mm"].get<double>(), depth["median_mm"].get<double>());
+  EXPECT_LE(depth["median_mm"].get<double>(), depth["max_mm"].get<double>());
+  EXPECT_GT(depth["median_mm"].get<double>(), 300);
+  EXPECT_LT(depth["max_mm"].get<double>(), 4000);
+  EXPECT_EQ(bad["frames"]["read"], kFrames - 1);
+  ASSERT_EQ(bad["frames"]["damaged"], 1);
+  EXPECT_NE(bad["damaged_frames"][0]["problem"].get<std::string>().find("000007.png"),
+            std::string::npos)
+      << bad["damaged_frames"];
+
+  const auto text = run_command(kExe + " -q inspect " + damaged.string());
+  EXPECT_NE(text.out.find("frames: 40 listed, 39 read, 1 damaged"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("ground truth: yes"), std::string::npos) << text.out;
+  const auto missing = run_command(kExe + " inspect " + (dir_ / "none").string() + " 2>&1");
+  EXPECT_EQ(missing.exit_code, 1) << missing.out;
 }
 
 }  // namespace

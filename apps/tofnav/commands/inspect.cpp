@@ -1,5 +1,6 @@
-// tofnav inspect FILE...: what each mesh / cloud file holds (counts, NaN points, bounding box,
-// centroid), as text or one JSON object per line with --json.
+// tofnav inspect FILE|DIR...: what each mesh / cloud file holds (counts, NaN points, bounding
+// box, centroid) and each recording folder (inspect_recording.hpp), as text or one JSON object
+// per line with --json (stdout) / --json-out FILE.
 #include <cctype>
 #include <cstdio>
 #include <memory>
@@ -11,15 +12,17 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "commands/inspect_recording.hpp"
 #include "io/mesh_io.hpp"
 #include "io/mesh_summary.hpp"
+#include "json_output.hpp"
 
 namespace tofnav::app::inspect_command {
 namespace {
 
 struct Options {
   std::vector<std::string> files;
-  bool json = false;
+  JsonOutput json;
 };
 
 std::string extension_of(const std::string& file) {
@@ -95,35 +98,54 @@ nlohmann::json to_json(const std::string& file, const std::string& format, const
   return j;
 }
 
+/// One mesh or cloud file: its summary printed or written as JSON; false when unreadable.
+bool inspect_mesh(const std::string& file, const Options& opt, JsonWriter& json) {
+  const std::string format = extension_of(file);
+  Result<geometry::Mesh> mesh = fail("");
+  std::unique_ptr<io::PcdInfo> pcd;
+  if (format == "pcd") {
+    auto cloud = io::read_pcd_cloud(file);
+    if (cloud) {
+      pcd = std::make_unique<io::PcdInfo>(cloud->info);
+      mesh = std::move(cloud->mesh);
+    } else {
+      mesh = cloud.take_error();
+    }
+  } else {
+    mesh = io::read_mesh(file);
+  }
+  if (!mesh) {
+    spdlog::error("tofnav inspect: {}", mesh.error());
+    return false;
+  }
+  const io::MeshSummary s = io::summarize(*mesh);
+  if (json.enabled()) json.write(to_json(file, format, s, pcd.get()).dump());
+  if (!opt.json.to_stdout) print_text(file, format, s, pcd.get());
+  std::fflush(stdout);
+  return true;
+}
+
+/// A recording folder (or a plain PNG folder); false when it cannot be opened.
+bool inspect_folder(const std::string& dir, const Options& opt, JsonWriter& json) {
+  try {
+    const nlohmann::ordered_json summary = inspect_recording(dir);
+    if (json.enabled()) json.write(summary.dump());
+    if (!opt.json.to_stdout) print_recording_text(summary);
+    std::fflush(stdout);
+    return true;
+  } catch (const CommandError& e) {
+    spdlog::error("tofnav inspect: {}", e.message);
+    return false;
+  }
+}
+
 int run(const Options& opt) {
+  JsonWriter json(opt.json);
   int failed = 0;
   for (const auto& file : opt.files) {
-    const std::string format = extension_of(file);
-    Result<geometry::Mesh> mesh = fail("");
-    std::unique_ptr<io::PcdInfo> pcd;
-    if (format == "pcd") {
-      auto cloud = io::read_pcd_cloud(file);
-      if (cloud) {
-        pcd = std::make_unique<io::PcdInfo>(cloud->info);
-        mesh = std::move(cloud->mesh);
-      } else {
-        mesh = cloud.take_error();
-      }
-    } else {
-      mesh = io::read_mesh(file);
-    }
-    if (!mesh) {
-      spdlog::error("tofnav inspect: {}", mesh.error());
-      ++failed;
-      continue;
-    }
-    const io::MeshSummary s = io::summarize(*mesh);
-    if (opt.json) {
-      std::printf("%s\n", to_json(file, format, s, pcd.get()).dump().c_str());
-    } else {
-      print_text(file, format, s, pcd.get());
-    }
-    std::fflush(stdout);
+    const bool ok = std::filesystem::is_directory(file) ? inspect_folder(file, opt, json)
+                                                        : inspect_mesh(file, opt, json);
+    failed += ok ? 0 : 1;
   }
   if (failed > 0)
     throw CommandError{std::to_string(failed) + " of " + std::to_string(opt.files.size()) +
@@ -132,11 +154,15 @@ int run(const Options& opt) {
 }
 
 const bool registered = register_command(
-    {"inspect", "Print counts, NaN points, bounding box and centroid of mesh / cloud files", 90,
-     [](CLI::App& cmd) {
+    {"inspect",
+     "What mesh / cloud files hold (counts, NaN points, bounding box, centroid) and what "
+     "recordings hold (cameras, frames, damaged frames, time span, ground truth, depth)",
+     90, [](CLI::App& cmd) {
        auto opt = std::make_shared<Options>();
-       cmd.add_option("FILE", opt->files, "Mesh or cloud files (.ply .stl .vtk .pcd)")->required();
-       cmd.add_flag("--json", opt->json, "One JSON object per file and line");
+       cmd.add_option("FILE", opt->files,
+                      "Mesh or cloud files (.ply .stl .vtk .pcd) or recording folders")
+           ->required();
+       add_json_options(cmd, opt->json, "one object per file or recording and line");
        return [opt] { return run(*opt); };
      }});
 
