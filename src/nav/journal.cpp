@@ -440,11 +440,15 @@ Result<std::int64_t> Journal::append_measurement(std::int64_t session, const Mea
   return seq;
 }
 
-Status Journal::finish_session(std::int64_t session) {
+std::string journal_utc_now() {
+  return utc_now();
+}
+
+Status Journal::finish_session(std::int64_t session, const std::string& finished_utc) {
   if (mode_ != Mode::write) return fail(where("opened for reading only"));
   Statement s(db_, "UPDATE sessions SET finished_utc = ? WHERE id = ?");
   if (s.prepare_rc() != SQLITE_OK) return fail(where(describe(db_, s.prepare_rc())));
-  s.bind(1, utc_now());
+  s.bind(1, finished_utc);
   s.bind(2, session);
   const int rc = s.step();
   if (rc != SQLITE_DONE) return fail(where("finishing the session: " + describe(db_, rc)));

@@ -78,6 +78,9 @@ struct SessionRecord {
   std::vector<MeasurementRow> measurements;  ///< in seq order
 };
 
+/// Now as the journal writes times: ISO 8601 UTC with milliseconds ("2026-12-24T07:30:00.123Z").
+std::string journal_utc_now();
+
 class Journal {
  public:
   enum class Mode {
@@ -100,7 +103,8 @@ class Journal {
   /// Both return the acknowledged sequence number.
   Result<std::int64_t> append_event(std::int64_t session, const EventRow& row);
   Result<std::int64_t> append_measurement(std::int64_t session, const MeasurementRow& row);
-  Status finish_session(std::int64_t session);
+  /// Marks the session finished at `finished_utc` (ISO 8601, UTC; default now).
+  Status finish_session(std::int64_t session, const std::string& finished_utc = journal_utc_now());
   Result<SessionRecord> read_session(std::int64_t session) const;
 
  private:

@@ -7,6 +7,9 @@
 #include <map>
 #include <optional>
 #include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "nav/journal_codec.hpp"
 #include "nav/run_process.hpp"
@@ -175,6 +178,7 @@ std::string status_colour(const std::string& status) {
 /// Which series the plot data holds.
 struct PlotSeries {
   bool current = false, other = false, truth = false, final = false;
+  double span_s = 0;  ///< time of the last measurement after the first: every time axis's end
 };
 
 /// The plots' data files in `data` (fixed names).
@@ -211,8 +215,10 @@ Result<PlotSeries> write_plot_data(const SessionRecord& rec, const Summary& s,
     if (Status st = write_text(data / name, "# t_s ri_deg ra_deg\n" + text); !st)
       return st.take_error();
   }
+  const double span_s =
+      rec.measurements.empty() ? 0.0 : (rec.measurements.back().t_ms - t0) / 1000.0;
   return PlotSeries{!current.str().empty(), !other.str().empty(), !truth.str().empty(),
-                    s.final_reading.has_value()};
+                    s.final_reading.has_value(), span_s};
 }
 
 /// The gnuplot script of the three plots over the data files of write_plot_data.
@@ -226,6 +232,9 @@ std::string plot_script(const PlotSeries& has, const NavigationParams& nav) {
   // gnuplot runs in `dir`: every path in the script is a fixed relative name, so nothing from
   // the folder's name (which comes from the recording's) is ever parsed as gnuplot commands.
   const std::string d = "plot-data/";
+  // One time axis for the angle plot and both tracking plots: the session's, from 0.
+  const std::string time_axis =
+      "set xrange [0:" + std::to_string(std::max(has.span_s, 0.001)) + "]\n";
   std::ostringstream gp;
   gp << "set terminal pngcairo size 760,600 font 'sans,11'\n"
      << "set datafile missing 'nan'\n"
@@ -251,7 +260,8 @@ std::string plot_script(const PlotSeries& has, const NavigationParams& nav) {
   gp << "set terminal pngcairo size 900,420 font 'sans,11'\n"
      << "set output 'angles.png'\n"
      << "set title 'Radiographic angles over time'\nset xlabel 'time (s)'\nset ylabel 'deg'\n"
-     << "set autoscale\nset key outside right\nplot NaN notitle";
+     << "set autoscale\n"
+     << time_axis << "set key outside right\nplot NaN notitle";
   if (has_current) {
     gp << ", '" << d << "current.dat' u 1:2 w p pt 7 ps 0.4 lc rgb '#1f5fa8' title 'inclination'"
        << ", '" << d << "current.dat' u 1:3 w p pt 7 ps 0.4 lc rgb '#e6550d' title 'anteversion'";
@@ -270,14 +280,15 @@ std::string plot_script(const PlotSeries& has, const NavigationParams& nav) {
      << "set multiplot layout 2,1 title 'Tracking status (green tracking/current, orange "
         "unverified/stale, red lost)'\n"
      << "set title ''\nset xlabel ''\nset ylabel ''\nset yrange [0.5:3.5]\nset ytics ('display' 1, "
-        "'DRF' 2, 'impactor' 3)\nset autoscale x\nunset key\n"
+        "'DRF' 2, 'impactor' 3)\n"
+     << time_axis << "set lmargin 12\nset rmargin 4\nunset key\n"
      << "plot '" << d
      << "status.dat' u 1:(3):2 w p pt 5 ps 0.5 lc rgb variable, '' u 1:(2):3 w p pt 5 ps 0.5 lc "
         "rgb variable, '' u 1:(1):4 w p pt 5 ps 0.5 lc rgb variable\n"
      << "set ytics auto\nset yrange [0:*]\nset offsets 0, 0, graph 0.15, 0\nset xlabel 'time "
         "(s)'\nset ylabel 'age (ms)'\n"
      << "plot '" << d << "status.dat' u 1:5 w l lc rgb '#1f5fa8', " << nav.max_age_ms
-     << " w l dt 2 lc rgb '#d62728'\nunset multiplot\n";
+     << " w l dt 2 lc rgb '#d62728'\nunset multiplot\nset lmargin -1\nset rmargin -1\n";
   return gp.str();
 }
 
@@ -329,26 +340,20 @@ std::string vec(const Eigen::Vector3d& v) {
   return num(v.x()) + ", " + num(v.y()) + ", " + num(v.z());
 }
 
-}  // namespace
-
-Result<ReportOutput> write_report(const SessionRecord& rec, const fs::path& dir,
-                                  const ReportOptions& options) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) return fail(dir.string() + ": cannot create the report folder: " + ec.message());
-  const Summary s = summarize(rec);
-  ReportOutput out;
-  out.html = dir / "report.html";
-  Result<std::vector<fs::path>> plots = draw_plots(rec, s, dir, options);
-  if (plots) {
-    out.plots = *plots;
-    out.plots_ok = true;
-  } else {
-    out.note = plots.error();
+/// A PNG embedded as a data URI (the report is one self-contained file).
+void embed_png(std::ostringstream& h, const fs::path& p, const std::string& alt) {
+  Result<std::string> bytes = read_bytes(p);
+  if (!bytes) {
+    h << "<p class=\"note\">" << esc(bytes.error()) << "</p>\n";
+    return;
   }
-  const NavigationParams nav = s.setup ? s.setup->navigation : NavigationParams{};
+  h << "<p><img alt=\"" << esc(alt) << "\" src=\"data:image/png;base64," << base64(*bytes)
+    << "\"></p>\n";
+}
 
-  std::ostringstream h;
+/// The page head, its style and the session line.
+void head_html(std::ostringstream& h, const SessionRecord& rec, const Summary& s,
+               const NavigationParams& nav, const ReportOptions& options) {
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>"
     << esc(options.title)
     << "</title>\n<style>\nbody{font-family:sans-serif;max-width:980px;margin:2em "
@@ -368,8 +373,10 @@ Result<ReportOutput> write_report(const SessionRecord& rec, const fs::path& dir,
   if (s.resumes > 0) h << " &middot; resumed " << s.resumes << " time(s)";
   h << "</p>\n";
   if (!s.setup_problem.empty()) h << "<p class=\"note\">" << esc(s.setup_problem) << "</p>\n";
+}
 
-  // ---- for the surgeon ----
+/// For the surgeon: the final cup orientation.
+void final_section(std::ostringstream& h, const Summary& s, const NavigationParams& nav) {
   h << "<h2>Final cup orientation</h2>\n";
   if (s.final_reading) {
     const CupReading& f = *s.final_reading;
@@ -409,27 +416,75 @@ Result<ReportOutput> write_report(const SessionRecord& rec, const fs::path& dir,
   } else {
     h << "<p class=\"note\">No final cup position was recorded.</p>\n";
   }
+}
 
+/// The Lewinnek diagram and the angles over time, or why there are no plots.
+void plots_section(std::ostringstream& h, const ReportOutput& out, const fs::path& dir) {
   h << "<h2>Lewinnek diagram</h2>\n";
-  auto embed = [&](const fs::path& p, const std::string& alt) {
-    Result<std::string> bytes = read_bytes(p);
-    if (!bytes) {
-      h << "<p class=\"note\">" << esc(bytes.error()) << "</p>\n";
-      return;
-    }
-    h << "<p><img alt=\"" << esc(alt) << "\" src=\"data:image/png;base64," << base64(*bytes)
-      << "\"></p>\n";
-  };
   if (out.plots_ok) {
-    embed(dir / "lewinnek.png", "Lewinnek diagram");
-    embed(dir / "angles.png", "angles over time");
+    embed_png(h, dir / "lewinnek.png", "Lewinnek diagram");
+    embed_png(h, dir / "angles.png", "angles over time");
   } else {
     h << "<p class=\"note\">Plots are not available: " << esc(out.note)
       << ". Install gnuplot (Debian gnuplot-nox) for the Lewinnek diagram and time plots; the "
          "numbers below are complete.</p>\n";
   }
+}
 
-  // ---- for the engineer ----
+/// The landmarks of a registration, with their capture statistics.
+void landmark_table(std::ostringstream& h, const Registration& r) {
+  h << "<table>\n"
+    << row({"landmark", "reference (mm)", "spread (mm)", "RMS (mm)", "samples", "still (ms)"},
+           true);
+  for (Landmark l : {Landmark::asis_right, Landmark::asis_left, Landmark::pubic_tubercle_right,
+                     Landmark::pubic_tubercle_left, Landmark::symphysis}) {
+    const auto p = r.landmarks.get(l);
+    if (!p) continue;
+    const auto c = std::find_if(r.captures.begin(), r.captures.end(),
+                                [l](const CapturedLandmark& x) { return x.landmark == l; });
+    if (c != r.captures.end()) {
+      h << row({std::string(landmark_name(l)), vec(*p), num(c->period.spread, 2),
+                num(c->period.rms, 2), std::to_string(c->period.samples),
+                num(c->period.duration_ms(), 0)});
+    } else {
+      h << row(
+          {std::string(landmark_name(l)), vec(*p), "&ndash;", "&ndash;", "&ndash;", "&ndash;"});
+    }
+  }
+  h << "</table>\n";
+}
+
+/// The anatomical checks of a registration (distances, hip centre, findings).
+void registration_checks(std::ostringstream& h, const Registration& r) {
+  h << "<table>\n"
+    << row({"inter-ASIS distance", num(r.check.inter_asis) + " mm"})
+    << row({"symphysis below the ASIS line", num(r.check.symphysis_drop) + " mm"})
+    << row({"symphysis off the midline", num(r.check.midline_offset) + " mm"});
+  if (r.check.tubercle_separation)
+    h << row({"pubic tubercle separation", num(*r.check.tubercle_separation) + " mm"});
+  if (r.hip_centre) {
+    const HipCentre& hc = *r.hip_centre;
+    h << row({"hip centre (kinematic)", hc.ok ? "sphere fit RMS " + num(hc.rms, 2) +
+                                                    " mm, radius " + num(hc.radius) + " mm, " +
+                                                    std::to_string(hc.samples) + " poses, " +
+                                                    num(degrees(hc.motion_range), 0) + "&deg; swept"
+                                              : esc(hc.problem)});
+    if (r.check.hip_centre_in_pelvis)
+      h << row(
+          {"hip centre in the pelvic frame (R, A, S)", vec(*r.check.hip_centre_in_pelvis) + " mm"});
+  }
+  h << "</table>\n";
+  if (r.check.findings.empty()) return;
+  h << "<ul>\n";
+  for (const Finding& f : r.check.findings) {
+    h << "<li class=\"" << (f.severity == Severity::error ? "bad" : "warn") << "\">"
+      << esc(f.message) << "</li>\n";
+  }
+  h << "</ul>\n";
+}
+
+/// For the engineer: the pelvic registration and the pointer's pivot calibration.
+void registration_section(std::ostringstream& h, const Summary& s) {
   h << "<h2>Pelvic registration</h2>\n";
   if (s.registration) {
     const Registration& r = *s.registration;
@@ -439,50 +494,9 @@ Result<ReportOutput> write_report(const SessionRecord& rec, const fs::path& dir,
       << (r.valid() ? "<span class=\"ok\">valid</span>" : "<span class=\"bad\">invalid</span>");
     if (s.registrations_refused > 0)
       h << " &middot; " << s.registrations_refused << " attempt(s) refused before";
-    h << "</p>\n<table>\n"
-      << row({"landmark", "reference (mm)", "spread (mm)", "RMS (mm)", "samples", "still (ms)"},
-             true);
-    for (Landmark l : {Landmark::asis_right, Landmark::asis_left, Landmark::pubic_tubercle_right,
-                       Landmark::pubic_tubercle_left, Landmark::symphysis}) {
-      const auto p = r.landmarks.get(l);
-      if (!p) continue;
-      const auto c = std::find_if(r.captures.begin(), r.captures.end(),
-                                  [l](const CapturedLandmark& x) { return x.landmark == l; });
-      if (c != r.captures.end()) {
-        h << row({std::string(landmark_name(l)), vec(*p), num(c->period.spread, 2),
-                  num(c->period.rms, 2), std::to_string(c->period.samples),
-                  num(c->period.duration_ms(), 0)});
-      } else {
-        h << row(
-            {std::string(landmark_name(l)), vec(*p), "&ndash;", "&ndash;", "&ndash;", "&ndash;"});
-      }
-    }
-    h << "</table>\n<table>\n"
-      << row({"inter-ASIS distance", num(r.check.inter_asis) + " mm"})
-      << row({"symphysis below the ASIS line", num(r.check.symphysis_drop) + " mm"})
-      << row({"symphysis off the midline", num(r.check.midline_offset) + " mm"});
-    if (r.check.tubercle_separation)
-      h << row({"pubic tubercle separation", num(*r.check.tubercle_separation) + " mm"});
-    if (r.hip_centre) {
-      const HipCentre& hc = *r.hip_centre;
-      h << row({"hip centre (kinematic)",
-                hc.ok ? "sphere fit RMS " + num(hc.rms, 2) + " mm, radius " + num(hc.radius) +
-                            " mm, " + std::to_string(hc.samples) + " poses, " +
-                            num(degrees(hc.motion_range), 0) + "&deg; swept"
-                      : esc(hc.problem)});
-      if (r.check.hip_centre_in_pelvis)
-        h << row({"hip centre in the pelvic frame (R, A, S)",
-                  vec(*r.check.hip_centre_in_pelvis) + " mm"});
-    }
-    h << "</table>\n";
-    if (!r.check.findings.empty()) {
-      h << "<ul>\n";
-      for (const Finding& f : r.check.findings) {
-        h << "<li class=\"" << (f.severity == Severity::error ? "bad" : "warn") << "\">"
-          << esc(f.message) << "</li>\n";
-      }
-      h << "</ul>\n";
-    }
+    h << "</p>\n";
+    landmark_table(h, r);
+    registration_checks(h, r);
   } else {
     h << "<p class=\"note\">No registration. " << esc(s.registration_problem) << "</p>\n";
   }
@@ -495,9 +509,13 @@ Result<ReportOutput> write_report(const SessionRecord& rec, const fs::path& dir,
                : esc(p.problem))
       << "</p>\n";
   }
+}
 
+/// Tracking status over time and its shares.
+void tracking_section(std::ostringstream& h, const SessionRecord& rec, const Summary& s,
+                      const NavigationParams& nav, const ReportOutput& out, const fs::path& dir) {
   h << "<h2>Tracking</h2>\n";
-  if (out.plots_ok) embed(dir / "tracking.png", "tracking status over time");
+  if (out.plots_ok) embed_png(h, dir / "tracking.png", "tracking status over time");
   const int total = static_cast<int>(rec.measurements.size());
   auto share = [total](const std::map<std::string, int>& m, const std::string& k) {
     const auto it = m.find(k);
@@ -522,16 +540,87 @@ Result<ReportOutput> write_report(const SessionRecord& rec, const fs::path& dir,
               num(std::sqrt(s.ra_sq / s.truth_n), 2) + " / " + num(s.ra_max, 2) + "&deg;"});
   }
   h << "</table>\n";
+}
 
-  h << "<h2>Events</h2>\n<table>\n"
-    << row({"seq", "time (UTC)", "t (ms)", "frame", "event", "phase after", "detail"}, true);
-  for (const EventRow& e : rec.events) {
-    std::string detail = e.detail.size() > 240 ? e.detail.substr(0, 240) + " ..." : e.detail;
-    h << row({std::to_string(e.seq), esc(e.wall_utc), e.t_ms ? num(*e.t_ms, 0) : "",
-              e.frame ? std::to_string(*e.frame) : "", esc(e.kind), esc(e.phase),
-              "<small>" + esc(detail) + "</small>"});
+/// A value of an event's detail as a person reads it: numbers rounded, short number lists in
+/// parentheses, long ones counted.
+std::string detail_value(const nlohmann::json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_boolean()) return v.get<bool>() ? "yes" : "no";
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number()) return num(v.get<double>(), 2);
+  if (v.is_null()) return "&ndash;";
+  if (v.is_array()) {
+    const bool numbers =
+        std::all_of(v.begin(), v.end(), [](const nlohmann::json& x) { return x.is_number(); });
+    if (!numbers || v.size() > 4) return std::to_string(v.size()) + " values";
+    std::string out;
+    for (const auto& x : v) out += (out.empty() ? "" : ", ") + num(x.get<double>(), 2);
+    return "(" + out + ")";
   }
-  h << "</table>\n<p><small>tofnav session journal " << esc(std::to_string(rec.info.id))
+  return std::to_string(v.size()) + " fields";
+}
+
+/// An event's JSON detail as "key: value" lines (one level of nesting as "key.sub"), escaped.
+std::string detail_text(const std::string& detail) {
+  const nlohmann::json j = nlohmann::json::parse(detail, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return esc(detail);
+  std::vector<std::string> items;
+  for (const auto& [key, value] : j.items()) {
+    if (value.is_object() && !value.empty()) {
+      for (const auto& [sub, v] : value.items())
+        items.push_back(esc(key + "." + sub) + ": " + esc(detail_value(v)));
+    } else {
+      items.push_back(esc(key) + ": " + esc(detail_value(value)));
+    }
+  }
+  std::string out;
+  const std::size_t shown = std::min<std::size_t>(items.size(), 12);
+  for (std::size_t k = 0; k < shown; ++k) out += (k ? "<br>" : "") + items[k];
+  if (items.size() > shown) out += "<br>... " + std::to_string(items.size() - shown) + " more";
+  return out;
+}
+
+/// Every journaled event: when (wall clock and the recording's time), at which frame, what.
+void events_section(std::ostringstream& h, const SessionRecord& rec) {
+  h << "<h2>Events</h2>\n<table>\n"
+    << row({"seq", "time (UTC)", "t (s)", "frame", "event", "phase after", "detail"}, true);
+  for (const EventRow& e : rec.events) {
+    // No frame: journaled before the first frame (session_created).
+    h << row({std::to_string(e.seq), esc(e.wall_utc), e.t_ms ? num(*e.t_ms / 1000.0, 2) : "&ndash;",
+              e.frame ? std::to_string(*e.frame) : "&ndash;", esc(e.kind), esc(e.phase),
+              "<small>" + detail_text(e.detail) + "</small>"});
+  }
+  h << "</table>\n";
+}
+
+}  // namespace
+
+Result<ReportOutput> write_report(const SessionRecord& rec, const fs::path& dir,
+                                  const ReportOptions& options) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return fail(dir.string() + ": cannot create the report folder: " + ec.message());
+  const Summary s = summarize(rec);
+  ReportOutput out;
+  out.html = dir / "report.html";
+  Result<std::vector<fs::path>> plots = draw_plots(rec, s, dir, options);
+  if (plots) {
+    out.plots = *plots;
+    out.plots_ok = true;
+  } else {
+    out.note = plots.error();
+  }
+  const NavigationParams nav = s.setup ? s.setup->navigation : NavigationParams{};
+
+  std::ostringstream h;
+  head_html(h, rec, s, nav, options);
+  final_section(h, s, nav);
+  plots_section(h, out, dir);
+  registration_section(h, s);
+  tracking_section(h, rec, s, nav, out, dir);
+  events_section(h, rec);
+  h << "<p><small>tofnav session journal " << esc(std::to_string(rec.info.id))
     << "; every number here is read from the journal.</small></p>\n</body></html>\n";
 
   const fs::path tmp = dir / "report.html.tmp";

@@ -143,8 +143,8 @@ Result<std::int64_t> Session::event(const std::string& kind, const std::string& 
   row.kind = kind;
   row.phase = std::string(to_string(workflow_.phase()));
   row.detail = detail;
-  row.frame = frame;
-  row.t_ms = t_ms;
+  row.frame = frame ? frame : current_frame_;
+  row.t_ms = t_ms ? t_ms : current_t_ms_;
   return journal_.append_event(id_, row);
 }
 
@@ -271,13 +271,16 @@ Result<ReportOutput> Session::finish(const std::filesystem::path& report_dir,
   }
   Result<SessionRecord> rec = journal_.read_session(id_);
   if (!rec) return rec.take_error();
+  // The report is written before the session is closed, and shows it closed at that time.
+  const std::string finished = journal_utc_now();
+  rec->info.finished_utc = finished;
   Result<ReportOutput> out = write_report(*rec, report_dir, options);
   if (!out) return out;
   if (Status s = workflow_.report_written(); !s) return s.take_error();
   nlohmann::json detail = {{"html", out->html.string()}, {"plots_ok", out->plots_ok}};
   if (!out->note.empty()) detail["note"] = out->note;
   if (Result<std::int64_t> e = event("report_written", detail.dump()); !e) return e.take_error();
-  if (Status s = journal_.finish_session(id_); !s) return s.take_error();
+  if (Status s = journal_.finish_session(id_, finished); !s) return s.take_error();
   return out;
 }
 

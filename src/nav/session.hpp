@@ -111,6 +111,12 @@ class Session {
                               const ReportOptions& options = {});
   /// Everything journaled so far.
   Result<SessionRecord> record() const;
+  /// The frame being processed (index, capture time in ms): events journaled without a frame
+  /// of their own (tools checked, registration, report) carry it.
+  void at_frame(int frame, double t_ms) {
+    current_frame_ = frame;
+    current_t_ms_ = t_ms;
+  }
 
  private:
   Session(Journal journal, std::int64_t id, std::string source)
@@ -126,6 +132,8 @@ class Session {
   std::string source_;
   Workflow workflow_;
   ResumePoint resume_;
+  std::optional<int> current_frame_;
+  std::optional<double> current_t_ms_;
 };
 
 }  // namespace tofnav::nav

@@ -116,6 +116,7 @@ void NavigationRun::frame_error(int index, const std::string& message) {
 void NavigationRun::consume(const FrameResult& r) {
   if (error_) return;
   ++frames_;
+  session_.at_frame(r.index, r.t_ms);
   NavigationFrameReport report;
   report.index = r.index;
   report.t_ms = r.t_ms;

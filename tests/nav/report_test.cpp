@@ -3,6 +3,8 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -124,6 +126,67 @@ TEST(Gnuplot, AGnuplotThatHangsIsKilledAfterItsTimeout) {
   ASSERT_FALSE(s.ok());
   EXPECT_NE(s.error().find("gnuplot stopped after"), std::string::npos) << s.error();
   EXPECT_FALSE(fs::exists(dir / "p.png"));
+}
+
+// Issue 22: the report was written before the session was marked finished, so every report
+// said "not finished"; its events had no time or frame and showed raw JSON; its two tracking
+// plots had time axes of their own.
+TEST(Report, AFinishedSessionsReportSaysFinishedAndItsEventsHaveTimeFrameAndReadableDetail) {
+  const fs::path dir = tofnav::test::scratch_dir("report");
+  Result<Session> s = Session::create(dir / "s.db", writer::setup(), "report test");
+  ASSERT_TRUE(s.ok()) << s.error();
+  s->at_frame(3, 1099.0);
+  ASSERT_TRUE(s->check_tools(writer::tools()).ok());
+  s->at_frame(7, 1231.0);
+  ASSERT_TRUE(s->register_pelvis(writer::registration()).ok());
+  ASSERT_TRUE(s->start_navigation().ok());
+  for (int f = 10; f < 130; ++f) {
+    const NavigationFrame frame = writer::frame(f, 130);
+    s->at_frame(f, frame.t_ms);
+    ASSERT_TRUE(s->navigate(frame, writer::extras(f)).ok());
+  }
+  ASSERT_TRUE(s->record_final().ok());
+  const Result<ReportOutput> out = s->finish(dir / "html");
+  ASSERT_TRUE(out.ok()) << out.error();
+  const Result<SessionRecord> rec = s->record();
+  ASSERT_TRUE(rec.ok());
+  ASSERT_TRUE(rec->info.finished_utc.has_value());
+  const std::string html = slurp(out->html);
+  EXPECT_EQ(html.find("not finished"), std::string::npos);
+  EXPECT_NE(html.find("finished " + *rec->info.finished_utc), std::string::npos)
+      << "the journal's own finishing time";
+
+  // Every event row has its time (s) and frame; tools_checked at frame 3, 1.099 s.
+  const std::size_t events = html.find("<h2>Events</h2>");
+  ASSERT_NE(events, std::string::npos);
+  const std::string table = html.substr(events);
+  EXPECT_NE(table.find("<td>1.10</td><td>3</td><td>tools_checked</td>"), std::string::npos);
+  EXPECT_NE(table.find("<td>7</td><td>registration</td>"), std::string::npos);
+  EXPECT_EQ(table.find("<td></td>"), std::string::npos) << "an empty cell";
+  // Only session_created, journaled before the first frame, has none.
+  std::size_t no_frame = 0;
+  for (std::size_t at = 0;
+       (at = table.find("<td>&ndash;</td><td>&ndash;</td>", at)) != std::string::npos; ++at)
+    ++no_frame;
+  EXPECT_EQ(no_frame, 1u);
+  EXPECT_NE(table.find("<td>&ndash;</td><td>&ndash;</td><td>session_created"), std::string::npos);
+  // Detail as "key: value", never JSON text (quotes escaped as &quot; or braces).
+  EXPECT_EQ(table.find("&quot;"), std::string::npos);
+  EXPECT_EQ(table.find("{"), std::string::npos);
+  EXPECT_NE(table.find(": "), std::string::npos);
+
+  // One time axis: the angle plot and both tracking plots end at the session's last frame.
+  std::ifstream gp(dir / "html" / "plot-data" / "plots.gp");
+  std::vector<std::string> ranges;
+  bool after_lewinnek = false;  // whose x axis is the inclination
+  for (std::string line; std::getline(gp, line);) {
+    after_lewinnek = after_lewinnek || line == "set output 'angles.png'";
+    if (after_lewinnek && line.rfind("set xrange [0:", 0) == 0) ranges.push_back(line);
+  }
+  ASSERT_EQ(ranges.size(), 2u);  // set once for the angles, once for both tracking plots
+  EXPECT_EQ(ranges[0], ranges[1]);
+  const double span_s = (writer::frame(129, 130).t_ms - writer::frame(10, 130).t_ms) / 1000;
+  EXPECT_NEAR(std::stod(ranges[0].substr(14)), span_s, 1e-3) << ranges[0];
 }
 
 TEST(Report, AnUnwritableFolderIsAnError) {
