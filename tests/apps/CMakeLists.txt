@@ -25,7 +25,7 @@ endif()
 # the real binary on a short simulated recording.
 tofnav_add_test(cli_tests
   SOURCES cli_test.cpp
-  DEPS nlohmann_json::nlohmann_json
+  DEPS nlohmann_json::nlohmann_json SQLite::SQLite3
   LABELS slow TIMEOUT 900)
 target_compile_definitions(cli_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
 add_dependencies(cli_tests tofnav)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <nlohmann/json.hpp>
 
 #include "support/command.hpp"
@@ -205,6 +206,67 @@ TEST_F(Cli, InspectTellsWhatARecordingHoldsAndNamesItsDamagedFrames) {
   EXPECT_NE(text.out.find("ground truth: yes"), std::string::npos) << text.out;
   const auto missing = run_command(kExe + " inspect " + (dir_ / "none").string() + " 2>&1");
   EXPECT_EQ(missing.exit_code, 1) << missing.out;
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(Cli, SessionListAndExportReadAJournalAndRefuseWhatIsNotOne) {
+  const fs::path db = dir_ / "export.db";
+  // 40 frames: the session stays open in the tool check, with its events journaled.
+  run_command(kExe + " -q navigate " + rec_.string() + " --session " + db.string() +
+              " > /dev/null 2>&1");
+  ASSERT_TRUE(fs::exists(db));
+  const auto list = run_command(kExe + " session list --json " + db.string());
+  ASSERT_EQ(list.exit_code, 0) << list.out;
+  const auto sessions = nlohmann::json::parse(list.out);
+  ASSERT_EQ(sessions.size(), 1u) << list.out;
+  EXPECT_EQ(sessions[0]["id"], 1);
+  EXPECT_TRUE(sessions[0]["finished_utc"].is_null());
+  EXPECT_EQ(sessions[0]["phase"], "tool_check");
+  const std::size_t events = sessions[0]["events"].get<std::size_t>();
+  EXPECT_GE(events, 1u);  // session_created at least
+  const auto text = run_command(kExe + " session list " + db.string());
+  EXPECT_NE(text.out.find("(open)"), std::string::npos) << text.out;
+
+  const auto exported = run_command(kExe + " session export " + db.string() + " --json");
+  ASSERT_EQ(exported.exit_code, 0);
+  const auto doc = nlohmann::json::parse(exported.out);
+  EXPECT_EQ(doc["session"]["id"], 1);
+  EXPECT_EQ(doc["events"].size(), events);
+  EXPECT_EQ(doc["events"][0]["kind"], "session_created");
+  const fs::path prefix = dir_ / "export";
+  ASSERT_EQ(run_command(kExe + " -q session export " + db.string() + " --csv -o " + prefix.string())
+                .exit_code,
+            0);
+  EXPECT_EQ(lines_of(read_file(prefix.string() + ".events.csv")).size(), events + 1);  // header
+  EXPECT_EQ(lines_of(read_file(prefix.string() + ".measurements.csv")).size(), 1u);
+  const auto missing_id =
+      run_command(kExe + " session export " + db.string() + " --session 9 2>&1");
+  EXPECT_EQ(missing_id.exit_code, 1);
+  EXPECT_NE(missing_id.out.find("no session 9"), std::string::npos) << missing_id.out;
+
+  // Hostile inputs: each a one-line error naming the file, exit 1, the file left as it was.
+  const fs::path text_file = dir_ / "notes.db", foreign = dir_ / "foreign.db";
+  std::ofstream(text_file) << "not a database\n";
+  sqlite3* handle = nullptr;
+  ASSERT_EQ(sqlite3_open(foreign.c_str(), &handle), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(handle, "CREATE TABLE songs(title TEXT); INSERT INTO songs VALUES('x');",
+                         nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(handle);
+  const std::string foreign_bytes = read_file(foreign);
+  for (const fs::path& bad : {text_file, foreign, dir_ / "none.db"}) {
+    for (const char* sub : {"list", "export"}) {
+      const auto r =
+          run_command(kExe + " session " + std::string(sub) + " " + bad.string() + " 2>&1");
+      EXPECT_EQ(r.exit_code, 1) << sub << " " << bad << ": " << r.out;
+      EXPECT_EQ(lines_of(r.out).size(), 1u) << r.out;
+      EXPECT_NE(r.out.find(bad.string()), std::string::npos) << r.out;
+    }
+  }
+  EXPECT_EQ(read_file(foreign), foreign_bytes);
 }
 
 }  // namespace
