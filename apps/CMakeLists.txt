@@ -27,3 +27,26 @@ target_link_libraries(tofnav PRIVATE ${TOFNAV_APP_LIBS} tofnav_flags)
 add_dependencies(tofnav tofnav_version)
 # The commands' own namespaces (command.hpp) let them share unity batches.
 tofnav_unity_build(tofnav)
+
+# `cmake --install build --prefix P`: P/bin/tofnav and the data it reads at run time in
+# P/share/tofnav/data (found relative to the binary, sim::default_data_dir: the prefix may be
+# moved). That data is the thr scene's pelvis, subject 2 of pelvis-atlas-jhu (CC BY 4.0, with
+# its licence and provenance), taken from the shared data the build was configured with.
+include(GNUInstallDirs)
+install(TARGETS tofnav RUNTIME DESTINATION "${CMAKE_INSTALL_BINDIR}")
+set(TOFNAV_ATLAS "${TOFNAV_DATA_DIR}/pelvis-atlas-jhu")
+set(TOFNAV_ATLAS_INSTALL "${CMAKE_INSTALL_DATADIR}/tofnav/data/pelvis-atlas-jhu")
+if(TOFNAV_DATA_DIR AND EXISTS "${TOFNAV_ATLAS}/right/RightHip2_cpd.vtk")
+  install(FILES "${TOFNAV_ATLAS}/LICENSE.txt" "${TOFNAV_ATLAS}/PROVENANCE.md"
+          DESTINATION "${TOFNAV_ATLAS_INSTALL}")
+  foreach(part right/RightHip2 left/LeftHip2 sacrum/Sacrum2)
+    get_filename_component(folder "${part}" DIRECTORY)
+    install(FILES "${TOFNAV_ATLAS}/${part}_cpd.vtk" DESTINATION "${TOFNAV_ATLAS_INSTALL}/${folder}")
+  endforeach()
+else()
+  message(WARNING "tofnav: no pelvis atlas in TOFNAV_DATA_DIR: `cmake --install` installs no "
+                  "data, and an installed tofnav cannot simulate the thr scene")
+endif()
+install(FILES "${PROJECT_SOURCE_DIR}/README.md" DESTINATION "${CMAKE_INSTALL_DOCDIR}")
+file(GLOB TOFNAV_DOCS "${PROJECT_SOURCE_DIR}/docs/*.md")
+install(FILES ${TOFNAV_DOCS} DESTINATION "${CMAKE_INSTALL_DOCDIR}")

@@ -50,7 +50,12 @@ foreach(optional_module sensor io)
 endforeach()
 target_link_libraries(tofnav_sim_core PUBLIC ${tofnav_sim_deps}
   PRIVATE tofnav_flags embree TBB::tbb nlohmann_json::nlohmann_json)
-target_compile_definitions(tofnav_sim_core PRIVATE TOFNAV_DEFAULT_DATA_DIR="${TOFNAV_DATA_DIR}")
+# The data folder of an installed tofnav, relative to its binary (CMakeLists.txt installs both).
+include(GNUInstallDirs)
+file(RELATIVE_PATH TOFNAV_RELATIVE_DATA_DIR "/${CMAKE_INSTALL_BINDIR}"
+     "/${CMAKE_INSTALL_DATADIR}/tofnav/data")
+target_compile_definitions(tofnav_sim_core PRIVATE TOFNAV_DEFAULT_DATA_DIR="${TOFNAV_DATA_DIR}"
+                                                   TOFNAV_RELATIVE_DATA_DIR="${TOFNAV_RELATIVE_DATA_DIR}")
 # Each scene file keeps its own `registered` flag and helpers: no unity batches for them.
 set_source_files_properties(${TOFNAV_SIM_SCENES} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 tofnav_unity_build(tofnav_sim_core)

@@ -56,8 +56,8 @@ Result<PelvisModel> load_pelvis(const std::filesystem::path& data_dir) {
     auto m = load_mesh_file(files[i]);
     if (!m) {
       return fail(m.error() +
-                  " (the pelvis needs shared/data/pelvis-atlas-jhu: set "
-                  "TOFNAV_DATA_DIR or SceneRequest::data_dir)");
+                  " (the pelvis needs the shared data's pelvis-atlas-jhu: install tofnav with "
+                  "its data, configure with -DTOFNAV_DATA_DIR, or give --data-dir)");
     }
     if (m->faces.empty()) return fail(files[i].string() + ": no triangles");
     append(ct, *m);

@@ -35,7 +35,14 @@ RenderOptions render_options(const SceneRequest& request) {
 }
 
 std::filesystem::path default_data_dir() {
-  if (const char* env = std::getenv("TOFNAV_DATA_DIR"); env && *env) return env;
+  // Installed: <prefix>/bin/tofnav finds <prefix>/share/tofnav/data wherever the prefix was
+  // moved. In the build tree: the shared data the build was configured with.
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path installed = exe.parent_path() / TOFNAV_RELATIVE_DATA_DIR;
+    if (std::filesystem::is_directory(installed, ec)) return installed.lexically_normal();
+  }
   return TOFNAV_DEFAULT_DATA_DIR;
 }
 

@@ -39,8 +39,7 @@ struct SceneRequest {
   bool noise = true;  ///< false: no random noise and no systematic error
   int supersampling = 3;
   bool color = true;
-  /// Folder of the shared real data (pelvis atlas); empty = the build's TOFNAV_DATA_DIR or
-  /// the environment variable TOFNAV_DATA_DIR.
+  /// Folder of the shared real data (pelvis atlas); empty = default_data_dir().
   std::filesystem::path data_dir;
 };
 
@@ -96,7 +95,9 @@ struct Scenario {
 Result<Scenario> load_scenario(const std::filesystem::path& path);
 Result<Scenario> parse_scenario(std::string_view json_text, const std::filesystem::path& origin);
 
-/// The shared data folder used for the pelvis atlas (see SceneRequest::data_dir).
+/// The shared data folder used for the pelvis atlas (see SceneRequest::data_dir): beside an
+/// installed binary (<prefix>/share/tofnav/data, as `cmake --install` puts it), else the one the
+/// build was configured with (TOFNAV_DATA_DIR).
 std::filesystem::path default_data_dir();
 
 }  // namespace tofnav::sim

@@ -29,3 +29,9 @@ tofnav_add_test(cli_tests
   LABELS slow TIMEOUT 900)
 target_compile_definitions(cli_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
 add_dependencies(cli_tests tofnav)
+
+# `cmake --install` into a temporary prefix, moved, then run: the data is found beside the binary.
+add_test(NAME apps.install_moved_prefix_finds_its_data
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_COMMAND}"
+                 "${PROJECT_BINARY_DIR}" "${PROJECT_BINARY_DIR}/test-scratch/install")
+set_tests_properties(apps.install_moved_prefix_finds_its_data PROPERTIES TIMEOUT 300)

@@ -52,6 +52,8 @@ int run(const Options& o) {
     req.supersampling = o.supersampling;
     req.color = !o.no_color;
     req.data_dir = o.data_dir;
+    spdlog::debug("simulate: shared data in {}",
+                  (req.data_dir.empty() ? sim::default_data_dir() : req.data_dir).string());
     auto scene = sim::build_scene(req);
     if (!scene) throw CommandError{scene.error()};
     sim::RenderOptions options = sim::render_options(req);
