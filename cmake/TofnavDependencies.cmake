@@ -10,6 +10,8 @@ find_package(PNG REQUIRED)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc imgcodecs calib3d aruco)
 find_package(embree 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
+# PCD binary_compressed (src/io/lzf.cpp): Debian liblzf-dev.
+find_package(liblzf CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 if(TOFNAV_BUILD_TESTS)
   find_package(GTest REQUIRED)

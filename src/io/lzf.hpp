@@ -1,13 +1,8 @@
 #pragma once
 // Internal: LZF decompression (Marc Lehmann's liblzf format, as PCL writes in
-// `DATA binary_compressed`). Written here rather than linking liblzf: the format is a dozen
-// lines, and this version checks every back-reference and length against both buffers, so a
-// corrupt stream is an error, never an out-of-bounds read or write.
-//
-// Stream: a sequence of runs, each led by a control byte c:
-//   c < 32:  literal run of c + 1 bytes copied from the input;
-//   c >= 32: back-reference of length (c >> 5) + 2 (when c >> 5 == 7 the next byte adds to the
-//            length), at distance ((c & 31) << 8) + next byte + 1 behind the output position.
+// `DATA binary_compressed`), by liblzf itself (Debian liblzf-dev), built with CHECK_INPUT: a
+// run past the end of the input, a back-reference before the start of the output or output
+// past the declared size is an error, never an out-of-bounds read or write.
 
 #include <cstddef>
 #include <optional>
@@ -17,7 +12,6 @@
 namespace tofnav::io::detail {
 
 struct LzfError {
-  std::size_t input_offset;  ///< byte of the compressed stream where decoding failed
   std::string problem;
 };
 

@@ -198,7 +198,7 @@ Result<geometry::Mesh> read_compressed(std::string_view bytes, const PcdHeader& 
                             " bytes to");
   std::string plain;
   if (const auto err = detail::lzf_decompress(bytes.substr(start, compressed), plain, uncompressed))
-    return fail_at_byte(name, start + err->input_offset, "LZF data: " + err->problem);
+    return fail_at_byte(name, start, "LZF data: " + err->problem);
   geometry::Mesh mesh = make_mesh(h, layout);
   // Decompressed: each field's values for all points, one field after another.
   const char* data = plain.data();

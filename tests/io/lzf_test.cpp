@@ -44,7 +44,6 @@ TEST(Lzf, CorruptStreamsAreErrorsNotOverruns) {
   auto e = lzf_decompress(bytes({0x00, 'a', (1 << 5), 0x05}), out, 4);
   ASSERT_TRUE(e);
   EXPECT_THAT(e->problem, HasSubstr("before the start"));
-  EXPECT_EQ(e->input_offset, 2u);
   // Literal longer than the input.
   e = lzf_decompress(bytes({0x05, 'a', 'b'}), out, 6);
   ASSERT_TRUE(e);
