@@ -260,6 +260,7 @@ std::vector<Hypothesis> hypothesize(const Model& model, const Scene& scene,
   std::vector<std::pair<std::uint32_t, float>> near;
   std::vector<std::uint32_t> partners;
   for (int f = 0; f < params.first_points; ++f) {
+    if (params.progress) params.progress(f, params.first_points);
     // Papazov's early exit: a hypothesis that explains nearly all its visible side.
     if (f >= params.early_exit_after && best_share >= params.early_exit_share) break;
     const std::size_t a = pick_first(rng);

@@ -8,6 +8,7 @@
 // association. Units mm.
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -141,6 +142,9 @@ struct UnorganizedParams {
   double min_facing_share = 0.25;
   std::uint64_t seed = 7;
   CloudIcpParams icp;
+  /// Called after each first point with (sampled, first_points): progress for the app; none
+  /// when empty. The search may stop early (then the last call is below first_points).
+  std::function<void(int done, int total)> progress;
 };
 
 struct UnorganizedDetection {

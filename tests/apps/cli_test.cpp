@@ -270,3 +270,27 @@ TEST_F(Cli, SessionListAndExportReadAJournalAndRefuseWhatIsNotOne) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliMatch, APipedMatchShowsItsSearchAsPlainProgressLines) {
+  const auto model = tofnav::test::data_file("pcl-milk-recognition/milk.pcd");
+  const auto scene =
+      tofnav::test::data_file("pcl-milk-recognition/milk_cartoon_all_small_clorox.pcd");
+  const auto r = run_command(kExe + " match " + model.string() + " " + scene.string() +
+                             " --iterations 150 2>&1 >/dev/null");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_EQ(r.out.find('\r'), std::string::npos);
+  const auto lines = lines_of(r.out);
+  // One line per tenth of the 150 first points sampled, until the search stops early.
+  const int progress =
+      count_matching(lines, std::regex(R"(^match: pairs from scene points \d+/150 )"));
+  EXPECT_GE(progress, 1) << r.out;
+  EXPECT_LE(progress, 10) << r.out;
+  EXPECT_EQ(run_command(kExe + " -q match " + model.string() + " " + scene.string() +
+                        " --iterations 150 2>&1 >/dev/null")
+                .out,
+            "");
+}
+
+}  // namespace

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -17,6 +18,7 @@
 #include "io/mesh_io.hpp"
 #include "json_output.hpp"
 #include "pose/cloud_match.hpp"
+#include "progress.hpp"
 
 namespace tofnav::app::match_command {
 namespace {
@@ -109,6 +111,12 @@ int run(const Options& o) {
   params.detect.inlier_mm = o.inlier_mm;
   params.detect.seed = o.seed;
   if (o.iterations > 0) params.detect.first_points = o.iterations;
+  spdlog::info(
+      "match: model {} ({} points), scene {} ({} points): sampling the model and the "
+      "scene's normals first",
+      o.model, model.vertices.size(), o.scene, scene.vertices.size());
+  Progress progress("match: pairs from scene points", params.detect.first_points);
+  params.detect.progress = [&progress](int done, int) { progress.update(done + 1); };
   auto result = pose::match_cloud(model, model_scale, scene, scene_scale, params);
   if (!result) throw CommandError{o.model + " in " + o.scene + ": " + result.error()};
   const pose::CloudMatch& m = *result;
