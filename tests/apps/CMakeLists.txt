@@ -35,3 +35,11 @@ add_test(NAME apps.install_moved_prefix_finds_its_data
          COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_COMMAND}"
                  "${PROJECT_BINARY_DIR}" "${PROJECT_BINARY_DIR}/test-scratch/install")
 set_tests_properties(apps.install_moved_prefix_finds_its_data PROPERTIES TIMEOUT 300)
+
+# docs/guide-own-camera.md followed as written (its sh blocks, in order) on simulated stand-in
+# frames exported as a camera SDK would; then its intrinsics checked against the simulator's.
+add_test(NAME apps.guide_own_camera
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/guide_own_camera.sh" $<TARGET_FILE:tofnav>
+                 "${PROJECT_SOURCE_DIR}/docs/guide-own-camera.md"
+                 "${PROJECT_BINARY_DIR}/test-scratch/guide-own-camera")
+set_tests_properties(apps.guide_own_camera PROPERTIES LABELS slow TIMEOUT 600)
