@@ -96,45 +96,12 @@ void check_options(const Options& o) {
     if (!std::isfinite(v)) throw CommandError{"--viewpoint must be three finite numbers"};
 }
 
-int run(const Options& o) {
-  check_options(o);
-  std::optional<Eigen::Isometry3d> truth;  // in the files' units; checked before the work
-  if (!o.truth.empty()) truth = parse_truth(o.truth);
-  const geometry::Mesh model = load(o.model);
-  const geometry::Mesh scene = load(o.scene);
-  const double model_scale = unit_scale(model, o.model_unit, o.model);
-  const double scene_scale = unit_scale(scene, o.scene_unit, o.scene);
-  pose::CloudMatchParams params;
-  params.viewpoint =
-      Eigen::Vector3f(float(o.viewpoint[0] * scene_scale), float(o.viewpoint[1] * scene_scale),
-                      float(o.viewpoint[2] * scene_scale));
-  params.detect.inlier_mm = o.inlier_mm;
-  params.detect.seed = o.seed;
-  if (o.iterations > 0) params.detect.first_points = o.iterations;
-  spdlog::info(
-      "match: model {} ({} points), scene {} ({} points): sampling the model and the "
-      "scene's normals first",
-      o.model, model.vertices.size(), o.scene, scene.vertices.size());
-  Progress progress("match: pairs from scene points", params.detect.first_points);
-  params.detect.progress = [&progress](int done, int) { progress.update(done + 1); };
-  auto result = pose::match_cloud(model, model_scale, scene, scene_scale, params);
-  if (!result) throw CommandError{o.model + " in " + o.scene + ": " + result.error()};
-  const pose::CloudMatch& m = *result;
+/// The result as one JSON object: pose in the scene's units, fit, search, times, errors.
+nlohmann::ordered_json result_json(const Options& o, const pose::CloudMatch& m,
+                                   const Eigen::Isometry3d& pose, const Eigen::Isometry3d& out_pose,
+                                   double model_scale, double scene_scale,
+                                   const std::optional<Eigen::Isometry3d>& truth) {
   const pose::UnorganizedDetection& d = m.detection;
-  if (!d.found) {
-    char why[160];
-    std::snprintf(why, sizeof why,
-                  " (best candidate: %.1f %% of the facing model points within %.1f mm of the "
-                  "scene, %.0f %% needed)",
-                  100 * d.fit.facing_share, o.inlier_mm, 100 * params.detect.min_facing_share);
-    throw CommandError{o.model + " not found in " + o.scene + why};
-  }
-
-  // Back to the scene's unit for the pose; errors in mm and degrees.
-  Eigen::Isometry3d pose = d.model_to_scene;  // mm model -> mm scene
-  Eigen::Isometry3d out_pose = pose;
-  out_pose.linear() = pose.linear() * (model_scale / scene_scale);
-  out_pose.translation() = pose.translation() / scene_scale;
   nlohmann::ordered_json j;
   nlohmann::ordered_json matrix = nlohmann::ordered_json::array();
   for (int r = 0; r < 4; ++r)
@@ -175,10 +142,13 @@ int run(const Options& o) {
                   {"translation_mm", (pose.translation() - truth_mm.translation()).norm()},
                   {"centre_mm", (pose * m.model.centre - truth_mm * m.model.centre).norm()}};
   }
-  if (o.json.enabled()) {
-    JsonWriter(o.json).write(j.dump(2));
-    if (o.json.to_stdout) return 0;
-  }
+  return j;
+}
+
+/// The result as text lines.
+void print_result(const Options& o, const pose::CloudMatch& m, const Eigen::Isometry3d& out_pose,
+                  const nlohmann::ordered_json& j) {
+  const pose::UnorganizedDetection& d = m.detection;
   std::printf("model_to_scene (scene units):\n");
   for (int r = 0; r < 4; ++r) {
     std::printf("  %12.6f %12.6f %12.6f %14.6f\n", out_pose(r, 0), out_pose(r, 1), out_pose(r, 2),
@@ -196,6 +166,54 @@ int run(const Options& o) {
   }
   std::printf("time: %.0f ms (model %.0f, scene %.0f, detection %.0f); %d hypotheses\n",
               m.total_ms(), m.model_ms, m.scene_ms, m.detect_ms, d.hypotheses);
+}
+
+int run(const Options& o) {
+  check_options(o);
+  std::optional<Eigen::Isometry3d> truth;  // in the files' units; checked before the work
+  if (!o.truth.empty()) truth = parse_truth(o.truth);
+  const geometry::Mesh model = load(o.model);
+  const geometry::Mesh scene = load(o.scene);
+  const double model_scale = unit_scale(model, o.model_unit, o.model);
+  const double scene_scale = unit_scale(scene, o.scene_unit, o.scene);
+  pose::CloudMatchParams params;
+  params.viewpoint =
+      Eigen::Vector3f(float(o.viewpoint[0] * scene_scale), float(o.viewpoint[1] * scene_scale),
+                      float(o.viewpoint[2] * scene_scale));
+  params.detect.inlier_mm = o.inlier_mm;
+  params.detect.seed = o.seed;
+  if (o.iterations > 0) params.detect.first_points = o.iterations;
+  spdlog::info(
+      "match: model {} ({} points), scene {} ({} points): sampling the model and the "
+      "scene's normals first",
+      o.model, model.vertices.size(), o.scene, scene.vertices.size());
+  Progress progress("match: pairs from scene points", params.detect.first_points);
+  params.detect.progress = [&progress](int done, int) { progress.update(done + 1); };
+  auto result = pose::match_cloud(model, model_scale, scene, scene_scale, params);
+  if (!result) throw CommandError{o.model + " in " + o.scene + ": " + result.error()};
+  const pose::CloudMatch& m = *result;
+  const pose::UnorganizedDetection& d = m.detection;
+  if (!d.found) {
+    char why[160];
+    std::snprintf(why, sizeof why,
+                  " (best candidate: %.1f %% of the facing model points within %.1f mm of the "
+                  "scene, %.0f %% needed)",
+                  100 * d.fit.facing_share, o.inlier_mm, 100 * params.detect.min_facing_share);
+    throw CommandError{o.model + " not found in " + o.scene + why};
+  }
+
+  // Back to the scene's unit for the pose; errors in mm and degrees.
+  Eigen::Isometry3d pose = d.model_to_scene;  // mm model -> mm scene
+  Eigen::Isometry3d out_pose = pose;
+  out_pose.linear() = pose.linear() * (model_scale / scene_scale);
+  out_pose.translation() = pose.translation() / scene_scale;
+  const nlohmann::ordered_json j =
+      result_json(o, m, pose, out_pose, model_scale, scene_scale, truth);
+  if (o.json.enabled()) {
+    JsonWriter(o.json).write(j.dump(2));
+    if (o.json.to_stdout) return 0;
+  }
+  print_result(o, m, out_pose, j);
   return 0;
 }
 
