@@ -440,6 +440,48 @@ Result<std::int64_t> Journal::append_measurement(std::int64_t session, const Mea
   return seq;
 }
 
+namespace {
+
+/// One row of Journal::read_measurements' query, decoded.
+Result<MeasurementRow> measurement_row(Statement& s) {
+  MeasurementRow m;
+  m.seq = s.int64(0);
+  m.frame = static_cast<int>(s.int64(1));
+  m.t_ms = s.real(2);
+  m.validity = s.text(3);
+  m.reason = s.text(4);
+  m.impactor_status = s.text(5);
+  m.impactor_t_ms = s.real(6);
+  m.reference_status = s.text(7);
+  m.reference_t_ms = s.real(8);
+  if (!s.is_null(9)) m.shown_frame = static_cast<int>(s.int64(9));
+  m.age_ms = s.opt_real(10);
+  std::optional<Pose16>* poses[] = {&m.impactor_to_reference, &m.reference_to_camera,
+                                    &m.impactor_to_camera};
+  const char* names[] = {"impactor_to_reference", "reference_to_camera", "impactor_to_camera"};
+  for (int k = 0; k < 3; ++k) {
+    if (s.is_null(11 + k)) continue;
+    *poses[k] = parse_pose(s.text(11 + k));
+    if (!*poses[k]) {
+      return fail("measurement seq " + std::to_string(m.seq) + ": column " + names[k] +
+                  ": not an array of 16 numbers");
+    }
+  }
+  if (!s.is_null(14)) m.axis = std::array<double, 3>{s.real(14), s.real(15), s.real(16)};
+  if (!s.is_null(17)) m.centre = std::array<double, 3>{s.real(17), s.real(18), s.real(19)};
+  if (!s.is_null(20)) {
+    m.angles_deg = std::array<double, 6>{s.real(20), s.real(21), s.real(22),
+                                         s.real(23), s.real(24), s.real(25)};
+  }
+  if (!s.is_null(26)) m.in_safe_zone = s.int64(26) != 0;
+  m.truth_ri_deg = s.opt_real(27);
+  m.truth_ra_deg = s.opt_real(28);
+  m.extra = s.text(29);
+  return m;
+}
+
+}  // namespace
+
 std::string journal_utc_now() {
   return utc_now();
 }
@@ -456,91 +498,69 @@ Status Journal::finish_session(std::int64_t session, const std::string& finished
   return ok_status();
 }
 
+Status Journal::read_info(std::int64_t session, SessionRecord& record) const {
+  Statement s(db_,
+              "SELECT id, created_utc, source, setup, finished_utc FROM sessions WHERE id = ?");
+  if (s.prepare_rc() != SQLITE_OK) return fail(where(describe(db_, s.prepare_rc())));
+  s.bind(1, session);
+  const int rc = s.step();
+  if (rc == SQLITE_DONE) return fail(where("no session " + std::to_string(session)));
+  if (rc != SQLITE_ROW) return fail(where(describe(db_, rc)));
+  record.info.id = s.int64(0);
+  record.info.created_utc = s.text(1);
+  record.info.source = s.text(2);
+  record.info.setup = s.text(3);
+  if (!s.is_null(4)) record.info.finished_utc = s.text(4);
+  return ok_status();
+}
+
+Status Journal::read_events(std::int64_t session, SessionRecord& record) const {
+  Statement s(db_,
+              "SELECT seq, wall_utc, t_ms, frame, kind, phase, detail FROM events WHERE "
+              "session_id = ? ORDER BY seq");
+  if (s.prepare_rc() != SQLITE_OK) return fail(where(describe(db_, s.prepare_rc())));
+  s.bind(1, session);
+  int rc;
+  while ((rc = s.step()) == SQLITE_ROW) {
+    EventRow e;
+    e.seq = s.int64(0);
+    e.wall_utc = s.text(1);
+    e.t_ms = s.opt_real(2);
+    if (!s.is_null(3)) e.frame = static_cast<int>(s.int64(3));
+    e.kind = s.text(4);
+    e.phase = s.text(5);
+    e.detail = s.text(6);
+    record.events.push_back(std::move(e));
+  }
+  if (rc != SQLITE_DONE) return fail(where("reading events: " + describe(db_, rc)));
+  return ok_status();
+}
+
+Status Journal::read_measurements(std::int64_t session, SessionRecord& record) const {
+  Statement s(db_,
+              "SELECT seq, frame, t_ms, validity, reason, impactor_status, impactor_t_ms, "
+              "reference_status, reference_t_ms, shown_frame, age_ms, impactor_to_reference, "
+              "reference_to_camera, impactor_to_camera, axis_r, axis_a, axis_s, centre_r, "
+              "centre_a, centre_s, ri_deg, ra_deg, oi_deg, oa_deg, ai_deg, aa_deg, "
+              "in_safe_zone, truth_ri_deg, truth_ra_deg, extra FROM measurements WHERE "
+              "session_id = ? ORDER BY seq");
+  if (s.prepare_rc() != SQLITE_OK) return fail(where(describe(db_, s.prepare_rc())));
+  s.bind(1, session);
+  int rc;
+  while ((rc = s.step()) == SQLITE_ROW) {
+    Result<MeasurementRow> m = measurement_row(s);
+    if (!m) return fail(where(m.error()));
+    record.measurements.push_back(std::move(*m));
+  }
+  if (rc != SQLITE_DONE) return fail(where("reading measurements: " + describe(db_, rc)));
+  return ok_status();
+}
+
 Result<SessionRecord> Journal::read_session(std::int64_t session) const {
   SessionRecord record;
-  {
-    Statement s(db_,
-                "SELECT id, created_utc, source, setup, finished_utc FROM sessions WHERE id = ?");
-    if (s.prepare_rc() != SQLITE_OK) return fail(where(describe(db_, s.prepare_rc())));
-    s.bind(1, session);
-    const int rc = s.step();
-    if (rc == SQLITE_DONE) return fail(where("no session " + std::to_string(session)));
-    if (rc != SQLITE_ROW) return fail(where(describe(db_, rc)));
-    record.info.id = s.int64(0);
-    record.info.created_utc = s.text(1);
-    record.info.source = s.text(2);
-    record.info.setup = s.text(3);
-    if (!s.is_null(4)) record.info.finished_utc = s.text(4);
-  }
-  {
-    Statement s(db_,
-                "SELECT seq, wall_utc, t_ms, frame, kind, phase, detail FROM events WHERE "
-                "session_id = ? ORDER BY seq");
-    if (s.prepare_rc() != SQLITE_OK) return fail(where(describe(db_, s.prepare_rc())));
-    s.bind(1, session);
-    int rc;
-    while ((rc = s.step()) == SQLITE_ROW) {
-      EventRow e;
-      e.seq = s.int64(0);
-      e.wall_utc = s.text(1);
-      e.t_ms = s.opt_real(2);
-      if (!s.is_null(3)) e.frame = static_cast<int>(s.int64(3));
-      e.kind = s.text(4);
-      e.phase = s.text(5);
-      e.detail = s.text(6);
-      record.events.push_back(std::move(e));
-    }
-    if (rc != SQLITE_DONE) return fail(where("reading events: " + describe(db_, rc)));
-  }
-  {
-    Statement s(db_,
-                "SELECT seq, frame, t_ms, validity, reason, impactor_status, impactor_t_ms, "
-                "reference_status, reference_t_ms, shown_frame, age_ms, impactor_to_reference, "
-                "reference_to_camera, impactor_to_camera, axis_r, axis_a, axis_s, centre_r, "
-                "centre_a, centre_s, ri_deg, ra_deg, oi_deg, oa_deg, ai_deg, aa_deg, "
-                "in_safe_zone, truth_ri_deg, truth_ra_deg, extra FROM measurements WHERE "
-                "session_id = ? ORDER BY seq");
-    if (s.prepare_rc() != SQLITE_OK) return fail(where(describe(db_, s.prepare_rc())));
-    s.bind(1, session);
-    int rc;
-    while ((rc = s.step()) == SQLITE_ROW) {
-      MeasurementRow m;
-      m.seq = s.int64(0);
-      m.frame = static_cast<int>(s.int64(1));
-      m.t_ms = s.real(2);
-      m.validity = s.text(3);
-      m.reason = s.text(4);
-      m.impactor_status = s.text(5);
-      m.impactor_t_ms = s.real(6);
-      m.reference_status = s.text(7);
-      m.reference_t_ms = s.real(8);
-      if (!s.is_null(9)) m.shown_frame = static_cast<int>(s.int64(9));
-      m.age_ms = s.opt_real(10);
-      std::optional<Pose16>* poses[] = {&m.impactor_to_reference, &m.reference_to_camera,
-                                        &m.impactor_to_camera};
-      const char* names[] = {"impactor_to_reference", "reference_to_camera", "impactor_to_camera"};
-      for (int k = 0; k < 3; ++k) {
-        if (s.is_null(11 + k)) continue;
-        *poses[k] = parse_pose(s.text(11 + k));
-        if (!*poses[k]) {
-          return fail(where("measurement seq " + std::to_string(m.seq) + ": column " + names[k] +
-                            ": not an array of 16 numbers"));
-        }
-      }
-      if (!s.is_null(14)) m.axis = std::array<double, 3>{s.real(14), s.real(15), s.real(16)};
-      if (!s.is_null(17)) m.centre = std::array<double, 3>{s.real(17), s.real(18), s.real(19)};
-      if (!s.is_null(20)) {
-        m.angles_deg = std::array<double, 6>{s.real(20), s.real(21), s.real(22),
-                                             s.real(23), s.real(24), s.real(25)};
-      }
-      if (!s.is_null(26)) m.in_safe_zone = s.int64(26) != 0;
-      m.truth_ri_deg = s.opt_real(27);
-      m.truth_ra_deg = s.opt_real(28);
-      m.extra = s.text(29);
-      record.measurements.push_back(std::move(m));
-    }
-    if (rc != SQLITE_DONE) return fail(where("reading measurements: " + describe(db_, rc)));
-  }
+  if (Status st = read_info(session, record); !st) return st.take_error();
+  if (Status st = read_events(session, record); !st) return st.take_error();
+  if (Status st = read_measurements(session, record); !st) return st.take_error();
   return record;
 }
 

@@ -110,6 +110,10 @@ class Journal {
  private:
   Journal() = default;
   Result<std::int64_t> next_seq(std::int64_t session);
+  // read_session's three queries, each filling its part of `record`.
+  Status read_info(std::int64_t session, SessionRecord& record) const;
+  Status read_events(std::int64_t session, SessionRecord& record) const;
+  Status read_measurements(std::int64_t session, SessionRecord& record) const;
   std::string where(const std::string& what) const;
 
   std::filesystem::path path_;
