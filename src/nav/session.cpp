@@ -13,6 +13,63 @@ std::string message_json(const std::string& message) {
   return nlohmann::json{{"message", message}}.dump();
 }
 
+/// Replays one journaled event into the workflow (events that change no phase: nothing).
+Status replay_event(Workflow& w, const EventRow& e, const SessionSetup& setup,
+                    const std::string& at) {
+  if (e.kind == "tools_checked") {
+    Result<ToolCheck> c = tool_check_from_json(e.detail, at);
+    if (!c) return c.take_error();
+    return w.check_tools(*c);
+  }
+  if (e.kind == "registration") {
+    Result<Registration> r =
+        registration_from_json(e.detail, setup.navigation.side, setup.checks, at);
+    if (!r) return r.take_error();
+    return w.register_pelvis(*r);
+  }
+  if (e.kind == "final_recorded") {
+    Result<CupReading> r = reading_from_json(e.detail, setup.navigation, at);
+    if (!r) return r.take_error();
+    return w.restore_final({*r, e.t_ms.value_or(r->t_ms)});
+  }
+  if (e.kind == "navigation_started") return w.start_navigation();
+  if (e.kind == "navigation_reopened") return w.reopen_navigation();
+  if (e.kind == "reregistered") return w.reregister();
+  if (e.kind == "report_written") return w.report_written();
+  return ok_status();
+}
+
+/// The last verified reading is shown (stale) until tracking resumes.
+void restore_last_reading(Workflow& w, const SessionRecord& record, const NavigationParams& nav) {
+  for (auto it = record.measurements.rbegin(); it != record.measurements.rend(); ++it) {
+    if (!it->axis || !it->centre) continue;
+    const auto& a = *it->axis;
+    const auto& c = *it->centre;
+    CupReading r = make_reading({a[0], a[1], a[2]}, {c[0], c[1], c[2]}, nav);
+    r.frame_index = it->frame;
+    r.t_ms = std::min(it->impactor_t_ms, it->reference_t_ms);
+    w.restore_last_reading(r);
+    break;
+  }
+}
+
+/// Where the journal left off: its rows, last frame and sequence number.
+ResumePoint resume_point_of(const SessionRecord& record, Phase phase) {
+  ResumePoint rp;
+  rp.resumed = true;
+  rp.measurements = static_cast<std::int64_t>(record.measurements.size());
+  for (const MeasurementRow& m : record.measurements) {
+    if (!rp.last_frame || m.frame > *rp.last_frame) {
+      rp.last_frame = m.frame;
+      rp.last_t_ms = m.t_ms;
+    }
+  }
+  rp.last_seq = std::max(record.events.empty() ? 0 : record.events.back().seq,
+                         record.measurements.empty() ? 0 : record.measurements.back().seq);
+  rp.phase = phase;
+  return rp;
+}
+
 }  // namespace
 
 Result<Session> Session::create(const std::filesystem::path& path, const SessionSetup& setup,
@@ -76,56 +133,14 @@ Result<Session> Session::resume(const std::filesystem::path& path, std::optional
 
   Session s(std::move(*journal), chosen->id, chosen->source);
   if (Status st = s.workflow_.begin(*setup); !st) return fail(where + ": " + st.error());
-  const HipSide side = setup->navigation.side;
   for (const EventRow& e : record->events) {
     const std::string at = where + ": event " + std::to_string(e.seq) + " (" + e.kind + ")";
-    Status replayed = ok_status();
-    if (e.kind == "tools_checked") {
-      Result<ToolCheck> c = tool_check_from_json(e.detail, at);
-      if (!c) return c.take_error();
-      replayed = s.workflow_.check_tools(*c);
-    } else if (e.kind == "registration") {
-      Result<Registration> r = registration_from_json(e.detail, side, setup->checks, at);
-      if (!r) return r.take_error();
-      replayed = s.workflow_.register_pelvis(*r);
-    } else if (e.kind == "navigation_started") {
-      replayed = s.workflow_.start_navigation();
-    } else if (e.kind == "final_recorded") {
-      Result<CupReading> r = reading_from_json(e.detail, setup->navigation, at);
-      if (!r) return r.take_error();
-      replayed = s.workflow_.restore_final({*r, e.t_ms.value_or(r->t_ms)});
-    } else if (e.kind == "navigation_reopened") {
-      replayed = s.workflow_.reopen_navigation();
-    } else if (e.kind == "reregistered") {
-      replayed = s.workflow_.reregister();
-    } else if (e.kind == "report_written") {
-      replayed = s.workflow_.report_written();
-    }
+    const Status replayed = replay_event(s.workflow_, e, *setup, at);
     if (!replayed) return fail(at + ": does not replay: " + replayed.error());
   }
-  // The last verified reading is shown (stale) until tracking resumes.
-  for (auto it = record->measurements.rbegin(); it != record->measurements.rend(); ++it) {
-    if (!it->axis || !it->centre) continue;
-    const auto& a = *it->axis;
-    const auto& c = *it->centre;
-    CupReading r = make_reading({a[0], a[1], a[2]}, {c[0], c[1], c[2]}, setup->navigation);
-    r.frame_index = it->frame;
-    r.t_ms = std::min(it->impactor_t_ms, it->reference_t_ms);
-    s.workflow_.restore_last_reading(r);
-    break;
-  }
-  ResumePoint& rp = s.resume_;
-  rp.resumed = true;
-  rp.measurements = static_cast<std::int64_t>(record->measurements.size());
-  for (const MeasurementRow& m : record->measurements) {
-    if (!rp.last_frame || m.frame > *rp.last_frame) {
-      rp.last_frame = m.frame;
-      rp.last_t_ms = m.t_ms;
-    }
-  }
-  rp.last_seq = std::max(record->events.empty() ? 0 : record->events.back().seq,
-                         record->measurements.empty() ? 0 : record->measurements.back().seq);
-  rp.phase = s.workflow_.phase();
+  restore_last_reading(s.workflow_, *record, setup->navigation);
+  s.resume_ = resume_point_of(*record, s.workflow_.phase());
+  const ResumePoint& rp = s.resume_;
   nlohmann::json detail = {
       {"last_seq", rp.last_seq}, {"measurements", rp.measurements}, {"phase", to_string(rp.phase)}};
   if (rp.last_frame) detail["last_frame"] = *rp.last_frame;
