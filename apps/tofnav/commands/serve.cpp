@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
+#include "commands/frame_log.hpp"
 #include "commands/navigate.hpp"
 #include "commands/params_option.hpp"
 #include "commands/serve.hpp"
@@ -59,6 +60,7 @@ class Live {
   /// On the processing thread, for every frame taken.
   void frame(sensor::Frame&& frame, int dropped_before) {
     const pipeline::FrameResult r = setup_.pipeline.process(frame);
+    log_frame_stages(r);
     dropped_before_ = dropped_before;
     current_ = &frame;
     setup_.run.consume(r);
