@@ -42,16 +42,10 @@ int extreme(const std::vector<Vector3d>& v, std::size_t begin, std::size_t end, 
   return best;
 }
 
-}  // namespace
-
-Result<PelvisModel> load_pelvis(const std::filesystem::path& data_dir) {
-  const std::filesystem::path base = data_dir / "pelvis-atlas-jhu";
-  const std::filesystem::path files[3] = {base / "right" / "RightHip2_cpd.vtk",
-                                          base / "left" / "LeftHip2_cpd.vtk",
-                                          base / "sacrum" / "Sacrum2_cpd.vtk"};
-  geometry::Mesh ct;
-  std::size_t part_begin[4] = {0, 0, 0, 0};
-  PelvisModel model;
+/// The three meshes of the atlas subject appended into `ct`; part i is vertices
+/// [part_begin[i], part_begin[i + 1]).
+Status load_parts(const std::filesystem::path (&files)[3], geometry::Mesh& ct,
+                  std::size_t (&part_begin)[4], std::string& source) {
   for (int i = 0; i < 3; ++i) {
     auto m = load_mesh_file(files[i]);
     if (!m) {
@@ -62,8 +56,56 @@ Result<PelvisModel> load_pelvis(const std::filesystem::path& data_dir) {
     if (m->faces.empty()) return fail(files[i].string() + ": no triangles");
     append(ct, *m);
     part_begin[i + 1] = ct.vertices.size();
-    model.source += (i ? ", " : "") + files[i].string();
+    source += (i ? ", " : "") + files[i].string();
   }
+  return ok_status();
+}
+
+/// Acetabulum centres: start at the Bell et al. (1990) estimate from the ASIS (of the inter-
+/// ASIS width w: 14 % medial, 30 % inferior, 19 % posterior), fit a sphere to the bone
+/// surface within 30 mm of it, and keep the fit when it is a plausible socket.
+void fit_acetabula(PelvisModel& model, std::size_t r0, std::size_t r1, std::size_t l0,
+                   std::size_t l1) {
+  PelvisLandmarks& lm = model.landmarks;
+  const double w = (lm.asis_right_mm - lm.asis_left_mm).norm();
+  for (int side = 0; side < 2; ++side) {
+    const Vector3d asis = side == 0 ? lm.asis_right_mm : lm.asis_left_mm;
+    const double lateral = side == 0 ? 1.0 : -1.0;  // +R for the right
+    Vector3d centre = asis + w * Vector3d(-lateral * 0.14, -0.19, -0.30);
+    double radius = 25;
+    for (int it = 0; it < 3; ++it) {
+      std::vector<Vector3d> near;
+      const std::size_t b = side == 0 ? r0 : l0, e = side == 0 ? r1 : l1;
+      for (std::size_t i = b; i < e; ++i) {
+        const Vector3d p = model.mesh.vertices[i].cast<double>();
+        // The socket opens laterally: keep points lateral of the centre.
+        if ((p - centre).norm() < 32 && lateral * (p - centre).x() > -5) near.push_back(p);
+      }
+      if (near.size() < 30) break;
+      const geometry::SphereFit fit = geometry::fit_sphere(near);
+      if (!fit.ok || fit.sphere.radius < 18 || fit.sphere.radius > 34 ||
+          (fit.sphere.center - centre).norm() > 20) {
+        break;
+      }
+      centre = fit.sphere.center;
+      radius = fit.sphere.radius;
+    }
+    (side == 0 ? lm.hip_centre_right_mm : lm.hip_centre_left_mm) = centre;
+    (side == 0 ? lm.acetabulum_radius_right_mm : lm.acetabulum_radius_left_mm) = radius;
+  }
+}
+
+}  // namespace
+
+Result<PelvisModel> load_pelvis(const std::filesystem::path& data_dir) {
+  const std::filesystem::path base = data_dir / "pelvis-atlas-jhu";
+  const std::filesystem::path files[3] = {base / "right" / "RightHip2_cpd.vtk",
+                                          base / "left" / "LeftHip2_cpd.vtk",
+                                          base / "sacrum" / "Sacrum2_cpd.vtk"};
+  geometry::Mesh ct;
+  std::size_t part_begin[4] = {0, 0, 0, 0};
+  PelvisModel model;
+  if (Status st = load_parts(files, ct, part_begin, model.source); !st) return st.take_error();
   std::vector<Vector3d> v(ct.vertices.size());
   for (std::size_t i = 0; i < v.size(); ++i) v[i] = ct.vertices[i].cast<double>();
   const std::size_t r0 = part_begin[0], r1 = part_begin[1], l0 = part_begin[1], l1 = part_begin[2];
@@ -113,35 +155,7 @@ Result<PelvisModel> load_pelvis(const std::filesystem::path& data_dir) {
   lm.asis_right_mm = at(ar), lm.asis_left_mm = at(al);
   lm.pubic_right_mm = at(pr), lm.pubic_left_mm = at(pl);
 
-  // Acetabulum centres: start at the Bell et al. (1990) estimate from the ASIS (of the inter-
-  // ASIS width w: 14 % medial, 30 % inferior, 19 % posterior), fit a sphere to the bone
-  // surface within 30 mm of it, and keep the fit when it is a plausible socket.
-  const double w = (lm.asis_right_mm - lm.asis_left_mm).norm();
-  for (int side = 0; side < 2; ++side) {
-    const Vector3d asis = side == 0 ? lm.asis_right_mm : lm.asis_left_mm;
-    const double lateral = side == 0 ? 1.0 : -1.0;  // +R for the right
-    Vector3d centre = asis + w * Vector3d(-lateral * 0.14, -0.19, -0.30);
-    double radius = 25;
-    for (int it = 0; it < 3; ++it) {
-      std::vector<Vector3d> near;
-      const std::size_t b = side == 0 ? r0 : l0, e = side == 0 ? r1 : l1;
-      for (std::size_t i = b; i < e; ++i) {
-        const Vector3d p = model.mesh.vertices[i].cast<double>();
-        // The socket opens laterally: keep points lateral of the centre.
-        if ((p - centre).norm() < 32 && lateral * (p - centre).x() > -5) near.push_back(p);
-      }
-      if (near.size() < 30) break;
-      const geometry::SphereFit fit = geometry::fit_sphere(near);
-      if (!fit.ok || fit.sphere.radius < 18 || fit.sphere.radius > 34 ||
-          (fit.sphere.center - centre).norm() > 20) {
-        break;
-      }
-      centre = fit.sphere.center;
-      radius = fit.sphere.radius;
-    }
-    (side == 0 ? lm.hip_centre_right_mm : lm.hip_centre_left_mm) = centre;
-    (side == 0 ? lm.acetabulum_radius_right_mm : lm.acetabulum_radius_left_mm) = radius;
-  }
+  fit_acetabula(model, r0, r1, l0, l1);
   return model;
 }
 
