@@ -78,6 +78,9 @@ struct SessionRecord {
   std::vector<MeasurementRow> measurements;  ///< in seq order
 };
 
+/// Now as the journal writes times: ISO 8601 UTC with milliseconds ("2026-12-24T07:30:00.123Z").
+std::string journal_utc_now();
+
 class Journal {
  public:
   enum class Mode {
@@ -100,12 +103,17 @@ class Journal {
   /// Both return the acknowledged sequence number.
   Result<std::int64_t> append_event(std::int64_t session, const EventRow& row);
   Result<std::int64_t> append_measurement(std::int64_t session, const MeasurementRow& row);
-  Status finish_session(std::int64_t session);
+  /// Marks the session finished at `finished_utc` (ISO 8601, UTC; default now).
+  Status finish_session(std::int64_t session, const std::string& finished_utc = journal_utc_now());
   Result<SessionRecord> read_session(std::int64_t session) const;
 
  private:
   Journal() = default;
   Result<std::int64_t> next_seq(std::int64_t session);
+  // read_session's three queries, each filling its part of `record`.
+  Status read_info(std::int64_t session, SessionRecord& record) const;
+  Status read_events(std::int64_t session, SessionRecord& record) const;
+  Status read_measurements(std::int64_t session, SessionRecord& record) const;
   std::string where(const std::string& what) const;
 
   std::filesystem::path path_;

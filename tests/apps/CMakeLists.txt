@@ -20,3 +20,26 @@ if(TOFNAV_NODE)
   set_tests_properties(apps.serve_browser_view PROPERTIES LABELS "browser;acceptance" TIMEOUT 600
                                                           RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 endif()
+
+# The command line itself (logging, progress, --json, exit codes, inspect, session, install):
+# the real binary on a short simulated recording.
+tofnav_add_test(cli_tests
+  SOURCES cli_test.cpp
+  DEPS nlohmann_json::nlohmann_json SQLite::SQLite3
+  LABELS slow TIMEOUT 900)
+target_compile_definitions(cli_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
+add_dependencies(cli_tests tofnav)
+
+# `cmake --install` into a temporary prefix, moved, then run: the data is found beside the binary.
+add_test(NAME apps.install_moved_prefix_finds_its_data
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh" "${CMAKE_COMMAND}"
+                 "${PROJECT_BINARY_DIR}" "${PROJECT_BINARY_DIR}/test-scratch/install")
+set_tests_properties(apps.install_moved_prefix_finds_its_data PROPERTIES TIMEOUT 300)
+
+# docs/guide-own-camera.md followed as written (its sh blocks, in order) on simulated stand-in
+# frames exported as a camera SDK would; then its intrinsics checked against the simulator's.
+add_test(NAME apps.guide_own_camera
+         COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/guide_own_camera.sh" $<TARGET_FILE:tofnav>
+                 "${PROJECT_SOURCE_DIR}/docs/guide-own-camera.md"
+                 "${PROJECT_BINARY_DIR}/test-scratch/guide-own-camera")
+set_tests_properties(apps.guide_own_camera PROPERTIES LABELS slow TIMEOUT 600)

@@ -1,5 +1,7 @@
 #include "commands/live_source_options.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include <csignal>
 #include <cstdio>
 
@@ -67,7 +69,7 @@ std::unique_ptr<sensor::FrameSource> open_live_source(const std::string& uri,
     std::signal(SIGTERM, on_live_stop_signal);
     so.stop = &g_live_stop;
   }
-  so.on_event = [](const std::string& e) { std::fprintf(stderr, "tofnav: %s\n", e.c_str()); };
+  so.on_event = [](const std::string& e) { spdlog::warn("{}", e); };
   auto source = net::IgtlImageSource::open(*parsed, calibration->rig, so);
   if (!source) throw CommandError{source.error()};
   std::unique_ptr<sensor::FrameSource> out = std::move(*source);

@@ -10,11 +10,13 @@
 #include <mutex>
 #include <thread>
 
+#include <spdlog/spdlog.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
 #include "commands/model_option.hpp"
+#include "commands/frame_log.hpp"
 #include "commands/navigate.hpp"
 #include "commands/params_option.hpp"
 #include "commands/serve.hpp"
@@ -62,6 +64,7 @@ class Live {
     frame_start_ = clock::now();
     const pipeline::FrameResult r = setup_.pipeline.process(frame);
     processed_at_ = clock::now();
+    log_frame_stages(r);
     dropped_before_ = dropped_before;
     current_ = &frame;
     setup_.run.consume(r);
@@ -229,8 +232,8 @@ void announce(const Servers& servers) {
       "%s\n",
       json{{"igtl", servers.igtl->address()}, {"http", servers.http->url()}}.dump().c_str());
   std::fflush(stdout);
-  std::fprintf(stderr, "serve: browser view %s, OpenIGTLink %s\n", servers.http->url().c_str(),
-               servers.igtl->address().c_str());
+  spdlog::info("serve: browser view {}, OpenIGTLink {}", servers.http->url(),
+               servers.igtl->address());
 }
 
 /// The source through the pipeline and the workflow until it ends or `stop` is set; each
@@ -253,7 +256,7 @@ void replay(bool realtime, NavigationSetup& setup, pipeline::PacedSource& source
         if (setup.run.error()) stop.store(true);
       },
       [&](int index, const std::string& message) {
-        std::fprintf(stderr, "serve: %s\n", message.c_str());
+        spdlog::warn("serve: {}", message);
         std::lock_guard lock(errors_mutex);
         errors.emplace_back(index, message);
       },
@@ -333,11 +336,14 @@ const bool registered = register_command(
        cmd.add_option("--image-every", o->image_every,
                       "Send every n-th frame's image to the browser view (0 = none)")
            ->capture_default_str();
-       cmd.add_flag("--json", o->nav.json, "One JSON object per frame; the last line the summary");
+       add_json_options(cmd, o->nav.json, "one object per frame; the last line the summary");
        cmd.add_flag("--resume", o->nav.resume, "Continue the journal's unfinished session");
        add_params_option(cmd, o->nav.params);
        add_live_source_options(cmd, o->nav.live, false);  // --duration is serve's own
-       return [o] { return run_serve(*o); };
+       return [o] {
+         o->nav.json_writer = std::make_shared<JsonWriter>(o->nav.json);
+         return run_serve(*o);
+       };
      }});
 
 }  // namespace
@@ -397,7 +403,7 @@ int run_serve(const ServeOptions& o) {
   watchdog.join();
 
   const json extra = serve_summary(servers, live);
-  std::fprintf(stderr, "serve: %s\n", extra["serve"].dump().c_str());
+  spdlog::info("serve: {}", extra["serve"].dump());
   print_navigation_summary(o.nav, setup,
                            std::chrono::duration<double>(clock::now() - start).count(), extra);
   return 0;

@@ -12,6 +12,8 @@
 #include "sim/embedded_data.hpp"
 #include "sim/impactor.hpp"
 
+#include <spdlog/spdlog.h>
+
 namespace tofnav::app {
 
 std::unique_ptr<sensor::FrameSource> open_recording(const std::string& dir,
@@ -79,7 +81,7 @@ model::InstrumentMesh load_instrument_mesh(const std::string& file,
   auto prepared = model::prepare_instrument_mesh(std::move(*mesh), options);
   if (!prepared) throw CommandError{"model " + file + ": " + prepared.error()};
   for (const std::string& line : prepared->messages()) {
-    std::fprintf(stderr, "model %s: %s\n", file.c_str(), line.c_str());
+    spdlog::info("model {}: {}", file, line);
   }
   return std::move(*prepared);
 }
