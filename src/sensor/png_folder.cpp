@@ -193,20 +193,25 @@ Result<std::unique_ptr<RecordingSource>> open_png_folder(const fs::path& dir) {
   return std::make_unique<RecordingSource>(std::move(index));
 }
 
+Result<std::unique_ptr<RecordingSource>> open_folder_source(const fs::path& path) {
+  std::error_code ec;
+  if (fs::is_regular_file(path, ec) && path.filename() == "recording.json")
+    return open_recording(path.parent_path().empty() ? fs::path(".") : path.parent_path());
+  if (!fs::exists(path, ec)) return fail(path.string() + ": no such file or folder");
+  if (!fs::is_directory(path, ec)) return fail(path.string() + ": not a folder");
+  if (fs::exists(path / "recording.json", ec)) return open_recording(path);
+  if (!depth_pngs(path).empty()) return open_png_folder(path);
+  return fail(path.string() +
+              ": neither a recording (no recording.json) nor a folder of *depth*.png files");
+}
+
 Result<std::unique_ptr<FrameSource>> open_source(const fs::path& path) {
   if (is_openni2_uri(path.string()) || is_oni_path(path.string()))
     return open_openni2(path.string());
   std::error_code ec;
   if (!fs::exists(path, ec)) return fail(path.string() + ": no such file or folder");
   if (fs::is_regular_file(path, ec) && is_mkv_path(path)) return open_mkv(path);
-  if (fs::is_regular_file(path, ec) && path.filename() == "recording.json")
-    return as_frame_source(
-        open_recording(path.parent_path().empty() ? fs::path(".") : path.parent_path()));
-  if (!fs::is_directory(path, ec)) return fail(path.string() + ": not a folder");
-  if (fs::exists(path / "recording.json", ec)) return as_frame_source(open_recording(path));
-  if (!depth_pngs(path).empty()) return as_frame_source(open_png_folder(path));
-  return fail(path.string() +
-              ": neither a recording (no recording.json) nor a folder of *depth*.png files");
+  return as_frame_source(open_folder_source(path));
 }
 
 }  // namespace tofnav::sensor

@@ -118,6 +118,8 @@ Result<std::unique_ptr<RecordingSource>> open_recording(const std::filesystem::p
 /// frame_period_ms) or from an Azure Kinect raw calibration JSON in the folder (depth camera
 /// scaled to the PNG size; see azure_kinect.hpp for the distortion approximation).
 Result<std::unique_ptr<RecordingSource>> open_png_folder(const std::filesystem::path& dir);
+/// A recording folder (or its recording.json) or a PNG folder, as open_source reads them.
+Result<std::unique_ptr<RecordingSource>> open_folder_source(const std::filesystem::path& path);
 
 /// `intrinsics.json` of a plain PNG folder: one camera block as in recording.json plus
 /// optional "depth_unit_mm" (default 1) and "frame_period_ms" (default 0: times unknown).

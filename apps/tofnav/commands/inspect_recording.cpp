@@ -101,7 +101,7 @@ FrameTally read_frames(sensor::RecordingSource& source) {
 }  // namespace
 
 ordered_json inspect_recording(const std::filesystem::path& dir) {
-  auto opened = sensor::open_source(dir);
+  auto opened = sensor::open_folder_source(dir);
   if (!opened) throw CommandError{opened.error()};
   sensor::RecordingSource& source = **opened;
   const sensor::SourceInfo& info = source.info();
