@@ -3,6 +3,8 @@
 // scratch (the tracker reset before every frame) and a whole tracked frame; and a tracked
 // pmd-224 frame at 1000 mm with and without the temporal averaging.
 
+#include <algorithm>
+#include <chrono>
 #include <initializer_list>
 #include <memory>
 #include <stdexcept>
@@ -31,11 +33,22 @@ struct Data {
   std::shared_ptr<const pose::Model> model;
 };
 
-/// Frames `indices` of a simulated `request` (no colour), and the impactor model.
-Data load(sim::SceneRequest request, std::initializer_list<int> indices) {
+/// Frames `indices` of a simulated `request` (no colour), and the impactor model; with
+/// `without_impactor` the same scene with the impactor taken out (nothing to find).
+Data load(sim::SceneRequest request, std::initializer_list<int> indices,
+          bool without_impactor = false) {
   Data out;
   request.color = false;
-  auto source = sim::make_simulated_source(request);
+  auto scene = sim::build_scene(request);
+  if (!scene.ok()) throw std::runtime_error(scene.error());
+  if (without_impactor) {
+    auto& objects = scene->objects;
+    std::erase_if(objects, [](const sim::SceneObject& o) {
+      return o.name == "impactor" || o.parent == "impactor";  // with what it holds
+    });
+  }
+  auto source =
+      sim::make_simulated_source(std::move(*scene), request.preset, sim::render_options(request));
   if (!source.ok()) throw std::runtime_error(source.error());
   const sensor::SourceInfo& info = (*source)->info();
   out.camera = info.rig.depth;
@@ -44,7 +57,7 @@ Data load(sim::SceneRequest request, std::initializer_list<int> indices) {
     const sim::RenderedFrame r = (*source)->render(index);
     BenchFrame f;
     f.cloud = camera::backproject(r.tof.depth_mm, rays);
-    f.truth = r.truth.objects.at("impactor").to_camera;
+    if (!without_impactor) f.truth = r.truth.objects.at("impactor").to_camera;
     f.t_ms = (*source)->scene().t_ms(index);
     out.frames.push_back(std::move(f));
   }
@@ -94,21 +107,63 @@ void BM_Icp(benchmark::State& state) {
 }
 BENCHMARK(BM_Icp)->Unit(benchmark::kMillisecond);
 
-/// Detection from scratch: the tracker is reset before each frame (5 orientations in turn).
-void BM_DetectFromScratch(benchmark::State& state) {
-  const Data& d = data();
+/// The median of `ms` (one entry per iteration).
+double median(std::vector<double> ms) {
+  if (ms.empty()) return 0;
+  std::nth_element(ms.begin(), ms.begin() + ms.size() / 2, ms.end());
+  return ms[ms.size() / 2];
+}
+
+/// Detection from scratch: the tracker is reset before each frame (`count` frames of `d`, the
+/// even ones, in turn). `found_share` counts verified poses; `median_ms` the median frame.
+void detect_from_scratch(benchmark::State& state, const Data& d, std::size_t count) {
   pose::InstrumentTracker tracker(d.model);
   std::size_t k = 0, found = 0, runs = 0;
+  std::vector<double> ms;
   for (auto _ : state) {
     tracker.reset();
-    const BenchFrame& f = d.frames[2 * (k++ % 5)];
+    const BenchFrame& f = d.frames[2 * (k++ % count)];
+    const auto t0 = std::chrono::steady_clock::now();
     const pose::PoseResult r = tracker.process(f.cloud, d.camera, f.t_ms);
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     found += r.status == TrackStatus::tracking;
     ++runs;
   }
   state.counters["found_share"] = runs > 0 ? double(found) / double(runs) : 0.0;
+  state.counters["median_ms"] = median(std::move(ms));
 }
-BENCHMARK(BM_DetectFromScratch)->Unit(benchmark::kMillisecond);
+
+void BM_DetectFromScratch(benchmark::State& state) {
+  detect_from_scratch(state, data(), 5);
+}
+BENCHMARK(BM_DetectFromScratch)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+/// Detection from scratch at 400 mm (the instrument large in the view, partly cut off by the
+/// image border in some orientations): frames 0, 20, ... 180.
+void BM_DetectFromScratch400(benchmark::State& state) {
+  static const Data d = [] {
+    sim::SceneRequest request;
+    request.frames = 200;
+    request.distance_mm = 400;
+    return load(request, {0,   1,   20,  21,  40,  41,  60,  61,  80,  81,
+                          100, 101, 120, 121, 140, 141, 160, 161, 180, 181});
+  }();
+  detect_from_scratch(state, d, 10);
+}
+BENCHMARK(BM_DetectFromScratch400)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+/// The same lab frames (azure-nfov, 700 mm) with the impactor taken out: how soon a detection
+/// gives up on a frame with nothing to find.
+void BM_DetectNothingAzure(benchmark::State& state) {
+  static const Data d = [] {
+    sim::SceneRequest request;
+    request.frames = 42;
+    return load(request, {0, 1, 10, 11, 20, 21, 30, 31, 40, 41}, true);
+  }();
+  detect_from_scratch(state, d, 5);
+}
+BENCHMARK(BM_DetectNothingAzure)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 /// A tracked frame: the tracker holds the pose of frame 0 and processes frame 1. Counts the
 /// frames tracked without re-detection, and of those the ones the end-over-end check ran on.
@@ -159,6 +214,26 @@ const Data& pmd224_data() {
   }();
   return d;
 }
+
+/// Detection from scratch on pmd-224 lab frames at 1000 mm (frames 0, 2, 4: one orientation;
+/// a single noisy frame, no averaging window yet).
+void BM_DetectFromScratchPmd224(benchmark::State& state) {
+  detect_from_scratch(state, pmd224_data(), 3);
+}
+BENCHMARK(BM_DetectFromScratchPmd224)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+/// The same pmd-224 frames with the impactor taken out.
+void BM_DetectNothingPmd224(benchmark::State& state) {
+  static const Data d = [] {
+    sim::SceneRequest request;
+    request.preset = "pmd-224";
+    request.distance_mm = 1000;
+    request.frames = 6;
+    return load(request, {0, 1, 2, 3, 4, 5}, true);
+  }();
+  detect_from_scratch(state, d, 3);
+}
+BENCHMARK(BM_DetectNothingPmd224)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 /// A tracked pmd-224 frame: the tracker has seen frames 0-4 (held from the true pose, so the
 /// averaging window is full) and processes frame 5 from its own prediction. With

@@ -52,6 +52,9 @@ class Fields {
     add(g, "seed", p.seed);
     add(g, "early_exit_every", p.early_exit_every);
     add(g, "early_exit_score", p.early_exit_score);
+    add(g, "give_up_iterations", p.give_up_iterations);
+    add(g, "give_up_rank", p.give_up_rank);
+    add(g, "final_refinements", p.final_refinements);
     add(g, "second_point_tries", p.second_point_tries);
     add(g, "max_pairs_per_bucket", p.max_pairs_per_bucket);
     add(g, "skip_flat_below_share", p.skip_flat_below_share);
@@ -163,6 +166,7 @@ class Fields {
     add("track", "max_step_mm", p.track.max_step_mm);
     add("track", "max_step_deg", p.track.max_step_deg);
     add("", "detection_rounds", p.detection_rounds);
+    add("", "full_search_within_ms", p.full_search_within_ms);
     add("", "max_depth_mm", p.max_depth_mm);
     add("flip", "check_every", p.flip.check_every);
     add("flip", "max_ratio", p.flip.max_ratio);

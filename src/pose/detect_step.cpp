@@ -24,9 +24,11 @@ PoseCandidate polish(const TrackFrame& frame, const IcpResult& found) {
 
 /// One detection round over `mask` (nullptr: the whole cloud).
 Detection detect_round(const TrackFrame& frame, const std::vector<std::uint8_t>* mask,
-                       std::uint64_t seed, bool confirming, std::vector<IcpResult>& tentative) {
+                       std::uint64_t seed, bool confirming, bool give_up,
+                       std::vector<IcpResult>& tentative) {
   const TrackerParams& p = frame.params();
   DetectorParams detector = detector_params(p, seed);
+  if (!give_up) detector.give_up_iterations = 0;
   if (frame.noisy() && p.noisy.slide.enabled && p.noisy.slide.on_candidates) {
     detector.adjust = [&frame](const IcpResult& icp) {
       const std::optional<PoseCandidate> moved = slide(frame, frame.verified(icp), true);
@@ -39,7 +41,7 @@ Detection detect_round(const TrackFrame& frame, const std::vector<std::uint8_t>*
     if (confirming && frame.judge().tentative(icp, v)) tentative.push_back(icp);
     return false;
   };
-  return detect(frame.model(), frame.cloud(), frame.camera(), detector, p.normals, p.icp, p.verify,
+  return detect(frame.model(), frame.detection_scene(), frame.camera(), detector, p.icp, p.verify,
                 mask);
 }
 
@@ -57,7 +59,7 @@ DetectorParams detector_params(const TrackerParams& params, std::uint64_t seed) 
 }
 
 DetectOutcome detect_pose(const TrackFrame& frame, const FrameHints& hints,
-                          std::uint64_t& detections, bool confirming) {
+                          std::uint64_t& detections, bool confirming, bool give_up) {
   const TrackerParams& p = frame.params();
   DetectOutcome out;
   const int masks = hints.foreground != nullptr && !hints.foreground_only ? 2 : 1;
@@ -66,7 +68,9 @@ DetectOutcome detect_pose(const TrackFrame& frame, const FrameHints& hints,
     // With a foreground: first the foreground alone, then the whole cloud.
     const auto* mask = attempt < rounds || hints.foreground_only ? hints.foreground : nullptr;
     const std::uint64_t seed = static_cast<std::uint64_t>(attempt) * 7919u + ++detections;
-    const Detection d = detect_round(frame, mask, seed, confirming, out.tentative);
+    const Detection d = detect_round(frame, mask, seed, confirming, give_up, out.tentative);
+    // No evidence of the instrument: this round is the last over its mask.
+    if (d.gave_up) attempt = attempt < rounds ? rounds - 1 : masks * rounds;
     if (!d.found) continue;
     // Its candidates with the other end where its pose has one: the alternatives of the
     // end-over-end check (a turn about a fixed pivot does not reach an alternative tilted or

@@ -29,8 +29,9 @@ bool other_end(const Model& model, const Eigen::Isometry3d& pose, const Eigen::V
 /// The detector's parameters for a detection with seed offset `seed` (working volume, seed).
 DetectorParams detector_params(const TrackerParams& params, std::uint64_t seed);
 
-/// `detections` counts the detections run (each gets a new seed).
+/// `detections` counts the detections run (each gets a new seed); `give_up`: the rounds may
+/// give up on evidence (DetectorParams::give_up_iterations).
 DetectOutcome detect_pose(const TrackFrame& frame, const FrameHints& hints,
-                          std::uint64_t& detections, bool confirming);
+                          std::uint64_t& detections, bool confirming, bool give_up);
 
 }  // namespace tofnav::pose

@@ -2,9 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <random>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 namespace tofnav::pose {
 namespace {
@@ -25,32 +29,6 @@ bool pair_frame(const Vector3f& d, const Vector3f& n1, Matrix3f& frame) {
   return true;
 }
 
-/// Lazily computed scene normals.
-class SceneNormals {
- public:
-  SceneNormals(const camera::OrganizedCloud& cloud, double focal, const NormalParams& params)
-      : cloud_(cloud),
-        focal_(focal),
-        params_(params),
-        state_(cloud.points.size(), 0),
-        normals_(cloud.points.size()) {}
-  const Vector3f* at(int x, int y) {
-    const std::size_t i = static_cast<std::size_t>(y) * cloud_.width + x;
-    if (state_[i] == 0) {
-      normals_[i] = normal_at(cloud_, x, y, focal_, params_);
-      state_[i] = normals_[i].allFinite() ? 1 : 2;
-    }
-    return state_[i] == 1 ? &normals_[i] : nullptr;
-  }
-
- private:
-  const camera::OrganizedCloud& cloud_;
-  double focal_;
-  NormalParams params_;
-  std::vector<std::uint8_t> state_;
-  std::vector<Vector3f> normals_;
-};
-
 /// True when the measured surface at 4 points `radius_px` away (diagonals included, 8) lies
 /// on the tangent plane of p: a flat neighbourhood.
 bool is_flat(const camera::OrganizedCloud& cloud, int x, int y, const Vector3f& p,
@@ -68,50 +46,6 @@ bool is_flat(const camera::OrganizedCloud& cloud, int x, int y, const Vector3f& 
     }
   }
   return true;
-}
-
-/// Pixels within `radius_mm` (at their depth) of a depth discontinuity or the edge of the
-/// valid data: instruments stand out of their background, tables and walls mostly do not.
-/// Two-pass chamfer distance in pixels.
-std::vector<std::uint8_t> near_depth_edges(const camera::OrganizedCloud& cloud, double fx,
-                                           double radius_mm) {
-  const int w = cloud.width, h = cloud.height;
-  std::vector<float> dist(cloud.points.size(), 1e9f);
-  auto z_at = [&](int x, int y) { return cloud.points[static_cast<std::size_t>(y) * w + x].z(); };
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const float z = z_at(x, y);
-      if (!(z == z)) continue;
-      const float gap = 10.0f + 0.01f * z;
-      bool edge = false;
-      for (const auto& [dx, dy] :
-           {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
-        const int u = x + dx, v = y + dy;
-        if (u < 0 || v < 0 || u >= w || v >= h) continue;
-        const float zn = z_at(u, v);
-        if (!(zn == zn) || std::abs(zn - z) > gap) edge = true;
-      }
-      if (edge) dist[static_cast<std::size_t>(y) * w + x] = 0;
-    }
-  }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      float& d = dist[static_cast<std::size_t>(y) * w + x];
-      if (x > 0) d = std::min(d, dist[static_cast<std::size_t>(y) * w + x - 1] + 1);
-      if (y > 0) d = std::min(d, dist[static_cast<std::size_t>(y - 1) * w + x] + 1);
-    }
-  for (int y = h - 1; y >= 0; --y)
-    for (int x = w - 1; x >= 0; --x) {
-      float& d = dist[static_cast<std::size_t>(y) * w + x];
-      if (x + 1 < w) d = std::min(d, dist[static_cast<std::size_t>(y) * w + x + 1] + 1);
-      if (y + 1 < h) d = std::min(d, dist[static_cast<std::size_t>(y + 1) * w + x] + 1);
-    }
-  std::vector<std::uint8_t> near(cloud.points.size(), 0);
-  for (std::size_t i = 0; i < near.size(); ++i) {
-    const float z = cloud.points[i].z();
-    if (z == z) near[i] = dist[i] <= float(radius_mm * fx / z) ? 1 : 0;
-  }
-  return near;
 }
 
 struct Candidate {
@@ -163,22 +97,20 @@ void keep(std::vector<Candidate>& list, const Model& model, const Candidate& c,
 /// One detection: the sampling state and the candidates found so far.
 class DetectionRun {
  public:
-  DetectionRun(const Model& model, const camera::OrganizedCloud& cloud,
-               const camera::PinholeCamera& camera, const DetectorParams& params,
-               const NormalParams& normal_params, const IcpParams& icp_params,
+  DetectionRun(const Model& model, DetectionScene& scene, const camera::PinholeCamera& camera,
+               const DetectorParams& params, const IcpParams& icp_params,
                const VerifyParams& verify_params, const std::vector<std::uint8_t>* foreground)
       : model_(model),
-        cloud_(cloud),
+        cloud_(scene.cloud()),
         camera_(camera),
         params_(params),
         icp_params_(icp_params),
         verify_params_(verify_params),
         foreground_(foreground),
-        normals_(cloud, camera.fx, normal_params),
+        near_(scene.near_edges()),
+        normals_(scene),
         rng_(params.seed) {
-    if (params.edge_radius_frac > 0) {
-      near_ = near_depth_edges(cloud, camera.fx, params.edge_radius_frac * model.diameter);
-    }
+    const camera::OrganizedCloud& cloud = scene.cloud();
     pixels_.reserve(cloud.points.size() / 4);
     for (std::size_t i = 0; i < cloud.points.size(); ++i) {
       if (foreground != nullptr && (*foreground)[i] == 0) continue;
@@ -206,18 +138,22 @@ class DetectionRun {
     int stop_at = params_.iterations;
     for (int it = 0; it < stop_at; ++it) {
       if (params_.early_exit_every > 0 && it > 0 && it % params_.early_exit_every == 0 &&
-          stop_at == params_.iterations && refine_best_unrefined()) {
-        stop_at = std::min(params_.iterations, it + params_.confirm_iterations);
+          stop_at == params_.iterations) {
+        evaluate_pending();
+        if (refine_best_unrefined()) {
+          stop_at = std::min(params_.iterations, it + params_.confirm_iterations);
+        } else if (no_evidence(it)) {
+          out_.gave_up = true;
+          return std::move(out_);
+        }
       }
       sample();
     }
-    if (stop_at < params_.iterations) {
-      // Confirmation: the best few unrefined candidates of the extra run are refined too.
-      for (int k = 0; k < 3; ++k) refine_best_unrefined();
-    } else {
-      for (Candidate& c : candidates_)
-        if (!c.refined) refine(c);
-    }
+    evaluate_pending();
+    // Confirmation: the best few unrefined candidates of the extra run are refined too; when
+    // the iterations ran out, the best `final_refinements`.
+    const int last = stop_at < params_.iterations ? 3 : params_.final_refinements;
+    for (int k = 0; k < last; ++k) refine_best_unrefined();
     return std::move(out_);
   }
 
@@ -259,6 +195,15 @@ class DetectionRun {
     return accepted;
   }
 
+  /// Nothing refined so far ranks near what the instrument in view gives (DetectorParams::
+  /// give_up_iterations).
+  bool no_evidence(int it) const {
+    if (params_.give_up_iterations <= 0 || it < params_.give_up_iterations) return false;
+    const double bar = params_.give_up_rank * double(model_.verify_points.size());
+    return std::none_of(out_.candidates.begin(), out_.candidates.end(),
+                        [bar](const CandidatePose& c) { return c.rank > bar; });
+  }
+
   /// Early exit (Papazov and Burschka stop once a hypothesis explains the scene well): at
   /// checkpoints the best unrefined candidate is refined; once one passes the acceptance test
   /// (or, without one, is clearly good) a short confirmation run follows, then the search ends.
@@ -293,7 +238,7 @@ class DetectionRun {
       if (from_edges && near_[i2] == 0) continue;
       const Vector3f& q = cloud_.points[i2];
       if (!camera::OrganizedCloud::valid(q) || q.z() > params_.max_depth_mm) continue;
-      const Vector3f* nq = normals_.at(x2, y2);
+      const Vector3f* nq = normals_.normal(x2, y2);
       if (nq == nullptr || !usable(x2, y2, q, *nq)) continue;
       return nq;
     }
@@ -305,7 +250,7 @@ class DetectionRun {
     const bool from_edges = prefer_edges_ && uni_(rng_) < params_.edge_preference;
     const std::uint32_t i1 = from_edges ? near_pixels_[pick_near_(rng_)] : pixels_[pick_(rng_)];
     const int x1 = static_cast<int>(i1 % cloud_.width), y1 = static_cast<int>(i1 / cloud_.width);
-    const Vector3f* n1 = normals_.at(x1, y1);
+    const Vector3f* n1 = normals_.normal(x1, y1);
     if (n1 == nullptr) return;
     const Vector3f& p1 = cloud_.points[i1];
     if (!usable(x1, y1, p1, *n1)) return;
@@ -326,8 +271,7 @@ class DetectionRun {
     test_pairs(bucket->second, scene_frame, 0.5f * (p1 + p2));
   }
 
-  /// The rigid hypotheses of the model pairs in a table bucket, checked quickly through the
-  /// camera; those that pass are kept as candidates.
+  /// The rigid hypotheses of the model pairs in a table bucket, queued for evaluate_pending.
   void test_pairs(const std::vector<ModelPair>& list, const Matrix3f& scene_frame,
                   const Vector3f& scene_mid) {
     const auto max_pairs = static_cast<std::size_t>(params_.max_pairs_per_bucket);
@@ -346,20 +290,49 @@ class DetectionRun {
       pose.linear() = rot.cast<double>();
       pose.translation() = (scene_mid - rot * (0.5f * (m1 + m2))).cast<double>();
       ++out_.hypotheses;
-      const Verification v = verify_pose(model_, quick_, pose, cloud_, camera_, verify_params_,
-                                         params_.quick_tolerance_scale);
+      pending_.push_back(pose);
+    }
+  }
+
+  /// The queued hypotheses checked quickly through the camera (in parallel), judged in the
+  /// order they were drawn; those that pass are verified fully (in parallel) and kept as
+  /// candidates in that order: the same candidates as checking each as it is drawn.
+  void evaluate_pending() {
+    const std::size_t n = pending_.size();
+    std::vector<Verification> quick(n);
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 16),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t k = r.begin(); k < r.end(); ++k) {
+                          quick[k] = verify_pose(model_, quick_, pending_[k], cloud_, camera_,
+                                                 verify_params_, params_.quick_tolerance_scale);
+                        }
+                      });
+    std::vector<std::size_t> pass;
+    for (std::size_t k = 0; k < n; ++k) {
       // Coarse hypotheses of thin parts land partly beside them: judge them leniently
       // (support among the measured points, violations weighed lightly); ICP decides later.
+      const Verification& v = quick[k];
       const int measured = v.facing - v.missing;
       if (measured <= 0 || v.supported < 0.35 * measured || v.violated > 0.4 * measured) continue;
       const double quick_rank = coarse_rank(v);
       if (quick_rank < params_.quick_keep_share * best_quick_) continue;
       best_quick_ = std::max(best_quick_, quick_rank);
-      const Verification full = verify_pose(model_, model_.verify_points, pose, cloud_, camera_,
-                                            verify_params_, params_.quick_tolerance_scale);
-      // Coarse rank: contour evidence counts, poses sunk into surfaces (occluded) lose.
-      keep(candidates_, model_, {pose, coarse_rank(full)}, params_);
+      pass.push_back(k);
     }
+    std::vector<double> rank(pass.size());
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pass.size(), 4),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t k = r.begin(); k < r.end(); ++k) {
+                          rank[k] = coarse_rank(
+                              verify_pose(model_, model_.verify_points, pending_[pass[k]], cloud_,
+                                          camera_, verify_params_, params_.quick_tolerance_scale));
+                        }
+                      });
+    // Coarse rank: contour evidence counts, poses sunk into surfaces (occluded) lose.
+    for (std::size_t k = 0; k < pass.size(); ++k) {
+      keep(candidates_, model_, {pending_[pass[k]], rank[k]}, params_);
+    }
+    pending_.clear();
   }
 
   const Model& model_;
@@ -369,14 +342,15 @@ class DetectionRun {
   const IcpParams& icp_params_;
   const VerifyParams& verify_params_;
   const std::vector<std::uint8_t>* foreground_;
-  std::vector<std::uint8_t> near_;
+  const std::vector<std::uint8_t>& near_;
   std::vector<std::uint32_t> pixels_, near_pixels_, quick_;
   bool prefer_edges_ = false;
-  SceneNormals normals_;
+  DetectionScene& normals_;
   std::mt19937_64 rng_;
   std::uniform_int_distribution<std::size_t> pick_near_, pick_;
   std::uniform_real_distribution<double> uni_{0.0, 1.0};
   std::vector<Candidate> candidates_;
+  std::vector<Eigen::Isometry3d> pending_;  ///< hypotheses drawn, not yet checked
   double best_rank_ = -std::numeric_limits<double>::infinity();
   bool best_accepted_ = false;
   double best_quick_ = 0;
@@ -396,9 +370,24 @@ Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
                  const NormalParams& normal_params, const IcpParams& icp_params,
                  const VerifyParams& verify_params, const std::vector<std::uint8_t>* foreground) {
   if (cloud.points.empty() || model.verify_points.empty()) return {};
-  return DetectionRun(model, cloud, camera, params, normal_params, icp_params, verify_params,
-                      foreground)
-      .run();
+  DetectionScene scene(cloud, camera.fx, normal_params, edge_radius_mm(model, params));
+  return detect(model, scene, camera, params, icp_params, verify_params, foreground);
+}
+
+double edge_radius_mm(const Model& model, const DetectorParams& params) {
+  return std::max(0.0, params.edge_radius_frac * model.diameter);
+}
+
+Detection detect(const Model& model, DetectionScene& scene, const camera::PinholeCamera& camera,
+                 const DetectorParams& params, const IcpParams& icp_params,
+                 const VerifyParams& verify_params, const std::vector<std::uint8_t>* foreground) {
+  if (scene.cloud().points.empty() || model.verify_points.empty()) return {};
+  if (scene.edge_radius_mm() != edge_radius_mm(model, params)) {
+    DetectionScene own(scene.cloud(), camera.fx, scene.normal_params(),
+                       edge_radius_mm(model, params));
+    return DetectionRun(model, own, camera, params, icp_params, verify_params, foreground).run();
+  }
+  return DetectionRun(model, scene, camera, params, icp_params, verify_params, foreground).run();
 }
 
 }  // namespace tofnav::pose

@@ -13,6 +13,7 @@
 
 #include "camera/cloud.hpp"
 #include "camera/pinhole.hpp"
+#include "pose/detection_scene.hpp"
 #include "pose/icp.hpp"
 #include "pose/model.hpp"
 #include "pose/normals.hpp"
@@ -32,6 +33,13 @@ struct DetectorParams {
   std::uint64_t seed = 7;
   int early_exit_every = 100;  ///< iterations between early-exit checks (0 = never)
   double early_exit_score = 0.85;
+  /// Giving up on evidence: at the first early-exit check from this many iterations on, a
+  /// search none of whose refined candidates ranks (detection_rank) above `give_up_rank` x
+  /// the verification points ends there (a frame without the instrument; 0 = never).
+  int give_up_iterations = 400;
+  double give_up_rank = 0.25;
+  /// When the iterations run out, the best this many unrefined candidates are refined.
+  int final_refinements = 8;
   int second_point_tries = 8;     ///< attempts to find a usable second point per first point
   int max_pairs_per_bucket = 96;  ///< model pairs tried per scene pair (random subset)
   /// Scene points whose surroundings are flat at the model's flat radius are skipped when
@@ -68,6 +76,7 @@ struct Detection {
   Verification verification;
   IcpResult icp;
   int hypotheses = 0;                     ///< rigid hypotheses tested
+  bool gave_up = false;                   ///< ended by DetectorParams::give_up_iterations
   std::vector<CandidatePose> candidates;  ///< the distinct candidates, refined
 };
 
@@ -80,6 +89,16 @@ double detection_rank(const Model& model, const Verification& v);
 Detection detect(const Model& model, const camera::OrganizedCloud& cloud,
                  const camera::PinholeCamera& camera, const DetectorParams& params,
                  const NormalParams& normal_params, const IcpParams& icp_params,
+                 const VerifyParams& verify_params,
+                 const std::vector<std::uint8_t>* foreground = nullptr);
+
+/// The radius of the detection's edge map (DetectorParams::edge_radius_frac x diameter).
+double edge_radius_mm(const Model& model, const DetectorParams& params);
+
+/// The same on a frame's shared DetectionScene (its edge map and normals computed once for
+/// every round; the normals must be at the parameters detection would use).
+Detection detect(const Model& model, DetectionScene& scene, const camera::PinholeCamera& camera,
+                 const DetectorParams& params, const IcpParams& icp_params,
                  const VerifyParams& verify_params,
                  const std::vector<std::uint8_t>* foreground = nullptr);
 

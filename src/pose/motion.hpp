@@ -25,6 +25,10 @@ class MotionMemory {
   void remember(const Eigen::Isometry3d& pose, double t_ms, bool detected);
   /// A frame without a verified pose: no velocity across the gap, the last pose kept.
   void gap() { previous_.reset(); }
+  /// A pose was verified within `window_ms` before `t_ms`.
+  bool seen_within(double t_ms, double window_ms) const {
+    return last_ && t_ms - last_t_ms_ <= window_ms;
+  }
   void forget() {
     last_.reset();
     previous_.reset();

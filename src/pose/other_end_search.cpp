@@ -41,7 +41,7 @@ std::vector<Eigen::Isometry3d> search_other_end(const TrackFrame& frame,
   };
   const TrackerParams& p = frame.params();
   const Detection other =
-      detect(model, frame.cloud(), frame.camera(), detector, p.normals, p.icp, p.verify, &mask);
+      detect(model, frame.detection_scene(), frame.camera(), detector, p.icp, p.verify, &mask);
   std::vector<const CandidatePose*> turned;
   for (const CandidatePose& c : other.candidates) {
     if (other_end(model, c.refined, axis_camera)) turned.push_back(&c);

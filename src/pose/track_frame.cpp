@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "pose/detector.hpp"
+
 namespace tofnav::pose {
 
 FrameParams frame_params(const TrackerParams& params, const PreparedFrame& frame) {
@@ -20,6 +22,14 @@ FrameParams frame_params(const TrackerParams& params, const PreparedFrame& frame
   f.fit_icp.initial_gate_mm = std::max(params.icp.initial_gate_mm, 6.0 * raw_noise);
   if (frame.smoothed) f.fit_icp.free_space_reach_px = params.noisy.free_space_reach_px;
   return f;
+}
+
+DetectionScene& TrackFrame::detection_scene() const {
+  if (!detection_scene_) {
+    detection_scene_ = std::make_unique<DetectionScene>(cloud(), camera_.fx, params().normals,
+                                                        edge_radius_mm(model_, params().detector));
+  }
+  return *detection_scene_;
 }
 
 const camera::OrganizedCloud& TrackFrame::fit_cloud() const {

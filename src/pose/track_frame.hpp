@@ -3,6 +3,7 @@
 // for it (the tolerances and ICP gates at its noise), and what every stage does with them:
 // refine a pose by ICP, verify it, judge it.
 
+#include <memory>
 #include <optional>
 #include <utility>
 
@@ -11,6 +12,7 @@
 #include "camera/pinhole.hpp"
 #include "core/track_status.hpp"
 #include "pose/acceptance.hpp"
+#include "pose/detection_scene.hpp"
 #include "pose/icp.hpp"
 #include "pose/model.hpp"
 #include "pose/prepared_frame.hpp"
@@ -89,6 +91,9 @@ class TrackFrame {
   bool accept(const PoseCandidate& c, PoseOrigin origin) const {
     return judge(c, origin) == Rejection::none;
   }
+  /// The frame's detection data (edge map, scene normals of cloud()), made on first use and
+  /// shared by every detection on the frame.
+  DetectionScene& detection_scene() const;
 
  private:
   const Model& model_;
@@ -96,6 +101,7 @@ class TrackFrame {
   const PreparedFrame& prepared_;
   const FrameParams& params_;
   PoseJudge judge_;
+  mutable std::unique_ptr<DetectionScene> detection_scene_;
 };
 
 }  // namespace tofnav::pose

@@ -83,7 +83,8 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   const bool confirming = frame.noisy() && p.noisy.confirm.frames > 0;
   DetectOutcome detected;
   if (detecting) {
-    detected = detect_pose(frame, hints, detections_, confirming);
+    const bool give_up = !motion_.seen_within(t_ms, p.full_search_within_ms);
+    detected = detect_pose(frame, hints, detections_, confirming, give_up);
     if (detected.report) report = detected.report;
   }
   // The chains are kept on a verified frame too: a wrong end verified once must not break the

@@ -1,12 +1,14 @@
 // Detection of the impactor in single simulated frames, and the verification of true and
 // false poses.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include "pose/detector.hpp"
+#include "pose/render.hpp"
 #include "pose/tracker.hpp"
 #include "run_scene.hpp"
 
@@ -110,6 +112,35 @@ TEST(PoseDetection, FindsImpactorInNoiseFreeFrame) {
   }
   EXPECT_LT(e.axis_deg, 1.0);
   EXPECT_LT(e.centre_mm, 2.0);
+}
+
+TEST(PoseDetection, GivesUpOnAFrameWithoutTheImpactor) {
+  // The lab frame with the impactor's pixels (its silhouette's box, 3 px wider) blanked: the
+  // search ends at DetectorParams::give_up_iterations, well before the full search does.
+  TestFrame f = render("azure-nfov", 700, false, 0);
+  const auto model = test::impactor_model();
+  ModelDepth silhouette;
+  render_model_depth(*model, f.truth, f.camera, silhouette);
+  ASSERT_GT(silhouette.width, 0);
+  const Eigen::Vector3f none = Eigen::Vector3f::Constant(std::nanf(""));
+  for (int y = std::max(0, silhouette.y0 - 3);
+       y < std::min(f.cloud.height, silhouette.y0 + silhouette.height + 3); ++y) {
+    for (int x = std::max(0, silhouette.x0 - 3);
+         x < std::min(f.cloud.width, silhouette.x0 + silhouette.width + 3); ++x) {
+      f.cloud.points[static_cast<std::size_t>(y) * f.cloud.width + x] = none;
+    }
+  }
+  DetectorParams params;
+  const Detection d =
+      detect(*model, f.cloud, f.camera, params, NormalParams{}, IcpParams{}, VerifyParams{});
+  params.give_up_iterations = 0;
+  const Detection full =
+      detect(*model, f.cloud, f.camera, params, NormalParams{}, IcpParams{}, VerifyParams{});
+  std::printf("without the impactor: %d hypotheses (gave up %d), full search %d\n", d.hypotheses,
+              int(d.gave_up), full.hypotheses);
+  EXPECT_TRUE(d.gave_up);
+  EXPECT_FALSE(full.gave_up);
+  EXPECT_LT(3 * d.hypotheses, full.hypotheses);
 }
 
 TEST(PoseDetection, PairTableHoldsTheTrueModelPairs) {

@@ -125,7 +125,7 @@ TEST(PoseDetectStep, FindsTheImpactorAndCountsItsDetections) {
   const auto model = test::impactor_model();
   const TrackFrame frame(*model, r.camera, prepared, effective);
   std::uint64_t detections = 0;
-  const DetectOutcome d = detect_pose(frame, FrameHints{}, detections, false);
+  const DetectOutcome d = detect_pose(frame, FrameHints{}, detections, false, false);
   ASSERT_TRUE(d.report);
   EXPECT_EQ(d.report->status, TrackStatus::tracking);
   EXPECT_GE(detections, 1u);
