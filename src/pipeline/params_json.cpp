@@ -25,6 +25,7 @@ struct Field {
 class Fields {
  public:
   explicit Fields(pose::TrackerParams& p) { tracker(p); }
+  explicit Fields(pose::CloudMatchParams& p) { cloud_match(p); }
   const std::vector<Field>& all() const { return fields_; }
 
  private:
@@ -174,6 +175,55 @@ class Fields {
     add("flip", "max_tracked_ratio", p.flip.max_tracked_ratio);
     noisy("noisy", p.noisy);
   }
+  void model(const std::string& g, pose::ModelParams& p) {
+    add(g, "sample_step_mm", p.sample_step_mm);
+    add(g, "pair_min_frac", p.pair_min_frac);
+    add(g, "pair_max_frac", p.pair_max_frac);
+    add(g, "angle_step_deg", p.angle_step_deg);
+    add(g, "distance_step_mm", p.distance_step_mm);
+    add(g, "verify_step_mm", p.verify_step_mm);
+    add(g, "symmetric_about_z", p.symmetric_about_z);
+    add(g, "flat_radius_frac", p.flat_radius_frac);
+    add(g, "symmetric_slice_steps", p.symmetric_slice_steps);
+    add(g, "anchor_radius_frac", p.anchor_radius_frac);
+  }
+  void unorganized(const std::string& g, pose::UnorganizedParams& p) {
+    add(g, "first_points", p.first_points);
+    add(g, "early_exit_after", p.early_exit_after);
+    add(g, "early_exit_share", p.early_exit_share);
+    add(g, "second_points", p.second_points);
+    add(g, "max_pairs_per_bucket", p.max_pairs_per_bucket);
+    add(g, "quick_points", p.quick_points);
+    add(g, "quick_min_share", p.quick_min_share);
+    add(g, "medium_points", p.medium_points);
+    add(g, "medium_share_of_best", p.medium_share_of_best);
+    add(g, "support_tolerance", p.support_tolerance);
+    add(g, "min_normal_cos", p.min_normal_cos);
+    add(g, "free_space_tolerance", p.free_space_tolerance);
+    add(g, "max_violation", p.max_violation);
+    add(g, "candidates", p.candidates);
+    add(g, "distinct_mm", p.distinct_mm);
+    add(g, "distinct_deg", p.distinct_deg);
+    add(g, "inlier_mm", p.inlier_mm);
+    add(g, "min_facing_share", p.min_facing_share);
+    add(g, "seed", p.seed);
+    const std::string i = g + ".icp";
+    add(i, "max_iterations", p.icp.max_iterations);
+    add(i, "initial_gate_mm", p.icp.initial_gate_mm);
+    add(i, "min_gate_mm", p.icp.min_gate_mm);
+    add(i, "converged_mm", p.icp.converged_mm);
+    add(i, "min_inliers", p.icp.min_inliers);
+    add(i, "point_to_point", p.icp.point_to_point);
+    add(i, "facing_only", p.icp.facing_only);
+  }
+  // The viewpoint is the command's (--viewpoint), not a parameter.
+  void cloud_match(pose::CloudMatchParams& p) {
+    model("model", p.model);
+    add("", "verify_step_factor", p.verify_step_factor);
+    unorganized("detect", p.detect);
+    add("", "scene_normal_radius_mm", p.scene_normal_radius_mm);
+    add("", "use_cloud_normals", p.use_cloud_normals);
+  }
   std::vector<Field> fields_;
 };
 
@@ -232,10 +282,10 @@ Status apply(const nlohmann::json& j, const std::string& prefix, const Fields& f
   return ok_status();
 }
 
-}  // namespace
-
-std::string tracker_params_json(const pose::TrackerParams& params) {
-  pose::TrackerParams copy = params;
+/// Every field of `params` as JSON.
+template <class Params>
+std::string params_json(const Params& params) {
+  Params copy = params;
   const Fields fields(copy);
   nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const Field& f : fields.all()) {
@@ -244,8 +294,9 @@ std::string tracker_params_json(const pose::TrackerParams& params) {
   return j.dump(2) + "\n";
 }
 
-Result<pose::TrackerParams> parse_tracker_params(std::string_view text, std::string_view source,
-                                                 const pose::TrackerParams& base) {
+/// `base` with the fields of the JSON `text`.
+template <class Params>
+Result<Params> parse_params(std::string_view text, std::string_view source, const Params& base) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
@@ -259,19 +310,54 @@ Result<pose::TrackerParams> parse_tracker_params(std::string_view text, std::str
     return fail(std::string(source) + ": not JSON: " + what);
   }
   if (!j.is_object()) return fail(std::string(source) + ": must be a JSON object");
-  pose::TrackerParams out = base;
+  Params out = base;
   const Fields fields(out);
   if (Status s = apply(j, "", fields, source); !s.ok()) return s.take_error();
   return out;
 }
 
-Result<pose::TrackerParams> load_tracker_params(const std::filesystem::path& path,
-                                                const pose::TrackerParams& base) {
+/// The text of `path`, or why it cannot be read.
+Result<std::string> read_text(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(path.string() + ": cannot be read");
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_tracker_params(text.str(), path.string(), base);
+  return text.str();
+}
+
+}  // namespace
+
+std::string tracker_params_json(const pose::TrackerParams& params) {
+  return params_json(params);
+}
+
+Result<pose::TrackerParams> parse_tracker_params(std::string_view text, std::string_view source,
+                                                 const pose::TrackerParams& base) {
+  return parse_params(text, source, base);
+}
+
+Result<pose::TrackerParams> load_tracker_params(const std::filesystem::path& path,
+                                                const pose::TrackerParams& base) {
+  Result<std::string> text = read_text(path);
+  if (!text) return fail(text.error());
+  return parse_tracker_params(*text, path.string(), base);
+}
+
+std::string cloud_match_params_json(const pose::CloudMatchParams& params) {
+  return params_json(params);
+}
+
+Result<pose::CloudMatchParams> parse_cloud_match_params(std::string_view text,
+                                                        std::string_view source,
+                                                        const pose::CloudMatchParams& base) {
+  return parse_params(text, source, base);
+}
+
+Result<pose::CloudMatchParams> load_cloud_match_params(const std::filesystem::path& path,
+                                                       const pose::CloudMatchParams& base) {
+  Result<std::string> text = read_text(path);
+  if (!text) return fail(text.error());
+  return parse_cloud_match_params(*text, path.string(), base);
 }
 
 }  // namespace tofnav::pipeline

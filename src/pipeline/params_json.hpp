@@ -1,9 +1,9 @@
 #pragma once
-// pose::TrackerParams as JSON, at the edge (the pose module does no I/O): every field, nested
-// as the struct's groups (`{"icp": {"max_iterations": 30, ...}, "noisy": {"confirm": ...}}`).
-// A file may give any part; the rest keeps the defaults (or `base`). Unknown keys, wrong
-// types, integers out of range and numbers that are not finite are refused, naming the file
-// and the key ("params.json: unknown key 'icp.max_iterationz'"). Not in the JSON: the
+// pose::TrackerParams (and pose::CloudMatchParams) as JSON, at the edge (the pose module does no
+// I/O): every field, nested as the struct's groups (`{"icp": {"max_iterations": 30, ...}, "noisy":
+// {"confirm": ...}}`). A file may give any part; the rest keeps the defaults (or `base`). Unknown
+// keys, wrong types, integers out of range and numbers that are not finite are refused, naming the
+// file and the key ("params.json: unknown key 'icp.max_iterationz'"). Not in the JSON: the
 // detector's callbacks (DetectorParams::accept / adjust) and IcpParams::locked_direction,
 // which the tracker sets per call.
 
@@ -12,6 +12,7 @@
 #include <string_view>
 
 #include "core/result.hpp"
+#include "pose/cloud_match.hpp"
 #include "pose/tracker_params.hpp"
 
 namespace tofnav::pipeline {
@@ -26,5 +27,15 @@ Result<pose::TrackerParams> parse_tracker_params(std::string_view text, std::str
 /// parse_tracker_params of a file.
 Result<pose::TrackerParams> load_tracker_params(const std::filesystem::path& path,
                                                 const pose::TrackerParams& base = {});
+
+/// pose::CloudMatchParams (`tofnav match --params`) the same way: every field but the
+/// viewpoint (the command's --viewpoint), nested as its groups (`model`, `detect`,
+/// `detect.icp`).
+std::string cloud_match_params_json(const pose::CloudMatchParams& params);
+Result<pose::CloudMatchParams> parse_cloud_match_params(std::string_view text,
+                                                        std::string_view source,
+                                                        const pose::CloudMatchParams& base = {});
+Result<pose::CloudMatchParams> load_cloud_match_params(const std::filesystem::path& path,
+                                                       const pose::CloudMatchParams& base = {});
 
 }  // namespace tofnav::pipeline

@@ -1,5 +1,6 @@
 // `tofnav params` and `--params FILE` end to end: the printed defaults are a file the
-// commands take, a changed value reaches the tracker's output, a bad file stops the command.
+// commands take, a changed value reaches the tracker's (and match's) output, a bad file stops
+// the command.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/command.hpp"
+#include "support/data.hpp"
 
 namespace tofnav {
 namespace {
@@ -66,6 +68,33 @@ TEST(ParamsCommand, TrackTakesTheFileAndRefusesABadOne) {
   EXPECT_NE(params.out.find("unknown key 'icp.max_iterationz'"), std::string::npos) << params.out;
   std::filesystem::remove_all(dir);
   std::filesystem::remove(no_flip);
+  std::filesystem::remove(bad);
+}
+
+TEST(ParamsCommand, MatchTakesTheFileUnderItsOptionsAndRefusesABadOne) {
+  const CommandRun defaults = tofnav("params --match");
+  ASSERT_EQ(defaults.exit_code, 0) << defaults.out;
+  const auto j = nlohmann::json::parse(defaults.out);
+  EXPECT_EQ(j["detect"]["inlier_mm"], 2.0);
+  EXPECT_EQ(j["model"]["symmetric_about_z"], false);
+  EXPECT_FALSE(j.contains("viewpoint"));  // the command's --viewpoint
+  const std::string milk = test::data_file("pcl-milk-recognition/milk.pcd").string();
+  const std::string scene =
+      test::data_file("pcl-milk-recognition/milk_cartoon_all_small_clorox.pcd").string();
+  const auto file = write("match.json", R"({"detect": {"inlier_mm": 3.0, "first_points": 150}})");
+  const std::string match = "match " + milk + " " + scene + " --json --params " + file.string();
+  const CommandRun from_file = test::run_command(std::string(TOFNAV_EXE) + " " + match);
+  ASSERT_EQ(from_file.exit_code, 0) << from_file.out;
+  EXPECT_EQ(nlohmann::json::parse(from_file.out)["fit"]["inlier_mm"], 3.0);
+  const CommandRun option =
+      test::run_command(std::string(TOFNAV_EXE) + " " + match + " --inlier-mm 2.5");
+  ASSERT_EQ(option.exit_code, 0) << option.out;
+  EXPECT_EQ(nlohmann::json::parse(option.out)["fit"]["inlier_mm"], 2.5);
+  const auto bad = write("match-bad.json", R"({"detect": {"inlier_mmm": 3}})");
+  const CommandRun refused = tofnav("match " + milk + " " + scene + " --params " + bad.string());
+  EXPECT_NE(refused.exit_code, 0);
+  EXPECT_NE(refused.out.find("unknown key 'detect.inlier_mmm'"), std::string::npos) << refused.out;
+  std::filesystem::remove(file);
   std::filesystem::remove(bad);
 }
 

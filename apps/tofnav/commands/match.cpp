@@ -15,17 +15,18 @@
 
 #include "command.hpp"
 #include "io/mesh_io.hpp"
+#include "pipeline/params_json.hpp"
 #include "pose/cloud_match.hpp"
 
 namespace tofnav::app::match_command {
 namespace {
 
 struct Options {
-  std::string model, scene, truth, model_unit = "auto", scene_unit = "auto";
+  std::string model, scene, truth, model_unit = "auto", scene_unit = "auto", params;
   bool json = false;
-  double inlier_mm = 2.0;
+  std::optional<double> inlier_mm;  ///< over the parameters' detect.inlier_mm when given
   int iterations = 0;
-  std::uint64_t seed = 7;
+  std::optional<std::uint64_t> seed;
   std::vector<double> viewpoint{0, 0, 0};
 };
 
@@ -83,9 +84,9 @@ geometry::Mesh load(const std::string& path) {
 
 // Options out of their range, refused before any file is read.
 void check_options(const Options& o) {
-  if (!(std::isfinite(o.inlier_mm) && o.inlier_mm > 0))
+  if (o.inlier_mm && !(std::isfinite(*o.inlier_mm) && *o.inlier_mm > 0))
     throw CommandError{"--inlier-mm must be a positive number of mm (got " +
-                       std::to_string(o.inlier_mm) + ")"};
+                       std::to_string(*o.inlier_mm) + ")"};
   if (o.iterations < 0)
     throw CommandError{"--iterations must be 0 (the default) or more (got " +
                        std::to_string(o.iterations) + ")"};
@@ -93,21 +94,33 @@ void check_options(const Options& o) {
     if (!std::isfinite(v)) throw CommandError{"--viewpoint must be three finite numbers"};
 }
 
+/// The parameters: the defaults, or `--params FILE` over them, then the options given.
+pose::CloudMatchParams match_params(const Options& o) {
+  pose::CloudMatchParams params;
+  if (!o.params.empty()) {
+    Result<pose::CloudMatchParams> p = pipeline::load_cloud_match_params(o.params);
+    if (!p) throw CommandError{p.error()};
+    params = std::move(*p);
+  }
+  if (o.inlier_mm) params.detect.inlier_mm = *o.inlier_mm;
+  if (o.seed) params.detect.seed = *o.seed;
+  if (o.iterations > 0) params.detect.first_points = o.iterations;
+  return params;
+}
+
 int run(const Options& o) {
   check_options(o);
+  pose::CloudMatchParams params = match_params(o);
   std::optional<Eigen::Isometry3d> truth;  // in the files' units; checked before the work
   if (!o.truth.empty()) truth = parse_truth(o.truth);
   const geometry::Mesh model = load(o.model);
   const geometry::Mesh scene = load(o.scene);
   const double model_scale = unit_scale(model, o.model_unit, o.model);
   const double scene_scale = unit_scale(scene, o.scene_unit, o.scene);
-  pose::CloudMatchParams params;
   params.viewpoint =
       Eigen::Vector3f(float(o.viewpoint[0] * scene_scale), float(o.viewpoint[1] * scene_scale),
                       float(o.viewpoint[2] * scene_scale));
-  params.detect.inlier_mm = o.inlier_mm;
-  params.detect.seed = o.seed;
-  if (o.iterations > 0) params.detect.first_points = o.iterations;
+  const double inlier_mm = params.detect.inlier_mm;
   auto result = pose::match_cloud(model, model_scale, scene, scene_scale, params);
   if (!result) throw CommandError{o.model + " in " + o.scene + ": " + result.error()};
   const pose::CloudMatch& m = *result;
@@ -117,7 +130,7 @@ int run(const Options& o) {
     std::snprintf(why, sizeof why,
                   " (best candidate: %.1f %% of the facing model points within %.1f mm of the "
                   "scene, %.0f %% needed)",
-                  100 * d.fit.facing_share, o.inlier_mm, 100 * params.detect.min_facing_share);
+                  100 * d.fit.facing_share, inlier_mm, 100 * params.detect.min_facing_share);
     throw CommandError{o.model + " not found in " + o.scene + why};
   }
 
@@ -134,7 +147,7 @@ int run(const Options& o) {
   j["scene"] = o.scene;
   j["model_to_scene"] = matrix;
   j["mm_per_unit"] = {{"model", model_scale}, {"scene", scene_scale}};
-  j["fit"] = {{"inlier_mm", o.inlier_mm},
+  j["fit"] = {{"inlier_mm", inlier_mm},
               {"inlier_share", d.fit.inlier_share},
               {"inliers", d.fit.inliers},
               {"model_points", d.fit.points},
@@ -178,7 +191,7 @@ int run(const Options& o) {
   std::printf(
       "fit: %.1f %% of %d model points within %.1f mm (%.1f %% within %.1f mm), RMS %.3f "
       "mm, offset in front of the scan %.3f mm\n",
-      100 * d.fit.inlier_share, d.fit.points, o.inlier_mm, 100 * d.fit.half_share, o.inlier_mm / 2,
+      100 * d.fit.inlier_share, d.fit.points, inlier_mm, 100 * d.fit.half_share, inlier_mm / 2,
       d.fit.rms_mm, d.fit.front_offset_mm);
   if (j.contains("error")) {
     std::printf("error vs truth: rotation %.3f deg, translation %.3f mm, model centre %.3f mm\n",
@@ -207,6 +220,9 @@ const bool registered = register_command(
        cmd.add_option("--iterations", o->iterations,
                       "Scene points sampled as pair starts (default 300)");
        cmd.add_option("--seed", o->seed, "Random seed");
+       cmd.add_option("--params", o->params,
+                      "Match parameters, JSON (partial files allowed; `tofnav params --match` "
+                      "prints every default); the options above override it");
        return [o] { return run(*o); };
      }});
 

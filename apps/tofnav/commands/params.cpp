@@ -1,5 +1,5 @@
-// tofnav params: every parameter of the instrument tracker with its default, as the JSON that
-// `--params FILE` takes (track, navigate).
+// tofnav params [--match]: every parameter of the instrument tracker (with --match: of `tofnav
+// match`) with its default, as the JSON that `--params FILE` takes (track, navigate; match).
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -14,9 +14,22 @@ namespace {
 
 struct Options {
   std::string params;
+  bool match = false;
 };
 
+int run_match(const Options& o) {
+  pose::CloudMatchParams params;
+  if (!o.params.empty()) {
+    Result<pose::CloudMatchParams> p = pipeline::load_cloud_match_params(o.params);
+    if (!p) throw CommandError{p.error()};
+    params = std::move(*p);
+  }
+  std::fputs(pipeline::cloud_match_params_json(params).c_str(), stdout);
+  return 0;
+}
+
 int run(const Options& o) {
+  if (o.match) return run_match(o);
   pose::TrackerParams params;
   if (!o.params.empty()) {
     Result<pose::TrackerParams> p = pipeline::load_tracker_params(o.params);
@@ -33,6 +46,7 @@ const bool registered = register_command(
      [](CLI::App& cmd) {
        auto o = std::make_shared<Options>();
        cmd.add_option("FILE", o->params, "A parameter file to check and complete");
+       cmd.add_flag("--match", o->match, "The parameters of `tofnav match` instead");
        return [o] { return run(*o); };
      }});
 
