@@ -115,16 +115,24 @@ double median(std::vector<double> ms) {
 }
 
 /// Detection from scratch: the tracker is reset before each frame (`count` frames of `d`, the
-/// even ones, in turn). `found_share` counts verified poses; `median_ms` the median frame.
-void detect_from_scratch(benchmark::State& state, const Data& d, std::size_t count) {
+/// even ones, in turn); with `after_vain_search`, the odd frame before it is processed first
+/// (not timed): the detection timed follows a full search that found nothing (a frame without
+/// the instrument after the first). `found_share` counts verified poses; `median_ms` the
+/// median frame.
+void detect_from_scratch(benchmark::State& state, const Data& d, std::size_t count,
+                         bool after_vain_search = false) {
   pose::InstrumentTracker tracker(d.model);
   std::size_t k = 0, found = 0, runs = 0;
   std::vector<double> ms;
   for (auto _ : state) {
+    const std::size_t i = 2 * (k++ % count);
+    state.PauseTiming();
     tracker.reset();
-    const BenchFrame& f = d.frames[2 * (k++ % count)];
+    if (after_vain_search) tracker.process(d.frames[i + 1].cloud, d.camera, d.frames[i + 1].t_ms);
+    state.ResumeTiming();
+    const BenchFrame& f = d.frames[i];
     const auto t0 = std::chrono::steady_clock::now();
-    const pose::PoseResult r = tracker.process(f.cloud, d.camera, f.t_ms);
+    const pose::PoseResult r = tracker.process(f.cloud, d.camera, f.t_ms + 1000);
     ms.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     found += r.status == TrackStatus::tracking;
@@ -154,14 +162,14 @@ void BM_DetectFromScratch400(benchmark::State& state) {
 BENCHMARK(BM_DetectFromScratch400)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
 /// The same lab frames (azure-nfov, 700 mm) with the impactor taken out: how soon a detection
-/// gives up on a frame with nothing to find.
+/// gives up on a frame with nothing to find (after a first full search found nothing).
 void BM_DetectNothingAzure(benchmark::State& state) {
   static const Data d = [] {
     sim::SceneRequest request;
     request.frames = 42;
     return load(request, {0, 1, 10, 11, 20, 21, 30, 31, 40, 41}, true);
   }();
-  detect_from_scratch(state, d, 5);
+  detect_from_scratch(state, d, 5, true);
 }
 BENCHMARK(BM_DetectNothingAzure)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 
@@ -231,7 +239,7 @@ void BM_DetectNothingPmd224(benchmark::State& state) {
     request.frames = 6;
     return load(request, {0, 1, 2, 3, 4, 5}, true);
   }();
-  detect_from_scratch(state, d, 3);
+  detect_from_scratch(state, d, 3, true);
 }
 BENCHMARK(BM_DetectNothingPmd224)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
 

@@ -150,10 +150,13 @@ class DetectionRun {
       sample();
     }
     evaluate_pending();
-    // Confirmation: the best few unrefined candidates of the extra run are refined too; when
-    // the iterations ran out, the best `final_refinements`.
-    const int last = stop_at < params_.iterations ? 3 : params_.final_refinements;
-    for (int k = 0; k < last; ++k) refine_best_unrefined();
+    if (stop_at < params_.iterations) {
+      // Confirmation: the best few unrefined candidates of the extra run are refined too.
+      for (int k = 0; k < 3; ++k) refine_best_unrefined();
+    } else {
+      for (Candidate& c : candidates_)
+        if (!c.refined) refine(c);
+    }
     return std::move(out_);
   }
 

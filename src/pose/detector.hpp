@@ -38,8 +38,6 @@ struct DetectorParams {
   /// the verification points ends there (a frame without the instrument; 0 = never).
   int give_up_iterations = 400;
   double give_up_rank = 0.25;
-  /// When the iterations run out, the best this many unrefined candidates are refined.
-  int final_refinements = 8;
   int second_point_tries = 8;     ///< attempts to find a usable second point per first point
   int max_pairs_per_bucket = 96;  ///< model pairs tried per scene pair (random subset)
   /// Scene points whose surroundings are flat at the model's flat radius are skipped when

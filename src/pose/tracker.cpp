@@ -62,6 +62,7 @@ void InstrumentTracker::reset() {
 }
 
 void InstrumentTracker::forget_pose() {
+  searched_in_vain_ = false;
   confirmation_.clear();
   motion_.forget();
 }
@@ -83,9 +84,10 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
   const bool confirming = frame.noisy() && p.noisy.confirm.frames > 0;
   DetectOutcome detected;
   if (detecting) {
-    const bool give_up = !motion_.seen_within(t_ms, p.full_search_within_ms);
+    const bool give_up = searched_in_vain_ && !motion_.seen_within(t_ms, p.full_search_within_ms);
     detected = detect_pose(frame, hints, detections_, confirming, give_up);
     if (detected.report) report = detected.report;
+    if (!give_up && !tracking(report)) searched_in_vain_ = true;
   }
   // The chains are kept on a verified frame too: a wrong end verified once must not break the
   // true pose's chain.
@@ -130,6 +132,7 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
                          verified ? std::optional(report->pose.icp.model_to_camera) : std::nullopt,
                          p.noisy.confirm.frames);
   if (verified) {
+    searched_in_vain_ = false;
     motion_.remember(report->pose.icp.model_to_camera, t_ms, detecting);
   } else {
     motion_.gap();

@@ -97,6 +97,9 @@ class InstrumentTracker {
   TemporalDepthFilter temporal_;
   std::uint64_t detections_ = 0;  ///< detections run (each gets a new seed)
   int tracked_since_flip_check_ = 0;
+  /// A full search (no giving up) found nothing since the last verified pose: the next
+  /// detections may give up on evidence (DetectorParams::give_up_iterations).
+  bool searched_in_vain_ = false;
 };
 
 }  // namespace tofnav::pose

@@ -120,8 +120,9 @@ struct TrackerParams {
   AcceptParams accept;
   TrackStepParams track;
   int detection_rounds = 2;  ///< detections (new random seed each) before a frame is given up
-  /// Detections within this long (ms) after the last verified pose search to the end: the
-  /// instrument was just there; later ones give up on evidence (DetectorParams::give_up_*).
+  /// Detections within this long (ms) after the last verified pose, and the first after a
+  /// verified pose or a reset, search to the end; later ones, after a full search found
+  /// nothing, give up on evidence (DetectorParams::give_up_*).
   double full_search_within_ms = 3000;
   double max_depth_mm =
       1600;  ///< working volume: farther poses refused, farther points not sampled
