@@ -23,15 +23,15 @@ RayTable::RayTable(const PinholeCamera& camera) : camera_(camera) {
 namespace {
 
 template <class Pixel, class ToMm>
-OrganizedCloud backproject_impl(const Image<Pixel>& depth, const RayTable& rays, ToMm to_mm) {
+void backproject_impl(const Image<Pixel>& depth, const RayTable& rays, ToMm to_mm,
+                      OrganizedCloud& cloud) {
   const PinholeCamera& cam = rays.camera();
-  OrganizedCloud cloud;
   cloud.width = depth.width;
   cloud.height = depth.height;
   const float nan = std::numeric_limits<float>::quiet_NaN();
   if (depth.width != cam.width || depth.height != cam.height) {
     cloud.points.assign(depth.size(), Eigen::Vector3f(nan, nan, nan));
-    return cloud;
+    return;
   }
   cloud.points.resize(depth.size());  // every point is written below (no fill first)
   for (int y = 0; y < depth.height; ++y) {
@@ -47,18 +47,26 @@ OrganizedCloud backproject_impl(const Image<Pixel>& depth, const RayTable& rays,
       out[x] = {r.x() * z, r.y() * z, z};
     }
   }
-  return cloud;
 }
 
 }  // namespace
 
-OrganizedCloud backproject(const DepthImage& depth, const RayTable& rays, double unit_mm) {
+void backproject_into(const DepthImage& depth, const RayTable& rays, double unit_mm,
+                      OrganizedCloud& cloud) {
   const float unit = static_cast<float>(unit_mm);
-  return backproject_impl(depth, rays, [unit](std::uint16_t v) { return v * unit; });
+  backproject_impl(depth, rays, [unit](std::uint16_t v) { return v * unit; }, cloud);
+}
+
+OrganizedCloud backproject(const DepthImage& depth, const RayTable& rays, double unit_mm) {
+  OrganizedCloud cloud;
+  backproject_into(depth, rays, unit_mm, cloud);
+  return cloud;
 }
 
 OrganizedCloud backproject(const ImageF& depth_mm, const RayTable& rays) {
-  return backproject_impl(depth_mm, rays, [](float v) { return v; });
+  OrganizedCloud cloud;
+  backproject_impl(depth_mm, rays, [](float v) { return v; }, cloud);
+  return cloud;
 }
 
 CloudColors color_cloud(const OrganizedCloud& cloud, const ImageRgb& color,

@@ -41,6 +41,9 @@ class RayTable {
 
 /// Back-projects a raw depth image (value x unit_mm = z in mm, 0 = none).
 OrganizedCloud backproject(const DepthImage& depth, const RayTable& rays, double unit_mm);
+/// The same into `cloud`, reusing its memory (a frame loop's: no fresh 4 MB every frame).
+void backproject_into(const DepthImage& depth, const RayTable& rays, double unit_mm,
+                      OrganizedCloud& cloud);
 /// The same for depth already in mm as float (NaN or <= 0 = none).
 OrganizedCloud backproject(const ImageF& depth_mm, const RayTable& rays);
 

@@ -5,4 +5,4 @@ tofnav_add_module(pipeline
           live_source.cpp watchdog.cpp params_json.cpp
   DEPS tofnav::sensor tofnav::core tofnav::camera tofnav::drf tofnav::pose tofnav::segment tofnav::nav_io
        Threads::Threads
-  PRIVATE_DEPS nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS nlohmann_json::nlohmann_json TBB::tbb)

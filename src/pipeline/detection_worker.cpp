@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 
+#include <tbb/task_arena.h>
 #include <sys/resource.h>
 #include <unistd.h>
 
@@ -21,7 +22,10 @@ DetectionWorker::DetectionWorker(std::shared_ptr<const pose::Model> model,
   const int target = errno == 0 ? std::clamp(base + nice, -20, 19) : nice;
   thread_ = std::thread([this, nice, target] {
     if (nice != 0) setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), target);
-    run();
+    // The detection's parallel loops run on this thread alone: TBB's own worker threads are not
+    // niced, and in the shared arena the frame thread's loops would queue behind detection's.
+    tbb::task_arena alone(1);
+    alone.execute([this] { run(); });
   });
 }
 

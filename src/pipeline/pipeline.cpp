@@ -80,7 +80,8 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
   r.truth = frame.truth;
 
   const auto t = std::chrono::steady_clock::now();
-  const camera::OrganizedCloud cloud = camera::backproject(frame.depth, rays_, rig_.depth_unit_mm);
+  camera::backproject_into(frame.depth, rays_, rig_.depth_unit_mm, cloud_);
+  const camera::OrganizedCloud& cloud = cloud_;
   r.valid_points = static_cast<int>(cloud.valid_count());
   r.times.cloud_ms = ms_since(t);
 

@@ -221,6 +221,7 @@ class Pipeline {
                                bool reference, std::optional<DetectionFound>& found);
   camera::Rig rig_;
   camera::RayTable rays_;
+  camera::OrganizedCloud cloud_;  ///< the frame's, its memory reused from frame to frame
   PipelineConfig config_;
   std::unique_ptr<drf::DrfTracker> drf_;
   std::unique_ptr<pose::InstrumentTracker> instrument_;

@@ -179,6 +179,10 @@ void check_scene(const std::string& scene, bool combined_checked) {
 }
 
 TEST(ModelTracking, MisMadeMeshesTrackTheLabSceneAsTheCorrectOne) {
+#ifdef TOFNAV_SANITIZED
+  GTEST_SKIP() << "seven tracked runs of the binary, minutes under the sanitizers; the mesh "
+                  "corrections' own tests run there";
+#endif
   check_scene("lab", true);
 }
 
@@ -187,6 +191,10 @@ TEST(ModelTracking, MisMadeMeshesTrackTheLabSceneAsTheCorrectOne) {
 // correct mesh tracks (2026-12-24): the tracker's sensitivity to a model changed at the
 // float-rounding level (see the float-trip control), not a correction left undone.
 TEST(ModelTracking, MisMadeMeshesTrackTheHandheldSceneAsTheCorrectOne) {
+#ifdef TOFNAV_SANITIZED
+  GTEST_SKIP() << "seven tracked runs of the binary, minutes under the sanitizers; the mesh "
+                  "corrections' own tests run there";
+#endif
   check_scene("handheld", false);
 }
 

@@ -177,6 +177,10 @@ std::string IgtlSourceApp::setup_error_;
 std::vector<test::Bytes> IgtlSourceApp::messages_;
 
 TEST_F(IgtlSourceApp, TrackOnTheStreamGivesTheFoldersPosesFrameByFrame) {
+#ifdef TOFNAV_SANITIZED
+  GTEST_SKIP() << "two whole runs of the binary, minutes under the sanitizers; the reader's own "
+                  "tests run there";
+#endif
   const std::vector<std::string> common = {"--calibration", rig_file().string(), "--model",
                                            model()};
   std::vector<std::string> folder = {kExe, "track", rec_.string(), "--json",
@@ -209,6 +213,10 @@ TEST_F(IgtlSourceApp, TrackOnTheStreamGivesTheFoldersPosesFrameByFrame) {
 }
 
 TEST_F(IgtlSourceApp, NavigateOnTheStreamGivesTheFoldersResultsFrameByFrame) {
+#ifdef TOFNAV_SANITIZED
+  GTEST_SKIP() << "two whole runs of the binary, minutes under the sanitizers; the reader's own "
+                  "tests run there";
+#endif
   const std::vector<std::string> common = {"--json", "--calibration", rig_file().string(),
                                            "--model", model()};
   std::vector<std::string> folder = {kExe, "navigate", rec_.string(), "--session",

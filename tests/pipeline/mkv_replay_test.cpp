@@ -177,6 +177,10 @@ TEST_F(MkvReplay, FrameCountTimestampsAndPixelsAreTheFolders) {
 }
 
 TEST_F(MkvReplay, TrackGivesTheFoldersResults) {
+#ifdef TOFNAV_SANITIZED
+  GTEST_SKIP() << "two whole runs of the binary, minutes under the sanitizers; the reader's own "
+                  "tests run there";
+#endif
   const std::string model = (folder() / "models" / "impactor.ply").string();
   const auto [a, b] = both(
       "track @ --calibration " + rig_file().string() + " --model " + model + " --json /dev/stdout",
@@ -192,6 +196,10 @@ TEST_F(MkvReplay, TrackGivesTheFoldersResults) {
 }
 
 TEST_F(MkvReplay, NavigateGivesTheFoldersResults) {
+#ifdef TOFNAV_SANITIZED
+  GTEST_SKIP() << "two whole runs of the binary, minutes under the sanitizers; the reader's own "
+                  "tests run there";
+#endif
   const std::string model = (folder() / "models" / "impactor.ply").string();
   const auto [a, b] =
       both("navigate @ --json --side right --calibration " + rig_file().string() + " --model " +
