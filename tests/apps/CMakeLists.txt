@@ -29,6 +29,8 @@ tofnav_add_test(cli_tests
   LABELS slow TIMEOUT 900)
 target_compile_definitions(cli_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
 add_dependencies(cli_tests tofnav)
+# GCC 12 warns falsely of an uninitialised std::function inside <regex> under the sanitizers.
+target_compile_options(cli_tests PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 
 # `cmake --install` into a temporary prefix, moved, then run: the data is found beside the binary.
 add_test(NAME apps.install_moved_prefix_finds_its_data
