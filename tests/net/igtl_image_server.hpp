@@ -54,7 +54,8 @@ inline Bytes pack_image(const ImageSpec& s) {
   m->AllocateScalars();
   const std::size_t bytes = static_cast<std::size_t>(m->GetSubVolumeImageSize());
   std::memset(m->GetScalarPointer(), 0, bytes);
-  std::memcpy(m->GetScalarPointer(), s.raw.data(), std::min(bytes, s.raw.size()));
+  if (!s.raw.empty())  // (memcpy from an empty vector's null data is undefined)
+    std::memcpy(m->GetScalarPointer(), s.raw.data(), std::min(bytes, s.raw.size()));
   m->Pack();
   const auto* p = static_cast<const std::uint8_t*>(m->GetPackPointer());
   return Bytes(p, p + m->GetPackSize());
