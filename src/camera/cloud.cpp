@@ -54,7 +54,8 @@ void backproject_impl(const Image<Pixel>& depth, const RayTable& rays, ToMm to_m
 void backproject_into(const DepthImage& depth, const RayTable& rays, double unit_mm,
                       OrganizedCloud& cloud) {
   const float unit = static_cast<float>(unit_mm);
-  backproject_impl(depth, rays, [unit](std::uint16_t v) { return v * unit; }, cloud);
+  backproject_impl(
+      depth, rays, [unit](std::uint16_t v) { return v * unit; }, cloud);
 }
 
 OrganizedCloud backproject(const DepthImage& depth, const RayTable& rays, double unit_mm) {
@@ -65,7 +66,8 @@ OrganizedCloud backproject(const DepthImage& depth, const RayTable& rays, double
 
 OrganizedCloud backproject(const ImageF& depth_mm, const RayTable& rays) {
   OrganizedCloud cloud;
-  backproject_impl(depth_mm, rays, [](float v) { return v; }, cloud);
+  backproject_impl(
+      depth_mm, rays, [](float v) { return v; }, cloud);
   return cloud;
 }
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cerrno>
 
-#include <tbb/task_arena.h>
 #include <sys/resource.h>
+#include <tbb/task_arena.h>
 #include <unistd.h>
 
 #include <utility>

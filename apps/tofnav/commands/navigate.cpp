@@ -18,8 +18,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "commands/model_option.hpp"
 #include "commands/frame_log.hpp"
+#include "commands/model_option.hpp"
 #include "commands/params_option.hpp"
 #include "commands/tool_setup.hpp"
 #include "pipeline/frame_loop.hpp"

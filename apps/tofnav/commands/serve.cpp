@@ -15,8 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include "command.hpp"
-#include "commands/model_option.hpp"
 #include "commands/frame_log.hpp"
+#include "commands/model_option.hpp"
 #include "commands/navigate.hpp"
 #include "commands/params_option.hpp"
 #include "commands/serve.hpp"
@@ -159,8 +159,7 @@ class Live {
     // Live, a reading the pipeline delivers late is not current, whatever the stream's own
     // clock says (a replay as fast as possible has no wall-clock age to judge).
     const double max_age_ms = setup_.run.session().workflow().setup().navigation.max_age_ms;
-    if (realtime_ && state.value("validity", std::string()) == "current" &&
-        age_ms > max_age_ms) {
+    if (realtime_ && state.value("validity", std::string()) == "current" && age_ms > max_age_ms) {
       state["validity"] = "stale";
       state["reason"] = "shown " + std::to_string(static_cast<long>(age_ms)) +
                         " ms after capture: processing is behind";
