@@ -173,16 +173,20 @@ Eigen::Matrix2d AzureModeCamera::jacobian(const Eigen::Vector2d& xy) const {
 
 namespace {
 
-// Residuals over every pixel of the mode inside the metric radius (every k-th pixel of modes
-// larger than 1024: the cost stays bounded): projection, and the ray that back-projection
-// uses (PinholeCamera::ray, i.e. Brown-Conrady inverted by Newton).
+// About 16 000 pixels of the mode at any size, for the fit and for its check: each costs an
+// iterative unprojection, a file's header chooses the size, and 8 parameters of a smooth lens
+// are well determined by far fewer.
+int sample_stride(int width, int height) {
+  return std::max(
+      1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(width) * height / 16384.0))));
+}
+
+// Residuals over a grid of the mode's pixels inside the metric radius: projection, and the ray
+// that back-projection uses (PinholeCamera::ray, i.e. Brown-Conrady inverted by Newton).
 void measure_fit(const AzureModeCamera& mode, int width, int height, AzureCameraFit& fit) {
   const AzureIntrinsics& p = mode.pixel_params();
   double sum2 = 0, ray_sum2 = 0;
-  // About 65 000 pixels at any size: each costs an iterative unprojection, and a file's header
-  // chooses the size (a 16384 x 16384 mode took 5 s to measure; 640 x 576 took 368 640 pixels).
-  const int every = std::max(
-      1, static_cast<int>(std::ceil(std::sqrt(static_cast<double>(width) * height / 65536.0))));
+  const int every = sample_stride(width, height);
   for (int v = 0; v < height; v += every)
     for (int u = 0; u < width; u += every) {
       Eigen::Vector2d xy;
@@ -226,7 +230,7 @@ Result<AzureCameraFit> fit_azure_depth_camera(const AzureIntrinsics& raw, int wi
     Eigen::Vector2d xy, pixel;
   };
   std::vector<Sample> samples;
-  const int step = std::max(1, std::max(width, height) / 256);
+  const int step = sample_stride(width, height);
   for (int v = 0; v < height; v += step)
     for (int u = 0; u < width; u += step) {
       Eigen::Vector2d xy;
