@@ -2,7 +2,6 @@
 #include "pipeline/model_cache.hpp"
 
 #include <pwd.h>
-#include <sys/mman.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -14,6 +13,7 @@
 #include <sstream>
 #include <utility>
 
+#include "core/huge_pages.hpp"
 #include "pose/model_codec.hpp"
 
 namespace tofnav::pipeline {
@@ -34,39 +34,17 @@ class Hash {
   std::uint64_t h_ = 0xcbf29ce484222325ull;
 };
 
-/// A whole file (at most 4 GiB) in memory mapped with its pages populated at once (a cached
-/// model is megabytes: one page fault per 4 KiB page cost more than the reading); nothing when
-/// it cannot be read. The file is read, not mapped: a file cut short while it is read gives a
-/// short read, never a SIGBUS.
-class Bytes {
- public:
-  explicit Bytes(std::size_t size) : size_(size) {
-    void* p = ::mmap(nullptr, std::max<std::size_t>(size, 1), PROT_READ | PROT_WRITE,
-                     MAP_PRIVATE | MAP_ANONYMOUS | MAP_POPULATE, -1, 0);
-    data_ = p == MAP_FAILED ? nullptr : static_cast<char*>(p);
-  }
-  ~Bytes() {
-    if (data_ != nullptr) ::munmap(data_, std::max<std::size_t>(size_, 1));
-  }
-  Bytes(Bytes&& o) noexcept : data_(std::exchange(o.data_, nullptr)), size_(o.size_) {}
-  Bytes(const Bytes&) = delete;
-  Bytes& operator=(const Bytes&) = delete;
-  Bytes& operator=(Bytes&&) = delete;
-  char* data() const { return data_; }
-  std::string_view view() const { return {data_, size_}; }
-
- private:
-  char* data_ = nullptr;
-  std::size_t size_ = 0;
-};
-
-std::optional<Bytes> slurp(const std::filesystem::path& path) {
+/// A whole file (at most 4 GiB) in huge-page memory (a cached model is megabytes, and one
+/// page fault per 4 KiB page cost more than the reading); nothing when it cannot be read. The
+/// file is read, not mapped: a file cut short while it is read gives a short read, never a
+/// SIGBUS.
+std::optional<HugeBytes> slurp(const std::filesystem::path& path) {
   std::error_code ec;
   const auto size = std::filesystem::file_size(path, ec);
   if (ec || size > (std::uintmax_t{1} << 32)) return std::nullopt;
   std::ifstream in(path, std::ios::binary);
   if (!in) return std::nullopt;
-  Bytes b{std::size_t(size)};
+  HugeBytes b{std::size_t(size)};
   if (b.data() == nullptr) return std::nullopt;
   in.read(b.data(), std::streamsize(size));
   if (std::size_t(in.gcount()) != size) return std::nullopt;

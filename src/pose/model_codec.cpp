@@ -25,8 +25,8 @@ class Writer {
     out_.append(reinterpret_cast<const char*>(&v), sizeof v);
   }
   /// Elements as their bytes (Eigen's fixed vectors: their floats, no padding).
-  template <class T>
-  void put_vector(const std::vector<T>& v) {
+  template <class T, class A>
+  void put_vector(const std::vector<T, A>& v) {
     put<std::uint64_t>(v.size());
     if (!v.empty())
       out_.append(static_cast<const char*>(static_cast<const void*>(v.data())),
@@ -49,14 +49,14 @@ class Reader {
     at_ += sizeof v;
     return true;
   }
-  template <class T>
-  bool get_vector(std::vector<T>& v) {
+  template <class T, class A>
+  bool get_vector(std::vector<T, A>& v) {
     std::uint64_t n = 0;
     return get(n) && get_array(v, n);
   }
   /// `n` elements (no count before them).
-  template <class T>
-  bool get_array(std::vector<T>& v, std::uint64_t n) {
+  template <class T, class A>
+  bool get_array(std::vector<T, A>& v, std::uint64_t n) {
     if (n > (in_.size() - at_) / sizeof(T)) return false;
     v.resize(n);
     if (n > 0) std::memcpy(static_cast<void*>(v.data()), in_.data() + at_, n * sizeof(T));
@@ -137,7 +137,7 @@ void put_pairs(const Model& m, Writer& w) {
 
 bool get_pairs(Reader& r, Model& m) {
   std::vector<std::uint32_t> keys, counts;
-  std::vector<ModelPair> pairs;
+  ModelPairs pairs;
   if (!r.get_vector(keys) || !r.get_vector(counts) || !r.get_vector(pairs)) return false;
   const auto n = std::uint32_t(m.points.size());
   for (const ModelPair& p : pairs)

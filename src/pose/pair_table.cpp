@@ -24,7 +24,7 @@ PairTable::PairTable(const std::unordered_map<std::uint32_t, std::vector<ModelPa
 
 std::optional<PairTable> PairTable::from_parts(std::vector<std::uint32_t> keys,
                                                const std::vector<std::uint32_t>& counts,
-                                               std::vector<ModelPair> pairs) {
+                                               ModelPairs pairs) {
   if (keys.size() != counts.size() || pairs.size() > UINT32_MAX) return std::nullopt;
   PairTable t;
   t.start_.reserve(keys.size() + 1);

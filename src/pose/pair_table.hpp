@@ -9,12 +9,17 @@
 #include <unordered_map>
 #include <vector>
 
+#include "core/huge_pages.hpp"
+
 namespace tofnav::pose {
 
 /// A pair of model points (indices into Model::points).
 struct ModelPair {
   std::uint32_t i = 0, j = 0;
 };
+
+/// Millions of pairs, filled at once: in huge pages (core/huge_pages.hpp).
+using ModelPairs = std::vector<ModelPair, HugePageAllocator<ModelPair>>;
 
 class PairTable {
  public:
@@ -25,7 +30,7 @@ class PairTable {
   /// pairs.size(); nothing when they are not.
   static std::optional<PairTable> from_parts(std::vector<std::uint32_t> keys,
                                              const std::vector<std::uint32_t>& counts,
-                                             std::vector<ModelPair> pairs);
+                                             ModelPairs pairs);
 
   /// The pairs with descriptor `key`, in the order they were given; empty when none.
   std::span<const ModelPair> find(std::uint32_t key) const;
@@ -37,12 +42,12 @@ class PairTable {
   /// Per key, its number of pairs.
   std::vector<std::uint32_t> counts() const;
   /// Every pair, in key order.
-  const std::vector<ModelPair>& pairs() const { return pairs_; }
+  const ModelPairs& pairs() const { return pairs_; }
 
  private:
   std::vector<std::uint32_t> keys_;
   std::vector<std::uint32_t> start_;  ///< per key its first pair; then pairs_.size()
-  std::vector<ModelPair> pairs_;
+  ModelPairs pairs_;
 };
 
 }  // namespace tofnav::pose

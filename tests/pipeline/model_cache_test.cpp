@@ -182,7 +182,7 @@ TEST_F(ModelCache, TheDecoderRefusesAWellChecksummedHostileModel) {
     EXPECT_FALSE(r.ok()) << what;
   };
   pose::Model m = *reference;
-  std::vector<pose::ModelPair> pairs = m.pairs.pairs();
+  pose::ModelPairs pairs = m.pairs.pairs();
   pairs.front().j = std::uint32_t(m.points.size());
   m.pairs = *pose::PairTable::from_parts(m.pairs.keys(), m.pairs.counts(), pairs);
   refused(m, "pair index out of range");

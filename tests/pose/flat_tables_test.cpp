@@ -85,7 +85,7 @@ TEST(PairTable, FindsEachKeysListInItsOrder) {
 }
 
 TEST(PairTable, PartsThatBreakItsOrderAreRefused) {
-  const std::vector<ModelPair> three{{0, 1}, {1, 2}, {2, 0}};
+  const ModelPairs three{{0, 1}, {1, 2}, {2, 0}};
   ASSERT_TRUE(PairTable::from_parts({4, 9}, {1, 2}, three));
   const PairTable good = *PairTable::from_parts({4, 9}, {1, 2}, three);
   EXPECT_EQ(good.find(9).size(), 2u);
