@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace tofnav::segment {
 namespace {
@@ -26,6 +28,15 @@ void ReferenceVoxelBackground::learn(const camera::OrganizedCloud& cloud,
                                      const camera::PinholeCamera& camera,
                                      const Eigen::Isometry3d& camera_to_reference,
                                      const Image8* exclude) {
+  count_hits(cloud, camera_to_reference, exclude);
+  count_seen(cloud, camera, camera_to_reference.inverse(), exclude);
+  if (voxels_.size() > params_.max_voxels) enforce_cap();
+  ++frames_;
+}
+
+void ReferenceVoxelBackground::count_hits(const camera::OrganizedCloud& cloud,
+                                          const Eigen::Isometry3d& camera_to_reference,
+                                          const Image8* exclude) {
   const int stride = std::max(1, params_.stride_px);
   // Hits: voxels holding measured surface in this frame (counted once per frame). Neighbouring
   // pixels mostly fall into the same voxel, which is then already counted: the last key is
@@ -46,16 +57,28 @@ void ReferenceVoxelBackground::learn(const camera::OrganizedCloud& cloud,
         if (v.hits < 65535) ++v.hits;
       }
     }
-  // (Every voxel is visited below, after all of this frame's hits: its static state is
-  // settled there, once its counts for the frame are final.)
-  // Seen: the voxel is in view and the measured surface along its ray is not nearer than it.
-  const Eigen::Isometry3d reference_to_camera = camera_to_reference.inverse();
-  for (auto& [k, v] : voxels_) {
+}
+
+void ReferenceVoxelBackground::count_seen(const camera::OrganizedCloud& cloud,
+                                          const camera::PinholeCamera& camera,
+                                          const Eigen::Isometry3d& reference_to_camera,
+                                          const Image8* exclude) {
+  // Every voxel is visited here, after all of this frame's hits: its static state is settled
+  // once its counts for the frame are final, and a voxel long unhit is dropped.
+  for (auto it = voxels_.begin(); it != voxels_.end();) {
+    const std::int64_t k = it->first;
+    Voxel& v = it->second;
     if (v.last_hit_frame == frames_) {
-      if (v.seen < 65535) ++v.seen;
-      update_cover(k, v);
+      add_seen(k, v);
+      ++it;
       continue;
     }
+    if (!v.background && frames_ - v.last_hit_frame > params_.evict_after) {
+      it = voxels_.erase(it);  // not static, so it covers nothing
+      continue;
+    }
+    ++it;
+    // Seen: the voxel is in view and the measured surface along its ray is not nearer than it.
     const Eigen::Vector3d c = reference_to_camera * center(k);
     if (c.z() <= 0) continue;
     const Eigen::Vector2d px = camera.project(c);
@@ -66,12 +89,33 @@ void ReferenceVoxelBackground::learn(const camera::OrganizedCloud& cloud,
     const Eigen::Vector3f& m = cloud.points[i];
     if (!camera::OrganizedCloud::valid(m)) continue;
     // Measured surface clearly behind the voxel: the voxel is empty now (seen, no hit).
-    if (m.z() > c.z() + params_.voxel_mm && v.seen < 65535) {
-      ++v.seen;
-      update_cover(k, v);
-    }
+    if (m.z() > c.z() + params_.voxel_mm) add_seen(k, v);
   }
-  ++frames_;
+}
+
+void ReferenceVoxelBackground::add_seen(std::int64_t k, Voxel& v) {
+  if (v.seen < 65535) ++v.seen;
+  // Forgetting: at the window, both counts are halved (hits rounded up, so that the static
+  // share does not drop below the threshold by rounding alone).
+  if (v.seen >= std::clamp(params_.count_window, 2, 65535)) {
+    v.hits = std::uint16_t((v.hits + 1) / 2);
+    v.seen = std::uint16_t(v.seen / 2);
+  }
+  update_cover(k, v);
+}
+
+void ReferenceVoxelBackground::enforce_cap() {
+  // The voxels that are not background, the longest unhit first, until 7/8 of the cap is left
+  // (so that the cap is not enforced again on every frame).
+  std::vector<std::pair<std::int32_t, std::int64_t>> unhit;  // last hit frame, key
+  for (const auto& [k, v] : voxels_)
+    if (!v.background) unhit.emplace_back(v.last_hit_frame, k);
+  const std::size_t keep = params_.max_voxels - params_.max_voxels / 8;
+  const std::size_t excess = voxels_.size() > keep ? voxels_.size() - keep : 0;
+  const std::size_t drop = std::min(excess, unhit.size());
+  if (drop == 0) return;
+  std::nth_element(unhit.begin(), unhit.begin() + std::ptrdiff_t(drop - 1), unhit.end());
+  for (std::size_t n = 0; n < drop; ++n) voxels_.erase(unhit[n].second);
 }
 
 bool ReferenceVoxelBackground::is_background(const Voxel& v) const {

@@ -5,6 +5,7 @@
 // surface. Voxels hit in most of the frames that saw them are static background; points that
 // fall into them (or their neighbours) are discarded wherever the camera goes.
 
+#include <cstddef>
 #include <cstdint>
 #include <unordered_map>
 
@@ -26,6 +27,14 @@ struct VoxelBackgroundParams {
   int min_hits = 5;            ///< frames with surface in the voxel before it counts
   double min_hit_ratio = 0.6;  ///< hits / times seen for a static voxel
   int stride_px = 1;           ///< learn from every n-th pixel in x and y
+  /// Learnt frames of evidence a voxel keeps: when its seen count reaches this, its hit and
+  /// seen counts are halved (the static share holds, old evidence fades), 2 ... 65535.
+  int count_window = 1024;
+  /// Learnt frames without a hit after which a voxel that is not background is dropped.
+  int evict_after = 512;
+  /// Voxels held at most: beyond it, voxels that are not background are dropped, the longest
+  /// unhit first, down to 7/8 of it (background voxels are bounded by the scene's surface).
+  std::size_t max_voxels = std::size_t(1) << 18;
 };
 
 class ReferenceVoxelBackground {
@@ -56,6 +65,17 @@ class ReferenceVoxelBackground {
   std::int64_t key(const Eigen::Vector3d& p) const;
   Eigen::Vector3d center(std::int64_t key) const;
   bool is_background(const Voxel& v) const;
+  /// The voxels holding measured surface in this frame: hit once per frame.
+  void count_hits(const camera::OrganizedCloud& cloud, const Eigen::Isometry3d& camera_to_reference,
+                  const Image8* exclude);
+  /// Every voxel: seen when hit or in view with surface clearly behind it; dropped when not
+  /// background and unhit for evict_after learnt frames.
+  void count_seen(const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
+                  const Eigen::Isometry3d& reference_to_camera, const Image8* exclude);
+  /// One more frame saw the voxel (halving both counts at the window), its cover follows.
+  void add_seen(std::int64_t key, Voxel& v);
+  /// Drops voxels that are not background, the longest unhit first, beyond max_voxels.
+  void enforce_cap();
   /// After a voxel's counts changed: when it became static (or stopped being), its 3 x 3 x 3
   /// neighbourhood's cover counts follow.
   void update_cover(std::int64_t key, Voxel& v);

@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <random>
+
 #include "geometry/rotation.hpp"
 #include "scene.hpp"
 
@@ -69,6 +73,99 @@ TEST(VoxelBackground, MovingObjectIsNotLearntAsBackground) {
     if (r.ids.pixels[i] == 3) ++tool, tool_fg += fg.pixels[i] != 0;
   ASSERT_GT(tool, 50);
   EXPECT_GT(double(tool_fg) / tool, 0.9);
+}
+
+// A tiny camera (16 x 12 pixels) at the origin looking along +z, for the long-run tests: the
+// reference frame is the camera frame.
+const camera::PinholeCamera kTinyCam = camera::PinholeCamera::from_fov(16, 12, 70, 55);
+const Eigen::Isometry3d kFixed = Eigen::Isometry3d::Identity();
+
+// Share of the pixels with scene id `id` that the background calls foreground.
+double foreground_share(const ReferenceVoxelBackground& bg, const test::Render& r, int id) {
+  const Image8 fg = bg.foreground(camera::backproject(r.depth, camera::RayTable(kTinyCam)), kFixed);
+  int n = 0, in_fg = 0;
+  for (std::size_t i = 0; i < fg.size(); ++i)
+    if (r.ids.pixels[i] == id) ++n, in_fg += fg.pixels[i] != 0;
+  return n > 0 ? double(in_fg) / n : -1.0;
+}
+
+TEST(VoxelBackground, ASurfaceStaticForLongerThanTheCountsHoldStopsBeingBackgroundWhenItLeaves) {
+  // A drape (id 1, 505 mm away: mid-voxel) in front of the wall (id 2) for 70 000 learnt
+  // frames, more than the 16-bit counts hold; then the drape is taken away.
+  const ScenePlane drape{Eigen::Vector3d(0, 0, -1), -505, Rgb8{}, 1};
+  const ScenePlane wall{Eigen::Vector3d(0, 0, -1), -1005, Rgb8{}, 2};
+  const camera::RayTable rays(kTinyCam);
+  ReferenceVoxelBackground bg;
+  for (int k = 0; k < 70000; ++k)
+    bg.learn(camera::backproject(render(kTinyCam, kFixed, {drape, wall}, {}, 1.5, k).depth, rays),
+             kTinyCam, kFixed);
+  const auto with_drape = render(kTinyCam, kFixed, {drape, wall}, {}, 1.5, 1u << 30);
+  ASSERT_LT(foreground_share(bg, with_drape, 1), 0.05);  // learnt as static
+  const int window = VoxelBackgroundParams{}.count_window;
+  for (int k = 0; k < 2 * window; ++k)
+    bg.learn(camera::backproject(render(kTinyCam, kFixed, {wall}, {}, 1.5, 100000 + k).depth, rays),
+             kTinyCam, kFixed);
+  // Something at the drape's old place is foreground again; the wall behind it is static now.
+  EXPECT_GT(foreground_share(bg, with_drape, 1), 0.95);
+  const auto wall_only = render(kTinyCam, kFixed, {wall}, {}, 1.5, 1u << 31);
+  EXPECT_LT(foreground_share(bg, wall_only, 2), 0.05);
+}
+
+// A blob (id 3) at a random place in front of the camera.
+std::vector<SceneSphere> random_blob(const Eigen::Isometry3d& camera_to_reference,
+                                     std::mt19937& rng) {
+  std::uniform_real_distribution<double> x(-250, 250), y(-180, 180), z(450, 850);
+  return {{camera_to_reference * Eigen::Vector3d(x(rng), y(rng), z(rng)), 60, Rgb8{}, 3}};
+}
+
+int pixels_of(const test::Render& r, int id) {
+  return int(std::count(r.ids.pixels.begin(), r.ids.pixels.end(), std::uint8_t(id)));
+}
+
+TEST(VoxelBackground, TransientSurfacesAreEvictedSoTheVoxelCountStaysBounded) {
+  // A blob at a new random place in each of 20 000 learnt frames, seen by a camera that
+  // moves by up to 10 voxels between frames: every frame adds voxels no later frame hits.
+  VoxelBackgroundParams params;
+  params.evict_after = 64;
+  ReferenceVoxelBackground bg(params);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> shift(-100, 100);
+  int max_blob_px = 0;
+  std::size_t max_voxels = 0;
+  for (int k = 0; k < 20000; ++k) {
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    pose.translation() = Eigen::Vector3d(shift(rng), shift(rng), shift(rng));
+    const auto r = render(kTinyCam, pose, {}, random_blob(pose, rng), 1.5, k);
+    max_blob_px = std::max(max_blob_px, pixels_of(r, 3));
+    bg.learn(camera::backproject(r.depth, camera::RayTable(kTinyCam)), kTinyCam, pose);
+    max_voxels = std::max(max_voxels, bg.voxel_count());
+  }
+  // At most one voxel per blob pixel in each of the frames not older than evict_after.
+  const std::size_t bound = std::size_t(params.evict_after + 1) * std::size_t(max_blob_px);
+  ASSERT_GT(max_blob_px, 0);
+  EXPECT_LE(max_voxels, bound);
+  EXPECT_EQ(bg.background_voxel_count(), 0u);
+  std::printf("voxels at most %zu (bound %zu, blob up to %d px)\n", max_voxels, bound, max_blob_px);
+}
+
+TEST(VoxelBackground, BeyondTheCapTransientVoxelsAreDroppedAndTheStaticSceneKept) {
+  // No eviction by age: only the cap bounds the blob's voxels in front of a static wall.
+  const ScenePlane wall{Eigen::Vector3d(0, 0, -1), -1005, Rgb8{}, 2};
+  VoxelBackgroundParams params;
+  params.evict_after = 1 << 30;
+  params.max_voxels = 1000;
+  ReferenceVoxelBackground bg(params);
+  const camera::RayTable rays(kTinyCam);
+  std::mt19937 rng(11);
+  std::size_t max_voxels = 0;
+  for (int k = 0; k < 3000; ++k) {
+    const auto r = render(kTinyCam, kFixed, {wall}, random_blob(kFixed, rng), 1.5, k);
+    bg.learn(camera::backproject(r.depth, rays), kTinyCam, kFixed);
+    max_voxels = std::max(max_voxels, bg.voxel_count());
+  }
+  EXPECT_LE(max_voxels, params.max_voxels);
+  EXPECT_GT(bg.voxel_count(), params.max_voxels / 2);  // dropped down to 7/8, not emptied
+  EXPECT_LT(foreground_share(bg, render(kTinyCam, kFixed, {wall}, {}, 1.5, 1u << 30), 2), 0.05);
 }
 
 }  // namespace
