@@ -1,10 +1,13 @@
 #pragma once
 // Summary statistics of an error sample, the ISO 5725 way (DESIGN.md): mean (trueness), SD
 // (precision, n - 1), RMS, the 95th percentile (linear interpolation between order
-// statistics) and the maximum. All zero for an empty sample.
+// statistics) and the maximum. All zero for an empty sample. ErrorAccumulator gives the same
+// from a stream in bounded memory.
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -41,5 +44,33 @@ inline ErrorStats summarize(std::span<const double> values) {
   s.p95 = quantile(values, 0.95);
   return s;
 }
+
+/// The summary of a stream of errors in bounded memory. count, mean, RMS, SD (Welford) and max
+/// are exact for any count; the kept sample is the whole stream up to `cap` values (then
+/// stats() is summarize() of it, to the last bit), beyond it a uniform reservoir sample of
+/// `cap` values (Vitter's algorithm R, fixed seed: the same stream gives the same figures), from
+/// which the quantiles come (p95's standard error sqrt(0.95 x 0.05 / cap) / density).
+class ErrorAccumulator {
+ public:
+  static constexpr std::size_t kDefaultCap = 16384;
+  explicit ErrorAccumulator(std::size_t cap = kDefaultCap) : cap_(cap < 1 ? 1 : cap) {}
+
+  void add(double x);
+  ErrorStats stats() const;
+  /// Linear-interpolation quantile of the kept sample (exact while count() <= cap).
+  double quantile(double q) const { return tofnav::quantile(kept_, q); }
+  long long count() const { return count_; }
+  bool empty() const { return count_ == 0; }
+  /// Values held (at most the cap).
+  std::size_t held() const { return kept_.size(); }
+
+ private:
+  std::size_t cap_;
+  std::vector<double> kept_;
+  long long count_ = 0;
+  double sum_ = 0.0, sq_ = 0.0, max_ = 0.0;
+  double mean_ = 0.0, m2_ = 0.0;  ///< Welford's running mean and sum of squared deviations
+  std::uint64_t rng_ = 0x9E3779B97F4A7C15ull;
+};
 
 }  // namespace tofnav

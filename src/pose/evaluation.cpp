@@ -19,7 +19,7 @@ PoseError pose_error(const Eigen::Isometry3d& estimate, const Eigen::Isometry3d&
 void PoseEvaluation::add(TrackStatus status, const Eigen::Isometry3d& estimate,
                          const Eigen::Isometry3d* truth, double visible_fraction, double ms) {
   ++frames_;
-  ms_.push_back(ms);
+  ms_.add(ms);
   const bool verified = status == TrackStatus::tracking;
   if (verified) ++verified_;
   if (truth == nullptr) return;
@@ -31,8 +31,8 @@ void PoseEvaluation::add(TrackStatus status, const Eigen::Isometry3d& estimate,
   if (!ok) ++false_;
   if (visible) {
     if (ok) ++correct_;
-    axis_deg_.push_back(e.axis_deg);
-    centre_mm_.push_back(e.centre_mm);
+    axis_deg_.add(e.axis_deg);
+    centre_mm_.add(e.centre_mm);
   }
 }
 
@@ -45,10 +45,10 @@ EvaluationReport PoseEvaluation::report() const {
   r.false_poses = false_;
   r.recognition_rate = visible_ > 0 ? double(correct_) / visible_ : 0.0;
   r.false_pose_rate = verified_ > 0 ? double(false_) / verified_ : 0.0;
-  r.axis_error_deg = summarize(axis_deg_);
-  r.position_error_mm = summarize(centre_mm_);
-  r.ms_median = quantile(ms_, 0.5);
-  r.ms_p95 = quantile(ms_, 0.95);
+  r.axis_error_deg = axis_deg_.stats();
+  r.position_error_mm = centre_mm_.stats();
+  r.ms_median = ms_.quantile(0.5);
+  r.ms_p95 = ms_.quantile(0.95);
   return r;
 }
 

@@ -4,7 +4,7 @@
 // recognition counts only frames where the instrument is visible (visible_fraction >= 0.2);
 // false-pose rate = verified poses outside tolerance / all verified poses.
 
-#include <vector>
+#include <cstddef>
 
 #include <Eigen/Geometry>
 
@@ -49,11 +49,13 @@ class PoseEvaluation {
   void add(TrackStatus status, const Eigen::Isometry3d& estimate, const Eigen::Isometry3d* truth,
            double visible_fraction, double ms);
   EvaluationReport report() const;
+  /// Error and time values held for the report (bounded by the accumulators' caps).
+  std::size_t held() const { return axis_deg_.held() + centre_mm_.held() + ms_.held(); }
 
  private:
   EvaluationParams params_;
   int frames_ = 0, visible_ = 0, verified_ = 0, correct_ = 0, false_ = 0;
-  std::vector<double> axis_deg_, centre_mm_, ms_;
+  ErrorAccumulator axis_deg_, centre_mm_, ms_;  ///< exact up to their cap (16384 values)
 };
 
 }  // namespace tofnav::pose

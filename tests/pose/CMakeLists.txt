@@ -1,6 +1,6 @@
 tofnav_add_test(pose_tests
   SOURCES normals_test.cpp icp_test.cpp render_test.cpp temporal_test.cpp mixed_pixels_test.cpp
-          stages_test.cpp
+          stages_test.cpp evaluation_test.cpp
   DEPS tofnav::pose)
 # Unorganised clouds: kd-tree, normals, real data (PCL milk, UWA rs1).
 tofnav_add_test(pose_cloud_tests
