@@ -102,6 +102,7 @@ Result<JobOutcome> run_job(const JobSpec& spec, const std::function<void(int, in
   auto pipe = job_pipeline(info);
   if (!pipe) return fail("job " + spec.id + ": " + pipe.error());
   JobOutcome out;
+  out.tally.keep_scores = true;  // the seeds of a setting are scored together (merge.hpp)
   while (auto next = (*source)->next()) {
     if (!next->ok()) return fail("job " + spec.id + ": " + next->error());
     const pipeline::FrameResult f = pipe->process(next->value());

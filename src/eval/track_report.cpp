@@ -23,7 +23,7 @@ nlohmann::ordered_json track_report_json(const pose::EvaluationReport& rep, cons
     const auto it = tally.tool_errors.find(g.name);
     if (it == tally.tool_errors.end()) continue;
     const ToolErrors& e = it->second;
-    const ErrorStats rot = summarize(e.rotation_deg), trans = summarize(e.translation_mm);
+    const ErrorStats rot = e.rotation_deg.stats(), trans = e.translation_mm.stats();
     tool_report[g.name] = {{"frames_with_truth", e.frames_with_truth},
                            {"tracking_frames", e.tracking},
                            {"rotation_error_deg", stats_json(rot)},

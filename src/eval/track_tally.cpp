@@ -34,8 +34,8 @@ void tally_tools(const std::string& reference, const sensor::FrameTruth& truth,
     if (t.status != TrackStatus::tracking) continue;
     ++e.tracking;
     const drf::PoseError err = drf::pose_error(t.to_camera, tt->to_camera);
-    e.rotation_deg.push_back(err.rotation_deg);
-    e.translation_mm.push_back(err.translation_mm);
+    e.rotation_deg.add(err.rotation_deg);
+    e.translation_mm.add(err.translation_mm);
   }
 }
 
@@ -59,7 +59,7 @@ void tally_frame(const std::string& reference, const sensor::Frame& frame,
   }
   tally.evaluation.add(score.status, score.estimate, score.truth ? &*score.truth : nullptr,
                        score.visible_fraction, score.ms);
-  tally.scores.push_back(std::move(score));
+  if (tally.keep_scores) tally.scores.push_back(std::move(score));
 }
 
 }  // namespace tofnav::eval

@@ -2,8 +2,8 @@
 // What `tofnav track --report` and every `tofnav eval` job measure over a run of the pipeline
 // against the frames' ground truth: the impactor's poses scored by pose::PoseEvaluation
 // (recognition, false poses, axis and centre errors, time), each marker tool's filtered pose
-// errors (drf::pose_error), and per frame the inputs of that scoring, so that the frames of
-// several runs (the seeds of one setting) can be scored together by the same code.
+// errors (drf::pose_error), and, when asked, per frame the inputs of that scoring, so that the
+// frames of several runs (the seeds of one setting) can be scored together by the same code.
 
 #include <map>
 #include <optional>
@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "core/stats.hpp"
 #include "core/track_status.hpp"
 #include "pipeline/pipeline.hpp"
 #include "pose/evaluation.hpp"
@@ -22,7 +23,7 @@ namespace tofnav::eval {
 /// Rotation and translation errors of one marker tool's `tracking` poses against the truth.
 struct ToolErrors {
   int frames_with_truth = 0, tracking = 0;
-  std::vector<double> rotation_deg, translation_mm;
+  ErrorAccumulator rotation_deg, translation_mm;  ///< exact up to their cap (16384 values)
 };
 
 /// One frame's input to pose::PoseEvaluation::add.
@@ -41,6 +42,9 @@ void add_scores(const std::vector<FrameScore>& scores, pose::PoseEvaluation& eva
 /// Everything a run over a recording gathered for the report.
 struct TrackTally {
   pose::PoseEvaluation evaluation;
+  /// Every frame's score, kept only with keep_scores (the eval jobs, whose seeds are scored
+  /// together); `track` needs only the evaluation and keeps none (memory flat in long runs).
+  bool keep_scores = false;
   std::vector<FrameScore> scores;
   std::map<std::string, ToolErrors> tool_errors;
   bool any_truth = false;

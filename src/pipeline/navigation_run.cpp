@@ -330,7 +330,8 @@ void NavigationRun::navigate(const FrameResult& r, NavigationFrameReport& report
   if (report.truth) {
     extras.truth_inclination = report.truth->radiographic_inclination;
     extras.truth_anteversion = report.truth->radiographic_anteversion;
-    truth_by_frame_[r.index] = *report.truth;
+    recent_truth_.emplace_back(r.index, *report.truth);
+    if (recent_truth_.size() > kTruthFramesKept) recent_truth_.pop_front();
   }
   const nlohmann::json timing = {
       {"cloud_ms", r.times.cloud_ms},     {"drf_ms", r.times.drf_ms},
@@ -364,9 +365,9 @@ void NavigationRun::navigate(const FrameResult& r, NavigationFrameReport& report
     if (report.truth && visible < 0.2) ++false_current_frames_;
     if (report.truth && visible >= 0.2 && step->display.reading) {
       const nav::CupAngles& m = step->display.reading->angles;
-      ri_errors_.push_back(std::abs(
+      ri_errors_.add(std::abs(
           nav::degrees(m.radiographic_inclination - report.truth->radiographic_inclination)));
-      ra_errors_.push_back(std::abs(
+      ra_errors_.add(std::abs(
           nav::degrees(m.radiographic_anteversion - report.truth->radiographic_anteversion)));
     }
   }
@@ -481,7 +482,7 @@ Result<NavigationSummary> NavigationRun::finish() {
   s.current_frames = current_frames_;
   s.false_current_frames = false_current_frames_;
   if (!ri_errors_.empty()) {
-    s.navigation_errors = AngleErrors{summarize(ri_errors_), summarize(ra_errors_)};
+    s.navigation_errors = AngleErrors{ri_errors_.stats(), ra_errors_.stats()};
   }
   if (session_.phase() == Phase::navigation) {
     // Tried on a copy first: a reading the workflow refuses is not a journal that failed.
@@ -505,8 +506,10 @@ Result<NavigationSummary> NavigationRun::finish() {
   }
   s.final = session_.workflow().final_record();
   if (s.final) {
-    const auto t = truth_by_frame_.find(s.final->reading.frame_index);
-    if (t != truth_by_frame_.end()) s.final_truth = t->second;
+    const int frame = s.final->reading.frame_index;
+    const auto t = std::find_if(recent_truth_.rbegin(), recent_truth_.rend(),
+                                [&](const auto& entry) { return entry.first == frame; });
+    if (t != recent_truth_.rend()) s.final_truth = t->second;
   }
   Result<nav::ReportOutput> out = session_.finish(options_.report_dir, options_.report);
   if (!out) return out.take_error();

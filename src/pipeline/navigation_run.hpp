@@ -30,6 +30,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/result.hpp"
@@ -176,8 +177,11 @@ class NavigationRun final : public ResultSink {
   std::string registration_lost_;
   // Navigation.
   std::optional<int> resume_last_frame_;
-  std::map<int, nav::CupAngles> truth_by_frame_;
-  std::vector<double> ri_errors_, ra_errors_;
+  /// The true angles of the last kTruthFramesKept navigation frames, oldest first: enough to
+  /// find the final reading's (a current reading is at most a few frames old).
+  static constexpr std::size_t kTruthFramesKept = 512;
+  std::deque<std::pair<int, nav::CupAngles>> recent_truth_;
+  ErrorAccumulator ri_errors_, ra_errors_;  ///< |measured - true|, degrees (bounded memory)
   int frames_ = 0, navigation_frames_ = 0, current_frames_ = 0, false_current_frames_ = 0;
 };
 
