@@ -1,9 +1,11 @@
 // Soak: a small recording looped through Pipeline::process (the frame path `tofnav track` and
 // `tofnav navigate` run: pelvic DRF, pointer, markerless impactor, reference-frame background)
 // for --total frames, the time stamps and indices moved on by whole passes so the filters see
-// time advance. Per block of --block frames it prints the resident memory (/proc/self/statm)
-// and the mean per-frame time; it exits 1 when the resident memory at the end exceeds
-// --max-growth x its value after the first block.
+// time advance; each frame is scored against its truth as `tofnav track --report` does
+// (eval::tally_frame), so that the report's stores are soaked too. Per block of --block frames
+// it prints the resident memory (/proc/self/statm), the mean per-frame time (the pipeline's
+// alone) and the values the tally holds; it exits 1 when the resident memory at the end
+// exceeds --max-growth x its value after the first block.
 //   bench_soak [--recording DIR | --preset P --scene S --sim-frames N] [--skip N]
 //              [--total N] [--block N] [--max-growth X]
 // Without --recording the frames are simulated in memory once (no colour: 224 x 172 pmd-224
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "drf/marker_geometry_io.hpp"
+#include "eval/track_tally.hpp"
 #include "io/mesh_io.hpp"
 #include "pipeline/pipeline.hpp"
 #include "pose/model.hpp"
@@ -113,6 +116,13 @@ double rss_mib() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / 1048576.0;
 }
 
+/// Values the tally holds: the impactor's evaluation, the tools' errors, the frame scores.
+std::size_t held(const eval::TrackTally& t) {
+  std::size_t n = t.evaluation.held() + t.scores.size();
+  for (const auto& [name, e] : t.tool_errors) n += e.rotation_deg.held() + e.translation_mm.held();
+  return n;
+}
+
 Options parse(int argc, char** argv) {
   Options o;
   for (int i = 1; i < argc; ++i) {
@@ -158,10 +168,11 @@ int main(int argc, char** argv) {
       "frames looped %ld (%s), rss before %.1f MiB\n", n,
       o.recording.empty() ? (o.scene + " " + o.preset + " simulated").c_str() : o.recording.c_str(),
       rss_mib());
-  std::printf("%10s %10s %12s %10s\n", "frames", "rss_mib", "mean_ms", "tracking");
+  std::printf("%10s %10s %12s %10s %10s\n", "frames", "rss_mib", "mean_ms", "tracking", "held");
   std::fflush(stdout);
   double first_rss = 0, block_ms = 0;
   long tracking = 0;
+  eval::TrackTally tally;  // as `tofnav track --report` keeps it
   for (long k = 0; k < o.total; ++k) {
     sensor::Frame frame = f.frames[static_cast<std::size_t>(k % n)];
     frame.t_ms += static_cast<double>(k / n) * span;
@@ -171,11 +182,14 @@ int main(int argc, char** argv) {
     block_ms +=
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     tracking += r.has_instrument && r.instrument.status == TrackStatus::tracking;
+    ++tally.frames;
+    eval::tally_frame(pipe.config().reference, frame, r, tally);
     if ((k + 1) % o.block != 0 && k + 1 != o.total) continue;
     const long in_block = (k % o.block) + 1;
     const double rss = rss_mib();
     if (first_rss == 0) first_rss = rss;
-    std::printf("%10ld %10.1f %12.2f %10ld\n", k + 1, rss, block_ms / double(in_block), tracking);
+    std::printf("%10ld %10.1f %12.2f %10ld %10zu\n", k + 1, rss, block_ms / double(in_block),
+                tracking, held(tally));
     std::fflush(stdout);
     block_ms = 0;
     tracking = 0;
