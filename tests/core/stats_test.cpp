@@ -52,7 +52,8 @@ TEST(ErrorAccumulator, AMillionUniformValuesGiveP95WithinTheReservoirErrorInBoun
   const ErrorStats a = acc.stats(), exact = summarize(all);
   EXPECT_EQ(a.count, 1000000);
   EXPECT_NEAR(a.p95, 0.95, 0.01);
-  std::printf("p95 %.4f, median %.4f from %zu kept of 10^6\n", a.p95, acc.quantile(0.5), acc.held());
+  std::printf("p95 %.4f, median %.4f from %zu kept of 10^6\n", a.p95, acc.quantile(0.5),
+              acc.held());
   EXPECT_NEAR(acc.quantile(0.5), 0.5, 0.01);
   // The moments are exact, not sampled: equal to the two-pass figures up to rounding.
   EXPECT_NEAR(a.mean, exact.mean, 1e-12);
