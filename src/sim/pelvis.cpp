@@ -97,11 +97,14 @@ void fit_acetabula(PelvisModel& model, std::size_t r0, std::size_t r1, std::size
 
 }  // namespace
 
-Result<PelvisModel> load_pelvis(const std::filesystem::path& data_dir) {
+Result<PelvisModel> load_pelvis(const std::filesystem::path& data_dir, int subject) {
+  if (subject < 1 || subject > 999)
+    return fail("pelvis atlas subject " + std::to_string(subject) + ": outside 1..999");
   const std::filesystem::path base = data_dir / "pelvis-atlas-jhu";
-  const std::filesystem::path files[3] = {base / "right" / "RightHip2_cpd.vtk",
-                                          base / "left" / "LeftHip2_cpd.vtk",
-                                          base / "sacrum" / "Sacrum2_cpd.vtk"};
+  const std::string n = std::to_string(subject);
+  const std::filesystem::path files[3] = {base / "right" / ("RightHip" + n + "_cpd.vtk"),
+                                          base / "left" / ("LeftHip" + n + "_cpd.vtk"),
+                                          base / "sacrum" / ("Sacrum" + n + "_cpd.vtk")};
   geometry::Mesh ct;
   std::size_t part_begin[4] = {0, 0, 0, 0};
   PelvisModel model;

@@ -1,6 +1,6 @@
 #pragma once
-// The pelvis phantom: the JHU atlas subject 2 (left and right hip bones and sacrum, CT
-// coordinates, LPS-like), moved into the pelvic frame of DESIGN.md (patient RAS; R =
+// The pelvis phantom: a JHU atlas subject (subject 2 by default; left and right hip bones and
+// sacrum, CT coordinates, LPS-like), moved into the pelvic frame of DESIGN.md (patient RAS; R =
 // unit(ASIS_r - ASIS_l), S = the part of (ASIS midpoint - pubic symphysis) orthogonal to R,
 // A = S x R), origin at the ASIS midpoint.
 //
@@ -33,7 +33,12 @@ struct PelvisModel {
   std::string source;  ///< files it came from
 };
 
-/// Loads subject 2 of `data_dir`/pelvis-atlas-jhu.
-Result<PelvisModel> load_pelvis(const std::filesystem::path& data_dir);
+/// The atlas subject the scenes use unless asked for another (SceneRequest::atlas_subject).
+inline constexpr int kDefaultAtlasSubject = 2;
+
+/// Loads subject `subject` (atlas ID: shared/data holds 2, 3, 4, 5, 6, 8, 9, 10) of
+/// `data_dir`/pelvis-atlas-jhu; a subject without files is an error naming the missing file.
+Result<PelvisModel> load_pelvis(const std::filesystem::path& data_dir,
+                                int subject = kDefaultAtlasSubject);
 
 }  // namespace tofnav::sim

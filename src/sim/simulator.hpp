@@ -25,6 +25,7 @@
 #include "sensor/frame_source.hpp"
 #include "sim/drf_knock.hpp"
 #include "sim/impactor.hpp"
+#include "sim/pelvis.hpp"
 #include "sim/renderer.hpp"
 #include "sim/scene.hpp"
 #include "sim/tof_preset.hpp"
@@ -46,6 +47,9 @@ struct SceneRequest {
   std::optional<DrfKnock> drf_knock;
   /// Folder of the shared real data (pelvis atlas); empty = default_data_dir().
   std::filesystem::path data_dir;
+  /// The pelvis atlas subject of the scenes with a pelvis (thr, thr-or, handheld, phantom):
+  /// atlas ID, 2 = the scenes as they were before this choice existed.
+  int atlas_subject = kDefaultAtlasSubject;
 };
 
 /// Render options of a request (noise on/off maps to random noise and systematic error).

@@ -1,5 +1,6 @@
-// tofnav simulate --scene lab|occlusion|handheld|thr|calibration [--preset P] [--distance MM]
-//                 [--occlusion F] [--frames N] [--seed S] [--artefacts LIST|all|none] -o DIR
+// tofnav simulate --scene lab|occlusion|handheld|thr|phantom|calibration [--preset P]
+//                 [--distance MM] [--occlusion F] [--frames N] [--seed S] [--atlas-subject N]
+//                 [--artefacts LIST|all|none] -o DIR
 // tofnav simulate SCENARIO.json -o DIR
 // Renders a simulated ToF + colour recording with ground truth (docs/simulator.md).
 #include <chrono>
@@ -33,6 +34,7 @@ struct Options {
   bool no_color = false;
   bool overwrite = false;
   std::string data_dir;
+  int atlas_subject = sim::kDefaultAtlasSubject;
   std::string artefacts;  ///< empty: the scenario's, else none
   std::string out;
 };
@@ -57,12 +59,16 @@ int run(const Options& o) {
     req.preset = o.preset;
     req.distance_mm = o.distance_mm;
     req.occlusion = o.occlusion;
-    req.frames = o.frames > 0 ? o.frames : (o.scene == "thr" || o.scene == "thr-or" ? 560 : 200);
+    req.frames = o.frames > 0                              ? o.frames
+                 : o.scene == "thr" || o.scene == "thr-or" ? 560
+                 : o.scene == "phantom"                    ? 60
+                                                           : 200;
     req.seed = o.seed;
     req.noise = !o.no_noise;
     req.supersampling = o.supersampling;
     req.color = !o.no_color;
     req.data_dir = o.data_dir;
+    req.atlas_subject = o.atlas_subject;
     req.artefacts = chosen.value_or(sim::Artefacts{});
     spdlog::debug("simulate: shared data in {}",
                   (req.data_dir.empty() ? sim::default_data_dir() : req.data_dir).string());
@@ -104,8 +110,9 @@ const bool registered = register_command(
      [](CLI::App& cmd) {
        auto o = std::make_shared<Options>();
        cmd.add_option("SCENARIO", o->scenario, "Scenario JSON file (instead of --scene)");
-       cmd.add_option("--scene", o->scene,
-                      "Built-in scene: lab, occlusion, handheld, thr, thr-or, calibration");
+       cmd.add_option(
+           "--scene", o->scene,
+           "Built-in scene: lab, occlusion, handheld, thr, thr-or, phantom, calibration");
        cmd.add_option("--preset", o->preset, "Sensor preset: azure-nfov, kinect-v2, pmd-224")
            ->capture_default_str();
        cmd.add_option("--distance", o->distance_mm, "Cup centre to camera, mm (lab, occlusion)")
@@ -113,7 +120,7 @@ const bool registered = register_command(
        cmd.add_option("--occlusion", o->occlusion, "Fraction of the impactor hidden (occlusion)")
            ->capture_default_str();
        cmd.add_option("--frames", o->frames,
-                      "Frames (default 200; thr and thr-or 560, their whole workflow)");
+                      "Frames (default 200; thr and thr-or 560, phantom 60: their whole workflow)");
        cmd.add_option("--seed", o->seed, "Random seed: the same seed gives the same bytes")
            ->capture_default_str();
        cmd.add_option("--supersampling", o->supersampling, "n x n sub-samples per ToF pixel")
@@ -125,6 +132,10 @@ const bool registered = register_command(
        cmd.add_flag("--no-color", o->no_color, "No colour images");
        cmd.add_flag("--overwrite", o->overwrite, "Replace an existing recording in DIR");
        cmd.add_option("--data-dir", o->data_dir, "shared/data folder (pelvis atlas)");
+       cmd.add_option("--atlas-subject", o->atlas_subject,
+                      "Pelvis atlas subject (atlas ID: 2, 3, 4, 5, 6, 8, 9, 10) of the scenes "
+                      "with a pelvis (thr, thr-or, handheld, phantom)")
+           ->capture_default_str();
        cmd.add_option("--artefacts", o->artefacts,
                       "ToF artefacts: all, none, or a list of multipath,materials,motion,ambient "
                       "(default none; a scenario file's own \"artefacts\" otherwise)");

@@ -28,10 +28,12 @@ Result<SurgicalSetup> surgical_setup(const SceneRequest& request) {
   if (request.distance_mm < 300 || request.distance_mm > 3000) {
     return fail("--distance " + std::to_string(request.distance_mm) + ": outside 300..3000 mm");
   }
-  auto pelvis = load_pelvis(request.data_dir.empty() ? default_data_dir() : request.data_dir);
+  auto pelvis = load_pelvis(request.data_dir.empty() ? default_data_dir() : request.data_dir,
+                            request.atlas_subject);
   if (!pelvis) return pelvis.take_error();
   SurgicalSetup out;
   out.pelvis = std::move(*pelvis);
+  out.atlas_subject = request.atlas_subject;
   const PelvisLandmarks& lm = out.pelvis.landmarks;
   Scene& s = out.scene;
   s.ambient.irradiance_w_m2 = kOrLampW_m2;  // operating lamps on (ambient artefact)
@@ -106,13 +108,14 @@ std::string surgical_metadata(const SurgicalSetup& setup, const std::string& sce
     j["landmarks_pelvis_mm"][name] = vec(p);
     j["landmarks_drf_mm"][name] = vec(pelvis_to_drf * p);
   }
-  j["landmark_vertices"] = {{"asis_right", lm.asis_right},
-                            {"asis_left", lm.asis_left},
-                            {"pubic_tubercle_right", lm.pubic_right},
-                            {"pubic_tubercle_left", lm.pubic_left},
-                            {"mesh",
-                             "pelvis-atlas-jhu subject 2: right hip, left hip, sacrum "
-                             "vertices concatenated in that order"}};
+  j["landmark_vertices"] = {
+      {"asis_right", lm.asis_right},
+      {"asis_left", lm.asis_left},
+      {"pubic_tubercle_right", lm.pubic_right},
+      {"pubic_tubercle_left", lm.pubic_left},
+      {"mesh", "pelvis-atlas-jhu subject " + std::to_string(setup.atlas_subject) +
+                   ": right hip, left hip, sacrum vertices concatenated "
+                   "in that order"}};
   j["hip_centre_pelvis_mm"] = {{"right", vec(lm.hip_centre_right_mm)},
                                {"left", vec(lm.hip_centre_left_mm)}};
   const auto m = geometry::to_row_major(setup.drf_to_pelvis);

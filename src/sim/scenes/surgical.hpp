@@ -13,8 +13,9 @@
 namespace tofnav::sim::scenes {
 
 struct SurgicalSetup {
-  Scene scene;         ///< table, drape, pelvis, drf (parented to the pelvis)
-  PelvisModel pelvis;  ///< mesh moved into the scene; landmarks kept
+  Scene scene;                               ///< table, drape, pelvis, drf (parented to the pelvis)
+  PelvisModel pelvis;                        ///< mesh moved into the scene; landmarks kept
+  int atlas_subject = kDefaultAtlasSubject;  ///< the pelvis's atlas ID
   Eigen::Isometry3d pelvis_to_world;
   Eigen::Isometry3d drf_to_pelvis;
   Eigen::Vector3d cup_axis_pelvis;  ///< target axis (RI 40, RA 15, right hip)
