@@ -4,7 +4,7 @@
 file(GLOB TOFNAV_EVAL_EXPERIMENTS CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/experiments/*.cpp")
 add_library(tofnav_eval_core STATIC
   track_tally.cpp track_report.cpp experiment.cpp json_fields.cpp job_codec.cpp plan_io.cpp
-  job_run.cpp scene_changes.cpp distance_correction.cpp merge.cpp tables.cpp plots.cpp report_html.cpp ${TOFNAV_EVAL_EXPERIMENTS})
+  job_run.cpp navigation_job.cpp navigation_figures.cpp navigation_stats.cpp navigation_tables.cpp scene_changes.cpp distance_correction.cpp merge.cpp tables.cpp plots.cpp report_html.cpp ${TOFNAV_EVAL_EXPERIMENTS})
 target_include_directories(tofnav_eval_core PUBLIC "${PROJECT_SOURCE_DIR}/src")
 target_link_libraries(tofnav_eval_core
   PUBLIC tofnav::pipeline tofnav::sim tofnav::calib tofnav::pose tofnav::drf tofnav::nav_io tofnav::core

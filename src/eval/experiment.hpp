@@ -53,6 +53,11 @@ struct JobSpec {
   /// The cup axis turning at this speed, 40 deg from the line of sight (deg/s; lab scene);
   /// 0 = still in each block of frames.
   double turn_deg_s = 0;
+  /// The pelvis atlas subject (atlas ID) of scenes with a pelvis (sim::SceneRequest).
+  int atlas_subject = 2;
+  /// Also run `tofnav navigate`'s workflow on the frames (pipeline::NavigationRun, the scene's
+  /// landmarks registered as a plan, journal in the job's folder): the cup angles' errors.
+  bool navigate = false;
 };
 
 struct Experiment {

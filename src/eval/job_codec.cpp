@@ -83,12 +83,14 @@ nlohmann::ordered_json job_spec_json(const JobSpec& s) {
           {"view_angle_deg", s.view_angle_deg},
           {"resolution_scale", s.resolution_scale},
           {"correction_frames", s.correction_frames},
-          {"turn_deg_s", s.turn_deg_s}};
+          {"turn_deg_s", s.turn_deg_s},
+          {"atlas_subject", s.atlas_subject},
+          {"navigate", s.navigate}};
 }
 
 Result<JobSpec> parse_job_spec(const nlohmann::json& j, const std::string& where) {
   JobSpec s;
-  std::int64_t frames = 0, seed = 0, supersampling = 0, correction = 0;
+  std::int64_t frames = 0, seed = 0, supersampling = 0, correction = 0, subject = 0;
   std::string data_dir;
   TOFNAV_TAKE(s.id, jf::text(j, "id", where));
   TOFNAV_TAKE(s.experiment, jf::text(j, "experiment", where));
@@ -107,6 +109,10 @@ Result<JobSpec> parse_job_spec(const nlohmann::json& j, const std::string& where
   TOFNAV_TAKE(s.resolution_scale, jf::number(j, "resolution_scale", where));
   TOFNAV_TAKE(correction, jf::integer(j, "correction_frames", where));
   TOFNAV_TAKE(s.turn_deg_s, jf::number(j, "turn_deg_s", where));
+  TOFNAV_TAKE(subject, jf::integer(j, "atlas_subject", where));
+  TOFNAV_TAKE(s.navigate, jf::boolean(j, "navigate", where));
+  if (subject < 1 || subject > 999) return fail(where + ".atlas_subject: outside 1..999");
+  s.atlas_subject = static_cast<int>(subject);
   if (s.turn_deg_s < 0 || s.turn_deg_s > 3600) return fail(where + ".turn_deg_s: outside 0..3600");
   if (correction < 0 || correction > 10000)
     return fail(where + ".correction_frames: outside 0..10000");
@@ -134,9 +140,10 @@ std::string job_result_json(const JobResult& r) {
                       {"visible_fraction", f.visible_fraction},
                       {"ms", f.ms}});
   }
-  const nlohmann::ordered_json j = {{"format", "tofnav-eval-job"}, {"version", 1},
-                                    {"plan", r.plan_id},           {"job", job_spec_json(r.spec)},
-                                    {"frames", std::move(frames)}, {"report", r.report}};
+  nlohmann::ordered_json j = {{"format", "tofnav-eval-job"}, {"version", 1},
+                              {"plan", r.plan_id},           {"job", job_spec_json(r.spec)},
+                              {"frames", std::move(frames)}, {"report", r.report}};
+  if (r.navigation) j["navigation"] = navigation_json(*r.navigation);
   return json_text(j, 1) + "\n";
 }
 
@@ -161,6 +168,9 @@ Result<JobResult> parse_job_result(std::string_view text, const std::string& ori
   if (!report) return report.take_error();
   if (!(*report)->is_object()) return fail(origin + ": report: not an object");
   r.report = **report;
+  if (j.contains("navigation")) {
+    TOFNAV_TAKE(r.navigation, parse_navigation(j["navigation"], origin + ": navigation"));
+  }
   return r;
 }
 

@@ -5,12 +5,14 @@
 //   {"format": "tofnav-eval-job", "version": 1, "plan": "<plan id>", "job": {spec},
 //    "frames": [{"index", "status", "estimate": [16], "truth": [16] | null,
 //                "visible_fraction", "ms"}, ...],
-//    "report": {what `tofnav track --report` writes for the job's recording}}
+//    "report": {what `tofnav track --report` writes for the job's recording},
+//    "navigation": {navigation_figures.hpp}}      (navigation jobs only)
 //
 // Poses row-major (the recording format's convention); numbers written so that they read back
 // to the same doubles. Parse errors name the file, the JSON field and the problem.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -18,6 +20,7 @@
 
 #include "core/result.hpp"
 #include "eval/experiment.hpp"
+#include "eval/navigation_figures.hpp"
 #include "eval/track_tally.hpp"
 
 namespace tofnav::eval {
@@ -31,6 +34,7 @@ struct JobResult {
   JobSpec spec;
   std::vector<FrameScore> frames;
   nlohmann::ordered_json report;
+  std::optional<NavigationFigures> navigation;  ///< JobSpec::navigate jobs
 };
 
 std::string job_result_json(const JobResult& result);

@@ -6,6 +6,7 @@
 #include "calib/calibrated_source.hpp"
 #include "drf/marker_geometry_io.hpp"
 #include "eval/distance_correction.hpp"
+#include "eval/navigation_job.hpp"
 #include "eval/scene_changes.hpp"
 #include "eval/track_report.hpp"
 #include "pipeline/pipeline.hpp"
@@ -28,6 +29,7 @@ sim::SceneRequest scene_request(const JobSpec& spec, const sim::Artefacts& artef
   req.color = false;
   req.artefacts = artefacts;
   req.data_dir = spec.data_dir;
+  req.atlas_subject = spec.atlas_subject;
   return req;
 }
 
@@ -44,9 +46,12 @@ sim::ToFPreset scaled(sim::ToFPreset p, double scale) {
   return p;
 }
 
-Result<pipeline::Pipeline> job_pipeline(const sensor::SourceInfo& info) {
+}  // namespace
+
+Result<pipeline::Pipeline> job_pipeline(const sensor::SourceInfo& info,
+                                        const std::vector<std::string>& tools) {
   pipeline::PipelineConfig config;
-  for (const char* name : {"pelvic-drf", "femoral-drf", "pointer"}) {
+  for (const std::string& name : tools) {
     const std::string file = std::string("markers/") + name + ".json";
     const auto text = sim::embedded_data(file);
     if (!text) return fail("no built-in marker geometry data/" + file);
@@ -60,8 +65,6 @@ Result<pipeline::Pipeline> job_pipeline(const sensor::SourceInfo& info) {
   config.instrument = std::make_shared<const pose::Model>(std::move(*model));
   return pipeline::Pipeline::create(info, std::move(config));
 }
-
-}  // namespace
 
 Result<std::unique_ptr<sim::SimulatedSource>> job_source(const JobSpec& spec) {
   auto artefacts = sim::parse_artefacts(spec.artefacts);
@@ -95,11 +98,13 @@ Result<std::unique_ptr<sensor::FrameSource>> job_frames(const JobSpec& spec) {
   return std::move(*corrected);
 }
 
-Result<JobOutcome> run_job(const JobSpec& spec, const std::function<void(int, int)>& progress) {
+Result<JobOutcome> run_job(const JobSpec& spec, const std::function<void(int, int)>& progress,
+                           const std::filesystem::path& folder) {
+  if (spec.navigate) return run_navigation_job(spec, folder, progress);
   auto source = job_frames(spec);
   if (!source) return source.take_error();
   const sensor::SourceInfo& info = (*source)->info();
-  auto pipe = job_pipeline(info);
+  auto pipe = job_pipeline(info, {"pelvic-drf", "femoral-drf", "pointer"});
   if (!pipe) return fail("job " + spec.id + ": " + pipe.error());
   JobOutcome out;
   while (auto next = (*source)->next()) {

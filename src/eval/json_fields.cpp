@@ -36,6 +36,13 @@ Result<std::string> text(const nlohmann::json& j, const std::string& key,
   return (*m)->get<std::string>();
 }
 
+Result<bool> boolean(const nlohmann::json& j, const std::string& key, const std::string& where) {
+  auto m = member(j, key, where);
+  if (!m) return m.take_error();
+  if (!(*m)->is_boolean()) return fail(where + "." + key + ": not true or false");
+  return (*m)->get<bool>();
+}
+
 Result<Eigen::Isometry3d> pose(const nlohmann::json& j, const std::string& where) {
   if (!j.is_array() || j.size() != 16) return fail(where + ": not an array of 16 numbers");
   Eigen::Matrix4d m;

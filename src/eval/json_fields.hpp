@@ -18,6 +18,7 @@ Result<double> number(const nlohmann::json& j, const std::string& key, const std
 Result<std::int64_t> integer(const nlohmann::json& j, const std::string& key,
                              const std::string& where);
 Result<std::string> text(const nlohmann::json& j, const std::string& key, const std::string& where);
+Result<bool> boolean(const nlohmann::json& j, const std::string& key, const std::string& where);
 /// 16 numbers, row-major, whose top-left 3 x 3 is a rotation (within 1e-6).
 Result<Eigen::Isometry3d> pose(const nlohmann::json& j, const std::string& where);
 std::vector<double> row_major(const Eigen::Isometry3d& pose);

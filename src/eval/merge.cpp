@@ -23,7 +23,18 @@ Result<JobResult> job_result(const Plan& plan, const JobSpec& job, const fs::pat
   if (static_cast<int>(r->frames.size()) != job.frames)
     return fail("job " + job.id + ": " + file.string() + ": " + std::to_string(r->frames.size()) +
                 " frames, the plan has " + std::to_string(job.frames));
+  if (job.navigate && !r->navigation)
+    return fail("job " + job.id + ": " + file.string() + ": no navigation figures");
   return r;
+}
+
+/// The navigation figures of `results`, or nothing when none is a navigation job.
+std::optional<NavigationStats> navigation_of(const std::vector<const JobResult*>& results) {
+  std::vector<std::pair<std::string, const NavigationFigures*>> figures;
+  for (const JobResult* r : results)
+    if (r->navigation) figures.emplace_back(r->spec.id, &*r->navigation);
+  if (figures.empty()) return std::nullopt;
+  return navigation_stats(figures);
 }
 
 SettingStats setting_stats(const std::vector<const JobResult*>& results) {
@@ -43,6 +54,7 @@ SettingStats setting_stats(const std::vector<const JobResult*>& results) {
   s.centre_mm = rep.position_error_mm;
   s.ms_median = rep.ms_median;
   s.ms_p95 = rep.ms_p95;
+  s.navigation = navigation_of(results);
   return s;
 }
 
@@ -50,16 +62,19 @@ Result<ExperimentStats> experiment_stats(const std::string& name,
                                          const std::vector<JobResult>& results) {
   const Experiment* e = find_experiment(name);
   if (!e) return fail("plan: experiment '" + name + "' is not known to this tofnav");
-  ExperimentStats out{e->name, e->description, e->x_label, e->categorical, {}};
+  ExperimentStats out{e->name, e->description, e->x_label, e->categorical, {}, std::nullopt};
   std::vector<std::string> order;
   std::map<std::string, std::vector<const JobResult*>> by_setting;
+  std::vector<const JobResult*> all;
   for (const JobResult& r : results) {
     if (r.spec.experiment != name) continue;
+    all.push_back(&r);
     if (!by_setting.count(r.spec.setting)) order.push_back(r.spec.setting);
     by_setting[r.spec.setting].push_back(&r);
   }
   for (const std::string& setting : order)
     out.settings.push_back(setting_stats(by_setting[setting]));
+  out.navigation = navigation_of(all);
   return out;
 }
 

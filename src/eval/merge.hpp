@@ -5,11 +5,13 @@
 // naming the job and its file.
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/result.hpp"
 #include "core/stats.hpp"
+#include "eval/navigation_stats.hpp"
 #include "eval/plan_io.hpp"
 
 namespace tofnav::eval {
@@ -20,14 +22,16 @@ struct SettingStats {
   double x = 0;
   int jobs = 0, frames = 0, visible_frames = 0, verified = 0;
   double recognition_rate = 0, false_pose_rate = 0;
-  ErrorStats axis_deg, centre_mm;    ///< over verified poses on visible frames
-  double ms_median = 0, ms_p95 = 0;  ///< the tracker's time per frame
+  ErrorStats axis_deg, centre_mm;             ///< over verified poses on visible frames
+  double ms_median = 0, ms_p95 = 0;           ///< the tracker's time per frame
+  std::optional<NavigationStats> navigation;  ///< navigation jobs (JobSpec::navigate)
 };
 
 struct ExperimentStats {
   std::string name, description, x_label;
   bool categorical = false;
-  std::vector<SettingStats> settings;  ///< in the plan's order
+  std::vector<SettingStats> settings;         ///< in the plan's order
+  std::optional<NavigationStats> navigation;  ///< every navigation job of the experiment
 };
 
 /// The plan's experiments from its jobs' results in `dir`.

@@ -1,6 +1,7 @@
 #include "eval/plots.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 
@@ -98,6 +99,57 @@ std::string rate_script(const ExperimentStats& e, bool svg, const std::string& o
          "'' using 1:3 with linespoints lw 2 title 'false-pose rate'\n";
 }
 
+/// Columns: x (0, 1, ...), RI mean, RI SD, RA mean, RA SD, RI RMS, RA RMS, label.
+std::string navigation_data(const ExperimentStats& e) {
+  std::string text;
+  int i = 0;
+  for (const SettingStats& s : e.settings) {
+    if (!s.navigation) continue;
+    const NavigationStats& n = *s.navigation;
+    if (n.finished == 0) {  // no final record: missing values, the label kept
+      text += plot_num(i++) + " NaN NaN NaN NaN NaN NaN " + data_label(s.setting) + "\n";
+      continue;
+    }
+    text += plot_num(i++) + " " + plot_num(n.inclination_deg.mean) + " " +
+            plot_num(n.inclination_deg.sd) + " " + plot_num(n.anteversion_deg.mean) + " " +
+            plot_num(n.anteversion_deg.sd) + " " + plot_num(n.rms_inclination_deg) + " " +
+            plot_num(n.rms_anteversion_deg) + " " + data_label(s.setting) + "\n";
+  }
+  return text;
+}
+
+/// Signed final errors per setting (mean +- SD over its seeds), the navigation phase's RMS,
+/// and +- each requirement's angle bound.
+std::string navigation_script(const ExperimentStats& e, bool svg, const PlotOptions& o,
+                              const std::string& output) {
+  ExperimentStats categorical = e;
+  categorical.categorical = true;
+  std::string s = header(svg, output, categorical);
+  s += "set ylabel 'cup angle error, navigated - true (deg)'\n";
+  double top = 0;
+  for (const SettingStats& st : e.settings) {
+    if (!st.navigation) continue;
+    const NavigationStats& n = *st.navigation;
+    top = std::max({top, std::abs(n.inclination_deg.mean) + n.inclination_deg.sd,
+                    std::abs(n.anteversion_deg.mean) + n.anteversion_deg.sd, n.rms_inclination_deg,
+                    n.rms_anteversion_deg});
+  }
+  for (const Requirement& r : o.requirements) top = std::max(top, r.axis_deg);
+  s += "set yrange [" + plot_num(-1.15 * top - 1e-9) + ":" + plot_num(1.15 * top + 1e-9) + "]\n";
+  std::string plot =
+      "plot 'data.txt' using 1:6:xtic(8) with points pt 6 ps 1.5 title "
+      "'navigation RMS, inclination', "
+      "'' using ($1-0.1):2:3 with yerrorbars lw 2 title 'final inclination error, mean +- SD', "
+      "'' using ($1+0.1):4:5 with yerrorbars lw 2 title 'final anteversion error, mean +- SD', "
+      "'' using 1:7 with points pt 8 ps 1.5 title 'navigation RMS, anteversion'";
+  for (const Requirement& r : o.requirements) {
+    const std::string title = script_text("requirement: " + r.name + " (+-)");
+    plot += ", " + plot_num(r.axis_deg) + " with lines lw 3 dt 2 title " + title + ", " +
+            plot_num(-r.axis_deg) + " with lines lw 3 dt 2 notitle";
+  }
+  return s + plot + "\n";
+}
+
 Status plot_both(const std::string& data,
                  const std::function<std::string(bool, const std::string&)>& script,
                  const fs::path& stem, const PlotOptions& o) {
@@ -116,8 +168,10 @@ Status plot_both(const std::string& data,
 
 std::vector<std::string> plot_names(const ExperimentStats& e) {
   std::vector<std::string> names;
-  for (const char* kind : {"-axis", "-centre", "-recognition"})
+  for (const char* kind : {"-axis", "-centre", "-recognition", "-navigation"}) {
+    if (std::string(kind) == "-navigation" && !e.navigation) continue;
     for (const char* ext : {".png", ".svg"}) names.push_back(e.name + kind + ext);
+  }
   return names;
 }
 
@@ -135,6 +189,12 @@ Status write_plots(const std::vector<ExperimentStats>& stats, const fs::path& ou
       return rate_script(e, svg, output);
     };
     if (Status s = plot_both(rate_data(e), script, out / (e.name + "-recognition"), o); !s)
+      return s;
+    if (!e.navigation) continue;
+    const auto nav_script = [&](bool svg, const std::string& output) {
+      return navigation_script(e, svg, o, output);
+    };
+    if (Status s = plot_both(navigation_data(e), nav_script, out / (e.name + "-navigation"), o); !s)
       return s;
   }
   return ok_status();

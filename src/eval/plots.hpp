@@ -2,7 +2,9 @@
 // The plots of the merged statistics, drawn by gnuplot through nav::plot_png (no shell, fixed
 // file names in a private folder): per experiment OUT/<name>-axis, -centre (mean with SD bars,
 // RMS, p95, and the thesis's two requirements as horizontal lines, requirements.hpp) and
-// -recognition (recognition and false-pose rates), each as .png and .svg.
+// -recognition (recognition and false-pose rates), and for an experiment with navigation jobs
+// -navigation (the final cup-angle errors per setting, signed, with +- the requirements' angle
+// bounds), each as .png and .svg.
 
 #include <filesystem>
 #include <string>

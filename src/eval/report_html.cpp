@@ -1,5 +1,6 @@
 #include "eval/report_html.hpp"
 #include "core/html_text.hpp"
+#include "eval/navigation_tables.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -39,13 +40,53 @@ std::string table(const ExperimentStats& e) {
   return t + "</table>\n";
 }
 
+std::string navigation_table(const ExperimentStats& e) {
+  std::string t =
+      "<p>Navigated as <code>tofnav navigate --plan</code>: the final record's cup angles "
+      "against the simulator's truth (signed, navigated - true; mean = trueness, SD = "
+      "precision), the navigation phase's error RMS, and the share of cups inside the Lewinnek "
+      "zone (RI 40 &plusmn; 10, RA 15 &plusmn; 10 deg) when the display is aligned to the plan. "
+      "Table: <a href=\"" +
+      esc(e.name) + "-navigation.csv\">" + esc(e.name) +
+      "-navigation.csv</a>.</p>\n<table><tr><th rowspan=2>setting</th><th rowspan=2>jobs</th>"
+      "<th rowspan=2>final records</th><th colspan=4>final inclination error (deg)</th>"
+      "<th colspan=4>final anteversion error (deg)</th><th colspan=2>navigation RMS (deg)</th>"
+      "<th rowspan=2>false current readings</th><th rowspan=2>Lewinnek share</th></tr><tr>";
+  for (int k = 0; k < 2; ++k) t += "<th>mean</th><th>SD</th><th>RMS</th><th>max |e|</th>";
+  t += "<th>inclination</th><th>anteversion</th></tr>\n";
+  for (const auto& [setting, n] : navigation_rows(e)) {
+    const ErrorStats& i = n->inclination_deg;
+    const ErrorStats& a = n->anteversion_deg;
+    // No final record: no errors to show.
+    const bool finished = n->finished > 0;
+    const auto f3 = [finished](double v) { return finished ? fmt(v, 3) : std::string("&ndash;"); };
+    t += "<tr><td>" + esc(setting) + "</td><td>" + std::to_string(n->jobs) + "</td><td>" +
+         std::to_string(n->finished) + "</td><td>" + f3(i.mean) + "</td><td>" + f3(i.sd) +
+         "</td><td>" + f3(i.rms) + "</td><td>" + f3(n->max_abs_inclination_deg) + "</td><td>" +
+         f3(a.mean) + "</td><td>" + f3(a.sd) + "</td><td>" + f3(a.rms) + "</td><td>" +
+         f3(n->max_abs_anteversion_deg) + "</td><td>" + f3(n->rms_inclination_deg) + "</td><td>" +
+         f3(n->rms_anteversion_deg) + "</td><td>" + std::to_string(n->false_current_frames) +
+         "</td><td>" + fmt(n->lewinnek_share, 3) + "</td></tr>\n";
+  }
+  t += "</table>\n";
+  if (!e.navigation->unfinished.empty()) {
+    t += "<p>Jobs without a final record (counted outside the zone):</p>\n<ul>\n";
+    for (const std::string& u : e.navigation->unfinished) t += "<li>" + esc(u) + "</li>\n";
+    t += "</ul>\n";
+  }
+  return t;
+}
+
 std::string section(const ExperimentStats& e) {
   std::string s = "<h2 id=\"" + esc(e.name) + "\">" + esc(e.name) + "</h2>\n<p>" +
                   esc(e.description) + " (tables: <a href=\"" + esc(e.name) + ".csv\">" +
                   esc(e.name) + ".csv</a>, <a href=\"" + esc(e.name) + ".json\">" + esc(e.name) +
                   ".json</a>)</p>\n" + table(e);
-  for (const char* kind : {"-axis", "-centre", "-recognition"})
+  if (e.navigation) s += navigation_table(e);
+  for (const char* kind : {"-axis", "-centre", "-recognition", "-navigation"}) {
+    if (std::string(kind) == "-navigation" && !e.navigation) continue;
     s += "<img src=\"" + esc(e.name + kind) + ".svg\" alt=\"" + esc(e.name + kind) + "\">\n";
+  }
   return s;
 }
 

@@ -4,10 +4,15 @@
 // and "visibly more accurate than non-guided (freehand) implantation". Drawn on every error
 // plot as reference lines.
 //
-// The stored thesis text (shared/seed/mobile-optical-tracking-thesis.txt) holds the abstract,
-// chapter 1 and the table of contents only: section 4.4, where the figures are derived from
-// the literature, is not in it. The numbers below are therefore ASSUMED placeholders of the
-// right order, each with its `source` saying so, until the thesis's own figures are entered.
+// The stored thesis text (shared/seed/mobile-optical-tracking-thesis.txt, 609 lines) holds the
+// abstract, chapter 1 and the table of contents only: section 4.4 ("Specifying accuracy
+// requirements for computer-assisted THR systems", p. 51; TOC line 145), where the figures are
+// derived from the literature, is not in it. Searched again on 2026-12-24 for "requirement",
+// "accuracy", "clinically", "degree", "mm", "°", "±", "Lewinnek", "safe zone": the only
+// statements are the abstract's two requirement sets in words (line 33) and "the tested system
+// met the more rigorous set ... only in laboratory conditions" (line 35); no number. The
+// numbers below are therefore ASSUMED placeholders of the right order, each with its `source`
+// saying so, until the thesis's own figures are entered.
 
 #include <string>
 #include <vector>

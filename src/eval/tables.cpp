@@ -1,5 +1,6 @@
 #include "eval/tables.hpp"
 #include "core/json_text.hpp"
+#include "eval/navigation_tables.hpp"
 #include "sensor/file_util.hpp"
 
 #include <cstdio>
@@ -85,6 +86,12 @@ Status write_tables(const std::vector<ExperimentStats>& stats, const fs::path& o
   for (const ExperimentStats& e : stats) {
     if (Status s = sensor::write_file_atomic(out / (e.name + ".csv"), stats_csv(e)); !s) return s;
     if (Status s = sensor::write_file_atomic(out / (e.name + ".json"), stats_json_text(e)); !s)
+      return s;
+    if (!e.navigation) continue;
+    const fs::path stem = out / (e.name + "-navigation");
+    if (Status s = sensor::write_file_atomic(stem.string() + ".csv", navigation_csv(e)); !s)
+      return s;
+    if (Status s = sensor::write_file_atomic(stem.string() + ".json", navigation_json_text(e)); !s)
       return s;
   }
   return ok_status();

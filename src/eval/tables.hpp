@@ -14,7 +14,8 @@ namespace tofnav::eval {
 
 std::string stats_csv(const ExperimentStats& e);
 std::string stats_json_text(const ExperimentStats& e);
-/// Writes both files of every experiment into `out`.
+/// Writes both files of every experiment into `out`, and an experiment's navigation table
+/// (navigation_tables.hpp) when it has navigation jobs.
 Status write_tables(const std::vector<ExperimentStats>& stats, const std::filesystem::path& out);
 
 }  // namespace tofnav::eval

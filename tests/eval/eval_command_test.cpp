@@ -1,6 +1,7 @@
 // `tofnav eval` as a whole process: a job's report equals `tofnav track --report` on the same
 // simulated recording, and a plan run through GNU parallel then merged gives the tables and
 // plots of the single-process run (the measured timing columns aside).
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -95,6 +96,73 @@ TEST(EvalCommand, APlanRunThroughGnuParallelMergesToTheSingleRunsTablesAndPlots)
   const std::string html = read(merged / "report.html");
   EXPECT_NE(html.find("<img src=\"motion-recognition.svg\""), std::string::npos);
   EXPECT_NE(html.find("requirement"), std::string::npos);
+}
+
+/// The last line of `text` (navigate --json's summary object).
+std::string last_line(const std::string& text) {
+  std::string t = text;
+  while (!t.empty() && t.back() == '\n') t.pop_back();
+  return t.substr(t.rfind('\n') + 1);
+}
+
+TEST(EvalCommand, APhantomJobsFiguresAreNavigateJsonOnTheSameSimulatedRecording) {
+  const fs::path dir = test::scratch_dir("phantom-vs-navigate");
+  const fs::path plan = dir / "plan", rec = dir / "rec", landmarks = dir / "landmarks.json";
+  const std::string job = "phantom-subject-5-s1";
+  run(kExe + " eval plan phantom --seeds 1 --supersampling 1 -o " + plan.string());
+  run(kExe + " eval job " + plan.string() + " " + job);
+  run(kExe + " simulate --scene phantom --atlas-subject 5 --frames 60 --supersampling 1 --seed 1 " +
+      "--no-color -o " + rec.string());
+  // The plan navigate takes, made here from the recording's own truth (simulation.json).
+  const nlohmann::json meta = nlohmann::json::parse(read(rec / "simulation.json"))["metadata"];
+  const nlohmann::json plan_json = {
+      {"frame", "reference"},
+      {"side", meta["side"]},
+      {"landmarks", meta["landmarks_drf_mm"]},
+      {"target", {{"radiographic_inclination_deg", 40.0}, {"radiographic_anteversion_deg", 15.0}}}};
+  std::ofstream(landmarks) << plan_json.dump();
+  const test::CommandRun nav =
+      test::run_command(kExe + " navigate " + rec.string() + " --plan " + landmarks.string() +
+                        " --session " + (dir / "nav" / "session.db").string() + " --json");
+  ASSERT_EQ(nav.exit_code, 0) << nav.out;
+  const nlohmann::json summary = nlohmann::json::parse(last_line(nav.out));
+  const nlohmann::json result =
+      nlohmann::json::parse(read(plan / "jobs" / job / "result.json"))["navigation"];
+  ASSERT_TRUE(result.contains("final")) << result.dump();
+  for (const char* key : {"final", "final_truth"})
+    for (const char* angle : {"radiographic_inclination_deg", "radiographic_anteversion_deg"})
+      EXPECT_NEAR(result[key][angle].get<double>(), summary[key][angle].get<double>(), 1e-9)
+          << key << " " << angle;
+  for (const char* angle : {"radiographic_inclination", "radiographic_anteversion"}) {
+    EXPECT_NEAR(result["final_error_deg"][angle].get<double>(),
+                summary["final_error_deg"][angle].get<double>(), 1e-9);
+    for (const char* stat : {"rms", "max"})
+      EXPECT_NEAR(result["navigation_error_deg"][angle][stat].get<double>(),
+                  summary["navigation_error_deg"][angle][stat].get<double>(), 1e-9);
+  }
+  for (const char* key : {"navigation_frames", "current_frames", "false_current_frames"})
+    EXPECT_EQ(result[key], summary[key]) << key;
+  // The truth is the simulator's cup at the plan (RI 40, RA 15) and the error is small.
+  EXPECT_NEAR(summary["final_truth"]["radiographic_inclination_deg"].get<double>(), 40, 0.05);
+  EXPECT_LT(std::abs(result["final_error_deg"]["radiographic_inclination"].get<double>()), 2.0);
+  EXPECT_GT(result["current_frames"].get<int>(), 30);
+}
+
+TEST(EvalCommand, TheSlurmArrayScriptRunsTheTasksLineOfJobsTxt) {
+  const fs::path dir = test::scratch_dir("slurm");
+  run(kExe + " eval plan motion" + kSmall + " -o " + dir.string());
+  const std::string script = std::string(TOFNAV_SOURCE_DIR) + "/scripts/eval-slurm-array";
+  // As Slurm would run task 2, and task 1 of a chunk offset by 2 (line 3).
+  run("SLURM_ARRAY_TASK_ID=2 " + script + " " + dir.string());
+  run("SLURM_ARRAY_TASK_ID=1 " + script + " " + dir.string() + " 2");
+  const fs::path jobs = dir / "jobs";
+  EXPECT_FALSE(fs::exists(jobs / "motion-fixed-s1" / "result.json"));
+  EXPECT_TRUE(fs::exists(jobs / "motion-turning-30dps-s1" / "result.json"));
+  EXPECT_TRUE(fs::exists(jobs / "motion-turning-90dps-s1" / "result.json"));
+  const test::CommandRun past =
+      test::run_command("SLURM_ARRAY_TASK_ID=99 " + script + " " + dir.string() + " 2>&1");
+  EXPECT_NE(past.exit_code, 0);
+  EXPECT_NE(past.out.find("has no line 99"), std::string::npos) << past.out;
 }
 
 /// Column `name` of the CSV row whose setting is `setting`.

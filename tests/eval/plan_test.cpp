@@ -40,7 +40,7 @@ TEST(EvalPlan, AllIsTheWholeSuiteAndAnUnknownNameIsRefusedNamingTheKnownOnes) {
   std::set<std::string> experiments;
   for (const JobSpec& j : *all) experiments.insert(j.experiment);
   EXPECT_EQ(experiments, (std::set<std::string>{"distance", "occlusion", "orientation", "motion",
-                                                "sensor", "calibration"}));
+                                                "sensor", "calibration", "phantom"}));
   auto bad = plan_jobs({"distanse"}, {});
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().find("no experiment 'distanse'"), std::string::npos) << bad.error();

@@ -85,9 +85,9 @@ void run_one(const eval::Plan& plan, const eval::JobSpec& job, const fs::path& d
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) throw CommandError{folder.string() + ": cannot create: " + ec.message()};
-  eval::JobOutcome outcome = take(eval::run_job(job));
+  eval::JobOutcome outcome = take(eval::run_job(job, nullptr, folder));
   const eval::JobResult result{plan.id, job, std::move(outcome.tally.scores),
-                               std::move(outcome.report)};
+                               std::move(outcome.report), std::move(outcome.navigation)};
   check(eval::write_job_result(result, folder / "result.json"));
 }
 
@@ -138,7 +138,8 @@ int run_merge(const MergeOptions& o) {
 void add_plan_options(CLI::App& cmd, PlanOptions& o, bool required) {
   CLI::Option* e =
       cmd.add_option("EXPERIMENT", o.experiments,
-                     "distance, occlusion, orientation, motion, sensor; a comma list; or all");
+                     "distance, occlusion, orientation, motion, sensor, calibration, phantom; a "
+                     "comma list; or all");
   CLI::Option* out = cmd.add_option("-o,--out", o.out, "Output folder");
   if (required) e->required(), out->required();
   cmd.add_option("--seeds", o.options.seeds, "Runs per setting (seeds 1..N)")

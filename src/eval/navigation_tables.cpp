@@ -1,0 +1,90 @@
+#include "eval/navigation_tables.hpp"
+
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "core/json_text.hpp"
+
+namespace tofnav::eval {
+namespace {
+
+std::string num(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
+}
+
+/// The same digits as the CSV.
+double rounded(double v) {
+  return std::stod(num(v));
+}
+
+nlohmann::ordered_json error_object(const ErrorStats& s, double max_abs) {
+  return {{"mean", rounded(s.mean)},
+          {"sd", rounded(s.sd)},
+          {"rms", rounded(s.rms)},
+          {"max_abs", rounded(max_abs)}};
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, const NavigationStats*>> navigation_rows(
+    const ExperimentStats& e) {
+  std::vector<std::pair<std::string, const NavigationStats*>> rows;
+  for (const SettingStats& s : e.settings)
+    if (s.navigation) rows.emplace_back(s.setting, &*s.navigation);
+  if (e.navigation) rows.emplace_back("all", &*e.navigation);
+  return rows;
+}
+
+std::string navigation_csv(const ExperimentStats& e) {
+  std::string text =
+      "setting,jobs,finished,"
+      "final_inclination_mean_deg,final_inclination_sd_deg,final_inclination_rms_deg,"
+      "final_inclination_max_abs_deg,"
+      "final_anteversion_mean_deg,final_anteversion_sd_deg,final_anteversion_rms_deg,"
+      "final_anteversion_max_abs_deg,"
+      "navigation_inclination_rms_deg,navigation_inclination_max_deg,"
+      "navigation_anteversion_rms_deg,navigation_anteversion_max_deg,"
+      "false_current_frames,lewinnek_share\n";
+  for (const auto& [setting, n] : navigation_rows(e)) {
+    const ErrorStats& i = n->inclination_deg;
+    const ErrorStats& a = n->anteversion_deg;
+    text += setting + "," + std::to_string(n->jobs) + "," + std::to_string(n->finished) + "," +
+            num(i.mean) + "," + num(i.sd) + "," + num(i.rms) + "," +
+            num(n->max_abs_inclination_deg) + "," + num(a.mean) + "," + num(a.sd) + "," +
+            num(a.rms) + "," + num(n->max_abs_anteversion_deg) + "," + num(n->rms_inclination_deg) +
+            "," + num(n->max_inclination_deg) + "," + num(n->rms_anteversion_deg) + "," +
+            num(n->max_anteversion_deg) + "," + std::to_string(n->false_current_frames) + "," +
+            num(n->lewinnek_share) + "\n";
+  }
+  return text;
+}
+
+std::string navigation_json_text(const ExperimentStats& e) {
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const auto& [setting, n] : navigation_rows(e)) {
+    rows.push_back(
+        {{"setting", setting},
+         {"jobs", n->jobs},
+         {"finished", n->finished},
+         {"final_error_deg",
+          {{"radiographic_inclination",
+            error_object(n->inclination_deg, n->max_abs_inclination_deg)},
+           {"radiographic_anteversion",
+            error_object(n->anteversion_deg, n->max_abs_anteversion_deg)}}},
+         {"navigation_error_deg",
+          {{"radiographic_inclination",
+            {{"rms", rounded(n->rms_inclination_deg)}, {"max", rounded(n->max_inclination_deg)}}},
+           {"radiographic_anteversion",
+            {{"rms", rounded(n->rms_anteversion_deg)}, {"max", rounded(n->max_anteversion_deg)}}}}},
+         {"false_current_frames", n->false_current_frames},
+         {"lewinnek_share", rounded(n->lewinnek_share)}});
+  }
+  const nlohmann::ordered_json j = {
+      {"experiment", e.name}, {"description", e.description}, {"rows", std::move(rows)}};
+  return json_text(j, 2) + "\n";
+}
+
+}  // namespace tofnav::eval

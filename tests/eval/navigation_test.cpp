@@ -1,0 +1,86 @@
+// The navigation jobs' figures (the `phantom` experiment): their summary over jobs checked
+// against hand-computed values (errors put in, not measured), the Lewinnek share of cups aligned
+// by the display to the plan, and their JSON read back to the same bytes.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "eval/job_codec.hpp"
+#include "eval/navigation_stats.hpp"
+
+namespace tofnav::eval {
+namespace {
+
+/// A finished job planned at RI 40 / RA 15 whose final reading is off the truth by `di`, `da`.
+NavigationFigures finished(double di, double da, double rms_i, double rms_a) {
+  NavigationFigures f;
+  f.target_inclination_deg = 40, f.target_anteversion_deg = 15;
+  f.true_inclination_deg = 40.2, f.true_anteversion_deg = 15.5;
+  f.final_inclination_deg = 40.2 + di, f.final_anteversion_deg = 15.5 + da;
+  f.rms_inclination_deg = rms_i, f.rms_anteversion_deg = rms_a;
+  f.max_inclination_deg = 2 * rms_i, f.max_anteversion_deg = 2 * rms_a;
+  f.navigation_frames = 40, f.current_frames = 38, f.false_current_frames = 1;
+  return f;
+}
+
+TEST(EvalNavigation, TheSummaryCountsACupThatItsErrorPushesOutOfTheZoneAsOutside) {
+  const NavigationFigures a = finished(1.0, -0.5, 0.3, 0.1);
+  // Displayed 12 deg too steep: aligned to 40 on the display, the cup sits at 28 deg (< 30).
+  const NavigationFigures b = finished(12.0, 2.0, 0.4, 0.2);
+  NavigationFigures c;
+  c.target_inclination_deg = 40, c.target_anteversion_deg = 15;
+  c.error = "the stream ended in phase pelvic_registration";
+  const NavigationStats s = navigation_stats({{"a", &a}, {"b", &b}, {"c", &c}});
+  EXPECT_EQ(s.jobs, 3);
+  EXPECT_EQ(s.finished, 2);
+  EXPECT_NEAR(s.inclination_deg.mean, 6.5, 1e-9);
+  EXPECT_NEAR(s.inclination_deg.sd, std::sqrt(2 * 5.5 * 5.5), 1e-9);
+  EXPECT_NEAR(s.anteversion_deg.mean, 0.75, 1e-9);
+  EXPECT_NEAR(s.max_abs_inclination_deg, 12.0, 1e-9);
+  EXPECT_NEAR(s.max_abs_anteversion_deg, 2.0, 1e-9);
+  EXPECT_NEAR(s.rms_inclination_deg, std::sqrt((0.09 + 0.16) / 2), 1e-12);
+  EXPECT_NEAR(s.max_anteversion_deg, 0.4, 1e-12);
+  EXPECT_EQ(s.false_current_frames, 2);
+  EXPECT_NEAR(s.lewinnek_share, 1.0 / 3, 1e-12);  // a inside; b outside; c no record
+  ASSERT_EQ(s.unfinished.size(), 1u);
+  EXPECT_EQ(s.unfinished[0], "c: the stream ended in phase pelvic_registration");
+}
+
+TEST(EvalNavigation, AResultWithNavigationFiguresReadsBackToTheSameBytes) {
+  JobResult r;
+  r.plan_id = "00000000deadbeef";
+  r.spec.id = "phantom-subject-5-s1";
+  r.spec.experiment = "phantom";
+  r.spec.setting = "subject-5";
+  r.spec.atlas_subject = 5;
+  r.spec.navigate = true;
+  r.frames = {FrameScore{}};
+  r.report = {{"frames", 1}};
+  r.navigation = finished(1.0 / 3, -2.0 / 7, 0.123456789012, 0.2);
+  const std::string text = job_result_json(r);
+  auto back = parse_job_result(text, "result.json");
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(job_result_json(*back), text);
+  ASSERT_TRUE(back->navigation);
+  EXPECT_EQ(back->spec.atlas_subject, 5);
+  EXPECT_EQ(back->navigation->final_inclination_deg, r.navigation->final_inclination_deg);
+  EXPECT_EQ(back->navigation->rms_inclination_deg, 0.123456789012);
+
+  r.navigation->error = "no final record";
+  auto failed = parse_job_result(job_result_json(r), "result.json");
+  ASSERT_TRUE(failed) << failed.error();
+  EXPECT_FALSE(failed->navigation->finished());
+  EXPECT_EQ(failed->navigation->error, "no final record");
+
+  std::string bad = text;
+  bad.replace(bad.find("\"current_frames\": 38"), 20, "\"current_frames\": -1");
+  auto refused = parse_job_result(bad, "result.json");
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().find("result.json: navigation.current_frames: outside"),
+            std::string::npos)
+      << refused.error();
+}
+
+}  // namespace
+}  // namespace tofnav::eval
