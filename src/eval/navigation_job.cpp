@@ -100,6 +100,14 @@ Result<JobOutcome> run_navigation_job(const JobSpec& spec, const fs::path& folde
   if (!pipe) return fail("job " + spec.id + ": " + pipe.error());
   auto run = pipeline::NavigationRun::start(*options);
   if (!run) return fail("job " + spec.id + ": " + run.error());
+  // The first event that undid the registration, for the figures' error (a final record
+  // missing because the DRF was taken to have moved on the bone says so).
+  std::string undone;
+  run->on_frame([&undone](const pipeline::NavigationFrameReport& f) {
+    for (const std::string& e : f.events)
+      if (undone.empty() && e.rfind("drf_moved", 0) == 0)
+        undone = "frame " + std::to_string(f.index) + ": " + e;
+  });
   JobOutcome out;
   while (auto next = source.next()) {
     if (!next->ok()) return fail("job " + spec.id + ": " + next->error());
@@ -111,6 +119,8 @@ Result<JobOutcome> run_navigation_job(const JobSpec& spec, const fs::path& folde
     if (progress) progress(out.tally.frames, spec.frames);
   }
   out.navigation = figures(run->finish(), options->setup.navigation.target);
+  if (!out.navigation->finished() && !undone.empty())
+    out.navigation->error += " (registration undone at " + undone + ")";
   out.report = track_report_json(out.tally.evaluation.report(), out.tally, pipe->config().tools,
                                  pipe->config().reference);
   return out;

@@ -58,12 +58,18 @@ std::string script_text(const std::string& s) {
   return q + "'";
 }
 
+/// The colour of requirement `i`'s lines, the same on every plot (and for its + and - line).
+std::string requirement_colour(std::size_t i) {
+  static const char* colours[] = {"#d95f02", "#1b6fd1", "#7a7a7a"};
+  return std::string(" lc rgb '") + colours[std::min<std::size_t>(i, 2)] + "'";
+}
+
 std::string header(bool svg, const std::string& output, const ExperimentStats& e) {
   const bool categorical = e.categorical;
   std::string s = svg ? "set terminal svg size 760,480 dynamic font 'sans,12'\n"
                       : "set terminal pngcairo size 760,480 font 'sans,10'\n";
   s += "set output '" + output + "'\nset grid\nset key below\nset offsets 0.3,0.3,0,0\n";
-  if (categorical) s += "set xtics rotate by -30\n";
+  if (categorical) s += "set xtics rotate by 30 right\n";
   s += "set xlabel " + script_text(e.x_label) + "\n";
   return s;
 }
@@ -85,7 +91,7 @@ std::string error_script(const ExperimentStats& e, bool axis, bool svg, const Pl
                      "'' using 1:5 with linespoints lw 2 dt 2 title 'p95'";
   for (std::size_t i = 0; i < o.requirements.size(); ++i) {
     const double bound = axis ? o.requirements[i].axis_deg : o.requirements[i].centre_mm;
-    plot += ", " + plot_num(bound) + " with lines lw 3 dt 2 title " +
+    plot += ", " + plot_num(bound) + " with lines lw 3 dt 2" + requirement_colour(i) + " title " +
             script_text("requirement: " + o.requirements[i].name);
   }
   return s + plot + "\n";
@@ -93,13 +99,14 @@ std::string error_script(const ExperimentStats& e, bool axis, bool svg, const Pl
 
 std::string rate_script(const ExperimentStats& e, bool svg, const std::string& output) {
   std::string s = header(svg, output, e);
-  s += "set ylabel 'share of frames'\nset yrange [0:1.05]\n";
+  s += "set ylabel 'rate'\nset yrange [0:1.05]\n";
   const std::string x = e.categorical ? "1:2:xtic(4)" : "1:2";
-  return s + "plot 'data.txt' using " + x + " with linespoints lw 2 title 'recognition rate', " +
-         "'' using 1:3 with linespoints lw 2 title 'false-pose rate'\n";
+  return s + "plot 'data.txt' using " + x +
+         " with linespoints lw 2 title 'recognition rate (correct poses / visible frames)', " +
+         "'' using 1:3 with linespoints lw 2 title 'false-pose rate (false / verified poses)'\n";
 }
 
-/// Columns: x (0, 1, ...), RI mean, RI SD, RA mean, RA SD, RI RMS, RA RMS, label.
+/// Columns: x (0, 1, ...), RI mean, RI SD, RA mean, RA SD, RI RMS, RA RMS, label, note.
 std::string navigation_data(const ExperimentStats& e) {
   std::string text;
   int i = 0;
@@ -107,13 +114,14 @@ std::string navigation_data(const ExperimentStats& e) {
     if (!s.navigation) continue;
     const NavigationStats& n = *s.navigation;
     if (n.finished == 0) {  // no final record: missing values, the label kept
-      text += plot_num(i++) + " NaN NaN NaN NaN NaN NaN " + data_label(s.setting) + "\n";
+      text += plot_num(i++) + " NaN NaN NaN NaN NaN NaN " + data_label(s.setting) +
+              " \"no final record\"\n";
       continue;
     }
     text += plot_num(i++) + " " + plot_num(n.inclination_deg.mean) + " " +
             plot_num(n.inclination_deg.sd) + " " + plot_num(n.anteversion_deg.mean) + " " +
             plot_num(n.anteversion_deg.sd) + " " + plot_num(n.rms_inclination_deg) + " " +
-            plot_num(n.rms_anteversion_deg) + " " + data_label(s.setting) + "\n";
+            plot_num(n.rms_anteversion_deg) + " " + data_label(s.setting) + " \"\"\n";
   }
   return text;
 }
@@ -142,10 +150,13 @@ std::string navigation_script(const ExperimentStats& e, bool svg, const PlotOpti
       "'' using ($1-0.1):2:3 with yerrorbars lw 2 title 'final inclination error, mean +- SD', "
       "'' using ($1+0.1):4:5 with yerrorbars lw 2 title 'final anteversion error, mean +- SD', "
       "'' using 1:7 with points pt 8 ps 1.5 title 'navigation RMS, anteversion'";
-  for (const Requirement& r : o.requirements) {
-    const std::string title = script_text("requirement: " + r.name + " (+-)");
-    plot += ", " + plot_num(r.axis_deg) + " with lines lw 3 dt 2 title " + title + ", " +
-            plot_num(-r.axis_deg) + " with lines lw 3 dt 2 notitle";
+  plot += ", '' using 1:(0):9 with labels notitle";  // "no final record" where so
+  for (std::size_t i = 0; i < o.requirements.size(); ++i) {
+    const Requirement& r = o.requirements[i];
+    const std::string line = " with lines lw 3 dt 2" + requirement_colour(i);
+    plot += ", " + plot_num(r.axis_deg) + line + " title " +
+            script_text("requirement: " + r.name + " (+-)") + ", " + plot_num(-r.axis_deg) + line +
+            " notitle";
   }
   return s + plot + "\n";
 }

@@ -97,7 +97,8 @@ std::string report_html(const std::vector<ExperimentStats>& stats,
   std::string h =
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>tofnav eval</title>\n"
       "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:"
-      "collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}"
+      "collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:2px "
+      "6px;text-align:right}td:first-child{white-space:nowrap}"
       "img{width:49%}</style></head><body>\n<h1>tofnav eval</h1>\n<p>Plan " +
       esc(plan_id) +
       ". Trueness = mean, precision = SD (ISO 5725); errors over verified poses on frames where "

@@ -2,12 +2,16 @@
 // against hand-computed values (errors put in, not measured), the Lewinnek share of cups aligned
 // by the display to the plan, and their JSON read back to the same bytes.
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
 
 #include "eval/job_codec.hpp"
+#include "eval/merge.hpp"
 #include "eval/navigation_stats.hpp"
+#include "eval/plan_io.hpp"
+#include "support/data.hpp"
 
 namespace tofnav::eval {
 namespace {
@@ -80,6 +84,28 @@ TEST(EvalNavigation, AResultWithNavigationFiguresReadsBackToTheSameBytes) {
   EXPECT_NE(refused.error().find("result.json: navigation.current_frames: outside"),
             std::string::npos)
       << refused.error();
+}
+
+TEST(EvalNavigation, AMergeRefusesANavigationJobsResultWithoutItsFigures) {
+  const std::filesystem::path dir = test::scratch_dir("no-figures");
+  JobSpec j;
+  j.id = "phantom-subject-2-s1";
+  j.experiment = "phantom";
+  j.setting = "subject-2";
+  j.scene = "phantom";
+  j.frames = 1;
+  j.navigate = true;
+  const Plan plan = make_plan({"phantom"}, {j});
+  const std::filesystem::path file = dir / "jobs" / j.id / "result.json";
+  std::filesystem::create_directories(file.parent_path());
+  const JobResult r{plan.id, j, {FrameScore{}}, nlohmann::ordered_json::object(), std::nullopt};
+  ASSERT_TRUE(write_job_result(r, file));
+  auto merged = merge_results(plan, dir);
+  ASSERT_FALSE(merged);
+  EXPECT_NE(
+      merged.error().find("job phantom-subject-2-s1: " + file.string() + ": no navigation figures"),
+      std::string::npos)
+      << merged.error();
 }
 
 }  // namespace
