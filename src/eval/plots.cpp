@@ -66,12 +66,25 @@ std::string requirement_colour(std::size_t i) {
 
 std::string header(bool svg, const std::string& output, const ExperimentStats& e) {
   const bool categorical = e.categorical;
-  std::string s = svg ? "set terminal svg size 760,480 dynamic font 'sans,12'\n"
+  std::string s = svg ? "set terminal svg size 760,540 dynamic font 'sans,14'\n"
                       : "set terminal pngcairo size 760,480 font 'sans,10'\n";
-  s += "set output '" + output + "'\nset grid\nset key below\nset offsets 0.3,0.3,0,0\n";
-  if (categorical) s += "set xtics rotate by 30 right\n";
+  s += "set output '" + output + "'\nset grid\nset key below\n";
+  if (categorical) {
+    s += "set offsets 0.3,0.3,0,0\nset xtics rotate by 30 right\n";
+  } else if (!e.settings.empty()) {
+    // 6 % of the span either side (an axis offset in units would show -10 % occlusion).
+    double lo = e.settings.front().x, hi = lo;
+    for (const SettingStats& st : e.settings) lo = std::min(lo, st.x), hi = std::max(hi, st.x);
+    const double pad = hi > lo ? 0.06 * (hi - lo) : 1.0;
+    s += "set xrange [" + plot_num(lo - pad) + ":" + plot_num(hi + pad) + "]\n";
+  }
   s += "set xlabel " + script_text(e.x_label) + "\n";
   return s;
+}
+
+/// Settings that are names are not joined by lines (no order between them).
+std::string series_style(const ExperimentStats& e) {
+  return e.categorical ? " with points" : " with linespoints";
 }
 
 std::string error_script(const ExperimentStats& e, bool axis, bool svg, const PlotOptions& o,
@@ -86,9 +99,10 @@ std::string error_script(const ExperimentStats& e, bool axis, bool svg, const Pl
   for (const Requirement& r : o.requirements) top = std::max(top, axis ? r.axis_deg : r.centre_mm);
   s += "set yrange [0:" + plot_num(1.15 * top + 1e-9) + "]\n";
   const std::string x = e.categorical ? "1:2:3:xtic(6)" : "1:2:3";
+  const std::string style = series_style(e);
   std::string plot = "plot 'data.txt' using " + x + " with yerrorbars lw 2 title 'mean +- SD', " +
-                     "'' using 1:4 with linespoints lw 2 title 'RMS', " +
-                     "'' using 1:5 with linespoints lw 2 dt 2 title 'p95'";
+                     "'' using 1:4" + style + " lw 2 title 'RMS', " + "'' using 1:5" + style +
+                     " lw 2 dt 2 title 'p95'";
   for (std::size_t i = 0; i < o.requirements.size(); ++i) {
     const double bound = axis ? o.requirements[i].axis_deg : o.requirements[i].centre_mm;
     plot += ", " + plot_num(bound) + " with lines lw 3 dt 2" + requirement_colour(i) + " title " +
@@ -101,9 +115,10 @@ std::string rate_script(const ExperimentStats& e, bool svg, const std::string& o
   std::string s = header(svg, output, e);
   s += "set ylabel 'rate'\nset yrange [0:1.05]\n";
   const std::string x = e.categorical ? "1:2:xtic(4)" : "1:2";
-  return s + "plot 'data.txt' using " + x +
-         " with linespoints lw 2 title 'recognition rate (correct poses / visible frames)', " +
-         "'' using 1:3 with linespoints lw 2 title 'false-pose rate (false / verified poses)'\n";
+  const std::string style = series_style(e);
+  return s + "plot 'data.txt' using " + x + style +
+         " lw 2 ps 1.5 title 'recognition rate (correct poses / visible frames)', " +
+         "'' using 1:3" + style + " lw 2 ps 1.5 title 'false-pose rate (false / verified poses)'\n";
 }
 
 /// Columns: x (0, 1, ...), RI mean, RI SD, RA mean, RA SD, RI RMS, RA RMS, label, note.
@@ -133,7 +148,7 @@ std::string navigation_script(const ExperimentStats& e, bool svg, const PlotOpti
   ExperimentStats categorical = e;
   categorical.categorical = true;
   std::string s = header(svg, output, categorical);
-  s += "set ylabel 'cup angle error, navigated - true (deg)'\n";
+  s += "set ylabel 'cup angle error (deg)'\n";
   double top = 0;
   for (const SettingStats& st : e.settings) {
     if (!st.navigation) continue;
@@ -147,8 +162,10 @@ std::string navigation_script(const ExperimentStats& e, bool svg, const PlotOpti
   std::string plot =
       "plot 'data.txt' using 1:6:xtic(8) with points pt 6 ps 1.5 title "
       "'navigation RMS, inclination', "
-      "'' using ($1-0.1):2:3 with yerrorbars lw 2 title 'final inclination error, mean +- SD', "
-      "'' using ($1+0.1):4:5 with yerrorbars lw 2 title 'final anteversion error, mean +- SD', "
+      "'' using ($1-0.1):2:3 with yerrorbars lw 2 title 'final inclination error (navigated - "
+      "true), mean +- SD', "
+      "'' using ($1+0.1):4:5 with yerrorbars lw 2 title 'final anteversion error (navigated - "
+      "true), mean +- SD', "
       "'' using 1:7 with points pt 8 ps 1.5 title 'navigation RMS, anteversion'";
   plot += ", '' using 1:(0):9 with labels notitle";  // "no final record" where so
   for (std::size_t i = 0; i < o.requirements.size(); ++i) {

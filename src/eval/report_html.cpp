@@ -96,7 +96,8 @@ std::string report_html(const std::vector<ExperimentStats>& stats,
                         const std::vector<Requirement>& requirements, const std::string& plan_id) {
   std::string h =
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>tofnav eval</title>\n"
-      "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{border-collapse:"
+      "<style>body{font-family:sans-serif;max-width:1100px;margin:auto}table{font-size:90%;border-"
+      "collapse:"
       "collapse;margin:8px 0}td,th{border:1px solid #bbb;padding:2px "
       "6px;text-align:right}td:first-child{white-space:nowrap}"
       "img{width:49%}</style></head><body>\n<h1>tofnav eval</h1>\n<p>Plan " +

@@ -26,7 +26,7 @@ std::vector<JobSpec> calibration_settings(const ExperimentOptions& o) {
 
 const bool registered = register_experiment(
     {"calibration", "lab scene at 600 and 1000 mm, raw depth against distance-corrected depth",
-     "depth", true, calibration_settings});
+     "cup distance, and the depth raw or distance-corrected", true, calibration_settings});
 
 }  // namespace
 }  // namespace tofnav::eval

@@ -28,7 +28,7 @@ std::vector<JobSpec> sensor_settings(const ExperimentOptions& o) {
 
 const bool registered = register_experiment(
     {"sensor", "every preset, then the preset's depth resolution scaled, lab scene at 700 mm",
-     "sensor", true, sensor_settings});
+     "sensor preset (-xN: depth image scaled to N %)", true, sensor_settings});
 
 }  // namespace
 }  // namespace tofnav::eval
