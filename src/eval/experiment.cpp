@@ -16,8 +16,9 @@ std::vector<Experiment>& registry() {
 
 /// The default suite's order: the thesis's chapter 6 order, then anything else by name.
 int suite_rank(const std::string& name) {
-  static const std::vector<std::string> order = {"distance", "occlusion",   "orientation", "motion",
-                                                 "sensor",   "calibration", "phantom",     "real"};
+  static const std::vector<std::string> order = {"distance", "occlusion", "orientation",
+                                                 "motion",   "sensor",    "calibration",
+                                                 "phantom",  "real",      "artefacts"};
   const auto it = std::find(order.begin(), order.end(), name);
   return static_cast<int>(it - order.begin());
 }
