@@ -3,7 +3,7 @@ tofnav_add_test(sim_tests
           truth_test.cpp determinism_test.cpp scenario_test.cpp color_test.cpp surgical_test.cpp
           record_test.cpp checker_test.cpp adaptive_test.cpp
           artefacts_none_test.cpp artefacts_test.cpp ambient_test.cpp
-          multipath_test.cpp materials_test.cpp motion_test.cpp thr_or_test.cpp
+          multipath_test.cpp materials_test.cpp motion_test.cpp thr_or_test.cpp lab_blocks_test.cpp
   DEPS tofnav::sim TBB::tbb)
 target_include_directories(sim_tests PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 

@@ -124,7 +124,9 @@ Result<Scene> lab_scene(const SceneRequest& request, const ToFPreset& preset) {
     const double tilt = (15.0 + 55.0 * q.x()) * kDeg;
     const double azimuth = 2 * std::numbers::pi * q.y();
     const Vector3d axis = axis_around(line_of_sight, tilt, azimuth);
-    const double t = s.t_ms(b * kBlock);
+    // The clamp is moved between two frames' exposures, half a frame before the block's first
+    // frame: no raw capture of that frame (motion artefact) sees the old pose.
+    const double t = b == 0 ? s.t_ms(0) : s.t_ms(b * kBlock) - 0.5 * (s.t_ms(1) - s.t_ms(0));
     impactor.pose.add(t, impactor_pose(cup_centre, axis, 0.37 * b));
     stand.pose.add(t, pose_of(Eigen::Matrix3d::Identity(), cup_centre - axis * (cup_r + rod)));
   }
