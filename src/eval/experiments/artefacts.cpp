@@ -3,6 +3,7 @@
 // hidden, 700 mm) and the handheld scene; with all on also lab azure-nfov at 400 and 1000 mm
 // (the acceptance distances). The thr scene's cup angles come from `tofnav navigate`
 // (scripts/artefacts-table). --preset and --artefacts are not used: the experiment sweeps both.
+// pmd-224 through the ToF distance correction (20-frame sweeps, artefacts none: a lab calibration).
 #include <string>
 
 #include "eval/experiment.hpp"
@@ -20,6 +21,9 @@ JobSpec artefact_job(const ExperimentOptions& o, const std::string& preset,
   j.distance_mm = distance_mm;
   j.artefacts = artefacts;
   if (scene == "occlusion") j.occlusion = 0.3;
+  // pmd-224's systematic distance error (~11 mm at 700 mm) would swamp every artefact: its
+  // frames go through the distance correction, as in docs/pose.md's pmd-224 figures.
+  if (preset == "pmd-224") j.correction_frames = 20;
   return j;
 }
 
