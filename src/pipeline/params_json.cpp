@@ -189,9 +189,6 @@ class Fields {
     accept("accept", p.accept);
     add("track", "max_step_mm", p.track.max_step_mm);
     add("track", "max_step_deg", p.track.max_step_deg);
-    add("track", "max_speed_mm_s", p.track.max_speed_mm_s);
-    add("track", "max_turn_deg_s", p.track.max_turn_deg_s);
-    add("track", "speed_within_ms", p.track.speed_within_ms);
     add("", "detection_rounds", p.detection_rounds);
     add("", "full_search_within_ms", p.full_search_within_ms);
     add("", "max_depth_mm", p.max_depth_mm);

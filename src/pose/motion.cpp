@@ -16,21 +16,6 @@ Eigen::Isometry3d extrapolate(const Model& model, const Eigen::Isometry3d& previ
   return out;
 }
 
-MotionSpeed speed_between(const Model& model, const Eigen::Isometry3d& from, double from_t_ms,
-                          const Eigen::Isometry3d& to, double to_t_ms) {
-  const double dt_s = (to_t_ms - from_t_ms) / 1000;
-  if (dt_s <= 0) return {};
-  const double moved = (to * model.centre - from * model.centre).norm();
-  const double turned = Eigen::AngleAxisd(to.linear() * from.linear().transpose()).angle();
-  return {moved / dt_s, turned * 180 / 3.14159265358979323846 / dt_s};
-}
-
-std::optional<MotionSpeed> MotionMemory::speed(const Model& model, const Eigen::Isometry3d& pose,
-                                               double t_ms, double within_ms) const {
-  if (!last_ || t_ms <= last_t_ms_ || t_ms - last_t_ms_ > within_ms) return std::nullopt;
-  return speed_between(model, *last_, last_t_ms_, pose, t_ms);
-}
-
 std::vector<Eigen::Isometry3d> MotionMemory::predictions(
     const Model& model, double t_ms, const std::optional<Eigen::Isometry3d>& hint) const {
   std::vector<Eigen::Isometry3d> out;

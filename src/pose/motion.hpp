@@ -15,16 +15,6 @@ namespace tofnav::pose {
 Eigen::Isometry3d extrapolate(const Model& model, const Eigen::Isometry3d& previous,
                               const Eigen::Isometry3d& last, double s);
 
-/// How fast a pose moved from the last verified one (model centre, mm/s; rotation, deg/s).
-struct MotionSpeed {
-  double centre_mm_s = 0;
-  double turn_deg_s = 0;
-};
-
-/// The speed from `from` at `from_t_ms` to `to` at `to_t_ms` (later), about the model centre.
-MotionSpeed speed_between(const Model& model, const Eigen::Isometry3d& from, double from_t_ms,
-                          const Eigen::Isometry3d& to, double to_t_ms);
-
 class MotionMemory {
  public:
   /// The poses to track from at `t_ms`, the first tried first: `hint` (from elsewhere), the
@@ -39,9 +29,6 @@ class MotionMemory {
   bool seen_within(double t_ms, double window_ms) const {
     return last_ && t_ms - last_t_ms_ <= window_ms;
   }
-  /// `pose` at `t_ms` against the last verified pose, when that is at most `within_ms` older.
-  std::optional<MotionSpeed> speed(const Model& model, const Eigen::Isometry3d& pose, double t_ms,
-                                   double within_ms) const;
   void forget() {
     last_.reset();
     previous_.reset();

@@ -38,8 +38,6 @@ std::string_view to_string(Rejection r) {
       return "no flip evidence";
     case Rejection::track_step:
       return "track step";
-    case Rejection::moving:
-      return "moving";
   }
   return "unknown";
 }

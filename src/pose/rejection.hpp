@@ -24,7 +24,6 @@ enum class Rejection {
   flip,              ///< the end-over-end check: the turned pose explains the depth as well
   no_flip_evidence,  ///< the end-over-end check found no depth evidence of the pose
   track_step,        ///< ICP moved the pose too far from its prediction
-  moving,            ///< moving too fast for a depth frame of raw captures taken one by one
 };
 
 /// The reason as `tofnav track` reports it ("" for none, "raw violation", "track step", ...).

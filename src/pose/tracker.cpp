@@ -46,21 +46,6 @@ PoseResult result(const Model& model, const std::optional<Reported>& report) {
   return out;
 }
 
-/// A tracked pose that moved too fast since the last verified one is unverified (smeared); a
-/// detection is a new acquisition, not measured against the last pose.
-void refuse_fast(const Model& model, const MotionMemory& motion, const TrackStepParams& p,
-                 double t_ms, std::optional<Reported>& report) {
-  if (!tracking(report)) return;
-  const std::optional<MotionSpeed> v =
-      motion.speed(model, report->pose.icp.model_to_camera, t_ms, p.speed_within_ms);
-  if (!v) return;
-  const bool fast = (p.max_speed_mm_s > 0 && v->centre_mm_s > p.max_speed_mm_s) ||
-                    (p.max_turn_deg_s > 0 && v->turn_deg_s > p.max_turn_deg_s);
-  if (!fast) return;
-  report->status = TrackStatus::unverified;
-  report->rejection = Rejection::moving;
-}
-
 }  // namespace
 
 InstrumentTracker::InstrumentTracker(std::shared_ptr<const Model> model,
@@ -150,7 +135,6 @@ PoseResult InstrumentTracker::process(const camera::OrganizedCloud& raw_cloud,
     if (flip.wrong_end_tracked) motion_.forget();
   }
 
-  if (!detecting) refuse_fast(*model_, motion_, p.track, t_ms, report);
   const bool verified = tracking(report);
   confirmation_.remember(confirming ? std::move(chains) : std::vector<Confirmation::Chain>{},
                          verified ? std::optional(report->pose.icp.model_to_camera) : std::nullopt,

@@ -52,13 +52,6 @@ struct ToleranceParams {
 struct TrackStepParams {
   double max_step_mm = 60;   ///< ICP moving the centre farther from the prediction: re-detect
   double max_step_deg = 25;  ///< ... or turning it more
-  /// A tracked pose whose centre moved faster than this from the last verified pose is
-  /// `unverified` (Rejection::moving): a ToF depth frame is made of raw captures taken one
-  /// after another (azure-nfov 9 in 12.8 ms), so a fast instrument's depth is smeared, mm/s;
-  /// 0 = off.
-  double max_speed_mm_s = 600;
-  double max_turn_deg_s = 120;   ///< ... or turned faster, deg/s; 0 = off
-  double speed_within_ms = 100;  ///< speed measured only from a pose at most this much older
 };
 
 /// Stage "end-over-end check" (flip_step.hpp, check_flip).

@@ -11,7 +11,6 @@
 #include "pose/slide.hpp"
 #include "pose/track_frame.hpp"
 #include "pose/track_step.hpp"
-#include "pose/tracker.hpp"
 #include "run_scene.hpp"
 
 namespace tofnav::pose {
@@ -115,41 +114,6 @@ TEST(PoseTrackStep, TracksFromTheTruthAndReportsWhatItCannot) {
   ASSERT_TRUE(reported);
   EXPECT_EQ(reported->status, TrackStatus::unverified);
   EXPECT_NE(reported->rejection, Rejection::none);
-}
-
-/// The tracker on lab frame 0 at time 0, then on frame 10 (the next block: the cup axis turned
-/// by tens of degrees about the same centre) at `t1` and again at `t2`, predicted at frame 10's
-/// true pose (a tracked pose) when `predicted`, else found by detection.
-std::vector<PoseResult> turned_between(const Rendered& r, const TrackerParams& params, double t1,
-                                       double t2, bool predicted) {
-  InstrumentTracker tracker(test::impactor_model(), params);
-  FrameHints hints;
-  if (predicted) hints.predicted_model_to_camera = r.truth;
-  std::vector<PoseResult> out{tracker.process(r.clouds[0], r.camera, 0)};
-  out.push_back(tracker.process(r.clouds[10], r.camera, t1, hints));
-  out.push_back(tracker.process(r.clouds[10], r.camera, t2, hints));
-  return out;
-}
-
-TEST(PoseMotionGate, ATrackedPoseThatTurnedTooFastIsUnverified) {
-  const Rendered r = lab("azure-nfov", 700, false, 11);
-  const TrackerParams params;  // max_turn_deg_s 120, speed_within_ms 100
-  // Tracked to frame 10's pose 33 ms after frame 0: far faster than 120 deg/s.
-  const std::vector<PoseResult> fast = turned_between(r, params, 33.3, 66.7, true);
-  EXPECT_EQ(fast[0].status, TrackStatus::tracking);
-  EXPECT_EQ(fast[1].status, TrackStatus::unverified);
-  EXPECT_EQ(fast[1].rejected, "moving");
-  EXPECT_LT(pose_error(fast[1].model_to_camera, r.truth).axis_deg, 1.0);  // found, held back
-  EXPECT_EQ(fast[2].rejected, "moving");  // still measured from frame 0, 67 ms before
-  // 233 ms on, the last verified pose is too old to measure a speed from.
-  EXPECT_EQ(turned_between(r, params, 33.3, 233.3, true)[2].status, TrackStatus::tracking);
-  // The gate off: the same turn is taken at once.
-  TrackerParams off = params;
-  off.track.max_speed_mm_s = 0;
-  off.track.max_turn_deg_s = 0;
-  EXPECT_EQ(turned_between(r, off, 33.3, 66.7, true)[1].status, TrackStatus::tracking);
-  // A detection is a new acquisition, not gated (the lab scene's blocks jump like this).
-  EXPECT_EQ(turned_between(r, params, 33.3, 66.7, false)[1].status, TrackStatus::tracking);
 }
 
 TEST(PoseDetectStep, FindsTheImpactorAndCountsItsDetections) {

@@ -21,7 +21,7 @@ namespace {
 
 TEST(PoseRejection, EveryReasonHasItsOwnTextAndNoneHasNone) {
   std::set<std::string> seen;
-  for (int r = static_cast<int>(Rejection::in_view); r <= static_cast<int>(Rejection::moving);
+  for (int r = static_cast<int>(Rejection::in_view); r <= static_cast<int>(Rejection::track_step);
        ++r) {
     const std::string text(to_string(static_cast<Rejection>(r)));
     EXPECT_FALSE(text.empty()) << r;
@@ -204,26 +204,6 @@ TEST(PoseMotion, ExtrapolatesAtConstantVelocityAfterTwoTrackedFrames) {
   EXPECT_EQ(motion.predictions(model, 132, std::nullopt).size(), 1u);
   motion.forget();
   EXPECT_TRUE(motion.predictions(model, 165, std::nullopt).empty());
-}
-
-TEST(PoseMotion, SpeedFromTheLastVerifiedPoseWithinItsWindow) {
-  Model model = judged_model();
-  model.centre = Eigen::Vector3d(0, 0, 50);
-  MotionMemory motion;
-  EXPECT_FALSE(motion.speed(model, at(0), 10, 100));  // nothing verified yet
-  motion.remember(at(0, 0), 0, true);
-  // 20 mm and 4 deg about x in 1/30 s: 600 mm/s, 120 deg/s (the centre at 50 mm on z turns
-  // too: its own path counts, |R c - c| added to the 20 mm sideways).
-  const auto v = motion.speed(model, at(20, 0), 1000.0 / 30, 100);
-  ASSERT_TRUE(v);
-  EXPECT_NEAR(v->centre_mm_s, 600, 1e-6);
-  EXPECT_NEAR(v->turn_deg_s, 0, 1e-9);
-  const auto w = motion.speed(model, at(0, 4), 1000.0 / 30, 100);
-  ASSERT_TRUE(w);
-  EXPECT_NEAR(w->turn_deg_s, 120, 1e-6);
-  EXPECT_NEAR(w->centre_mm_s, 30 * 2 * 50 * std::sin(2 * M_PI / 180), 1e-6);
-  EXPECT_FALSE(motion.speed(model, at(20), 101, 100));  // the last pose too old
-  EXPECT_FALSE(motion.speed(model, at(20), 0, 100));    // not later
 }
 
 TEST(PoseConfirmation, SamePoseIsTheEvaluationsCriterionAboutTheCentre) {
