@@ -40,11 +40,32 @@ TEST(EvalPlan, AllIsTheWholeSuiteAndAnUnknownNameIsRefusedNamingTheKnownOnes) {
   std::set<std::string> experiments;
   for (const JobSpec& j : *all) experiments.insert(j.experiment);
   EXPECT_EQ(experiments, (std::set<std::string>{"distance", "occlusion", "orientation", "motion",
-                                                "sensor", "calibration"}));
+                                                "sensor", "calibration", "artefacts"}));
   auto bad = plan_jobs({"distanse"}, {});
   ASSERT_FALSE(bad);
   EXPECT_NE(bad.error().find("no experiment 'distanse'"), std::string::npos) << bad.error();
   EXPECT_NE(bad.error().find("occlusion"), std::string::npos) << bad.error();
+}
+
+TEST(EvalPlan, TheArtefactsExperimentSweepsBothPresetsEveryArtefactAndScene) {
+  ExperimentOptions o;
+  o.seeds = 1;
+  auto plan = plan_jobs({"artefacts"}, o);
+  ASSERT_TRUE(plan) << plan.error();
+  ASSERT_EQ(plan->size(), 2u * 3 * 6 + 2);  // presets x scenes x artefact settings, lab 400/1000
+  std::set<std::string> settings;
+  for (const JobSpec& j : *plan) {
+    settings.insert(j.setting);
+    EXPECT_EQ(j.correction_frames, j.preset == "pmd-224" ? 20 : 0) << j.id;
+    EXPECT_EQ(j.occlusion, j.scene == "occlusion" ? 0.3 : 0.0) << j.id;
+  }
+  EXPECT_EQ(settings.size(), plan->size());
+  for (const char* s : {"azure-nfov-lab700-none", "pmd-224-handheld-multipath",
+                        "pmd-224-occlusion-all", "azure-nfov-lab400-all", "azure-nfov-lab1000-all"})
+    EXPECT_EQ(settings.count(s), 1u) << s;
+  const JobSpec& last = plan->back();
+  EXPECT_EQ(last.artefacts, "all");
+  EXPECT_EQ(last.distance_mm, 1000);
 }
 
 TEST(EvalPlan, BadOptionsAreRefusedBeforeAnyJobIsPlanned) {
