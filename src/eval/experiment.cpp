@@ -59,6 +59,13 @@ JobSpec base_job(const ExperimentOptions& options, const std::string& experiment
   return j;
 }
 
+std::vector<std::string> default_suite() {
+  std::vector<std::string> names;
+  for (const std::string& n : experiment_names())
+    if (find_experiment(n)->in_default_suite) names.push_back(n);
+  return names;
+}
+
 Result<std::vector<JobSpec>> plan_jobs(const std::vector<std::string>& names,
                                        const ExperimentOptions& options) {
   if (options.seeds < 1) return fail("--seeds must be at least 1");
@@ -69,7 +76,7 @@ Result<std::vector<JobSpec>> plan_jobs(const std::vector<std::string>& names,
     return fail("--artefacts: " + a.error());
   if (auto p = sim::preset(options.preset); !p) return fail("--preset: " + p.error());
   std::vector<std::string> chosen = names;
-  if (std::find(names.begin(), names.end(), "all") != names.end()) chosen = experiment_names();
+  if (std::find(names.begin(), names.end(), "all") != names.end()) chosen = default_suite();
   std::vector<JobSpec> jobs;
   std::map<std::string, int> ids;
   for (const std::string& name : chosen) {

@@ -67,6 +67,8 @@ struct Experiment {
   bool categorical = false;  ///< settings are names, not values (x = their order)
   /// The settings, one job each without seed and id (plan() adds the seeds).
   std::function<std::vector<JobSpec>(const ExperimentOptions&)> settings;
+  /// Part of `all`; an experiment too slow for the default suite's 30 minutes is run by name.
+  bool in_default_suite = true;
 };
 
 bool register_experiment(Experiment experiment);
@@ -74,6 +76,8 @@ bool register_experiment(Experiment experiment);
 const Experiment* find_experiment(const std::string& name);
 /// Every registered name, in the default suite's order.
 std::vector<std::string> experiment_names();
+/// The experiments of `all` (in_default_suite), in order.
+std::vector<std::string> default_suite();
 
 /// A job of `options` for `experiment` at `setting` / `x` (scene lab, options' preset etc.).
 JobSpec base_job(const ExperimentOptions& options, const std::string& experiment,

@@ -72,7 +72,7 @@ eval::Plan write_plan(const PlanOptions& o) {
   const std::vector<std::string> names = split(o.experiments);
   std::vector<std::string> experiments = names;
   if (std::find(names.begin(), names.end(), "all") != names.end())
-    experiments = eval::experiment_names();
+    experiments = eval::default_suite();
   eval::Plan plan = eval::make_plan(experiments, take(eval::plan_jobs(experiments, o.options)));
   check(eval::write_plan(plan, o.out, fs::read_symlink("/proc/self/exe")));
   spdlog::info("eval plan: {} jobs of {} in {}/jobs.txt", plan.jobs.size(), o.experiments, o.out);

@@ -43,7 +43,7 @@ const bool registered = register_experiment(
     {"artefacts",
      "azure-nfov and pmd-224, each ToF artefact alone and all, on lab 700 mm, occlusion 30 %, "
      "handheld; all on at lab 400 and 1000 mm",
-     "preset, scene, artefacts", true, artefact_settings});
+     "preset, scene, artefacts", true, artefact_settings, /*in_default_suite=*/false});
 
 }  // namespace
 }  // namespace tofnav::eval
