@@ -5,26 +5,16 @@
 #include <nlohmann/json.hpp>
 
 #include "core/json_text.hpp"
+#include "eval/number_text.hpp"
 
 namespace tofnav::eval {
 namespace {
 
-std::string num(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.9g", v);
-  return text;
-}
-
-/// The same digits as the CSV.
-double rounded(double v) {
-  return std::stod(num(v));
-}
-
 nlohmann::ordered_json error_object(const ErrorStats& s, double max_abs) {
-  return {{"mean", rounded(s.mean)},
-          {"sd", rounded(s.sd)},
-          {"rms", rounded(s.rms)},
-          {"max_abs", rounded(max_abs)}};
+  return {{"mean", rounded_number(s.mean)},
+          {"sd", rounded_number(s.sd)},
+          {"rms", rounded_number(s.rms)},
+          {"max_abs", rounded_number(max_abs)}};
 }
 
 }  // namespace
@@ -51,13 +41,14 @@ std::string navigation_csv(const ExperimentStats& e) {
   for (const auto& [setting, n] : navigation_rows(e)) {
     const ErrorStats& i = n->inclination_deg;
     const ErrorStats& a = n->anteversion_deg;
-    text += setting + "," + std::to_string(n->jobs) + "," + std::to_string(n->finished) + "," +
-            num(i.mean) + "," + num(i.sd) + "," + num(i.rms) + "," +
-            num(n->max_abs_inclination_deg) + "," + num(a.mean) + "," + num(a.sd) + "," +
-            num(a.rms) + "," + num(n->max_abs_anteversion_deg) + "," + num(n->rms_inclination_deg) +
-            "," + num(n->max_inclination_deg) + "," + num(n->rms_anteversion_deg) + "," +
-            num(n->max_anteversion_deg) + "," + std::to_string(n->false_current_frames) + "," +
-            num(n->lewinnek_share) + "\n";
+    text += csv_field(setting) + "," + std::to_string(n->jobs) + "," + std::to_string(n->finished) +
+            "," + number_text(i.mean) + "," + number_text(i.sd) + "," + number_text(i.rms) + "," +
+            number_text(n->max_abs_inclination_deg) + "," + number_text(a.mean) + "," +
+            number_text(a.sd) + "," + number_text(a.rms) + "," +
+            number_text(n->max_abs_anteversion_deg) + "," + number_text(n->rms_inclination_deg) +
+            "," + number_text(n->max_inclination_deg) + "," + number_text(n->rms_anteversion_deg) +
+            "," + number_text(n->max_anteversion_deg) + "," +
+            std::to_string(n->false_current_frames) + "," + number_text(n->lewinnek_share) + "\n";
   }
   return text;
 }
@@ -65,22 +56,23 @@ std::string navigation_csv(const ExperimentStats& e) {
 std::string navigation_json_text(const ExperimentStats& e) {
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
   for (const auto& [setting, n] : navigation_rows(e)) {
-    rows.push_back(
-        {{"setting", setting},
-         {"jobs", n->jobs},
-         {"finished", n->finished},
-         {"final_error_deg",
-          {{"radiographic_inclination",
-            error_object(n->inclination_deg, n->max_abs_inclination_deg)},
-           {"radiographic_anteversion",
-            error_object(n->anteversion_deg, n->max_abs_anteversion_deg)}}},
-         {"navigation_error_deg",
-          {{"radiographic_inclination",
-            {{"rms", rounded(n->rms_inclination_deg)}, {"max", rounded(n->max_inclination_deg)}}},
-           {"radiographic_anteversion",
-            {{"rms", rounded(n->rms_anteversion_deg)}, {"max", rounded(n->max_anteversion_deg)}}}}},
-         {"false_current_frames", n->false_current_frames},
-         {"lewinnek_share", rounded(n->lewinnek_share)}});
+    rows.push_back({{"setting", setting},
+                    {"jobs", n->jobs},
+                    {"finished", n->finished},
+                    {"final_error_deg",
+                     {{"radiographic_inclination",
+                       error_object(n->inclination_deg, n->max_abs_inclination_deg)},
+                      {"radiographic_anteversion",
+                       error_object(n->anteversion_deg, n->max_abs_anteversion_deg)}}},
+                    {"navigation_error_deg",
+                     {{"radiographic_inclination",
+                       {{"rms", rounded_number(n->rms_inclination_deg)},
+                        {"max", rounded_number(n->max_inclination_deg)}}},
+                      {"radiographic_anteversion",
+                       {{"rms", rounded_number(n->rms_anteversion_deg)},
+                        {"max", rounded_number(n->max_anteversion_deg)}}}}},
+                    {"false_current_frames", n->false_current_frames},
+                    {"lewinnek_share", rounded_number(n->lewinnek_share)}});
   }
   const nlohmann::ordered_json j = {
       {"experiment", e.name}, {"description", e.description}, {"rows", std::move(rows)}};

@@ -5,18 +5,13 @@
 #include <cstdio>
 #include <functional>
 
+#include "eval/number_text.hpp"
 #include "nav/gnuplot.hpp"
 
 namespace tofnav::eval {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string plot_num(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.9g", v);
-  return text;
-}
 
 /// Labels go into the data file only, quoted for gnuplot's data reader.
 std::string data_label(const std::string& s) {
@@ -32,8 +27,8 @@ std::string error_data(const ExperimentStats& e, bool axis) {
   for (std::size_t i = 0; i < e.settings.size(); ++i) {
     const SettingStats& s = e.settings[i];
     const ErrorStats& st = axis ? s.axis_deg : s.centre_mm;
-    text += plot_num(e.categorical ? double(i) : s.x) + " " + plot_num(st.mean) + " " +
-            plot_num(st.sd) + " " + plot_num(st.rms) + " " + plot_num(st.p95) + " " +
+    text += number_text(e.categorical ? double(i) : s.x) + " " + number_text(st.mean) + " " +
+            number_text(st.sd) + " " + number_text(st.rms) + " " + number_text(st.p95) + " " +
             data_label(s.setting) + "\n";
   }
   return text;
@@ -43,8 +38,8 @@ std::string rate_data(const ExperimentStats& e) {
   std::string text;
   for (std::size_t i = 0; i < e.settings.size(); ++i) {
     const SettingStats& s = e.settings[i];
-    text += plot_num(e.categorical ? double(i) : s.x) + " " + plot_num(s.recognition_rate) + " " +
-            plot_num(s.false_pose_rate) + " " + data_label(s.setting) + "\n";
+    text += number_text(e.categorical ? double(i) : s.x) + " " + number_text(s.recognition_rate) +
+            " " + number_text(s.false_pose_rate) + " " + data_label(s.setting) + "\n";
   }
   return text;
 }
@@ -76,7 +71,7 @@ std::string header(bool svg, const std::string& output, const ExperimentStats& e
     double lo = e.settings.front().x, hi = lo;
     for (const SettingStats& st : e.settings) lo = std::min(lo, st.x), hi = std::max(hi, st.x);
     const double pad = hi > lo ? 0.06 * (hi - lo) : 1.0;
-    s += "set xrange [" + plot_num(lo - pad) + ":" + plot_num(hi + pad) + "]\n";
+    s += "set xrange [" + number_text(lo - pad) + ":" + number_text(hi + pad) + "]\n";
   }
   s += "set xlabel " + script_text(e.x_label) + "\n";
   return s;
@@ -97,7 +92,7 @@ std::string error_script(const ExperimentStats& e, bool axis, bool svg, const Pl
     top = std::max({top, v.p95, v.rms, v.mean + v.sd});
   }
   for (const Requirement& r : o.requirements) top = std::max(top, axis ? r.axis_deg : r.centre_mm);
-  s += "set yrange [0:" + plot_num(1.15 * top + 1e-9) + "]\n";
+  s += "set yrange [0:" + number_text(1.15 * top + 1e-9) + "]\n";
   const std::string x = e.categorical ? "1:2:3:xtic(6)" : "1:2:3";
   const std::string style = series_style(e);
   std::string plot = "plot 'data.txt' using " + x + " with yerrorbars lw 2 title 'mean +- SD', " +
@@ -105,8 +100,8 @@ std::string error_script(const ExperimentStats& e, bool axis, bool svg, const Pl
                      " lw 2 dt 2 title 'p95'";
   for (std::size_t i = 0; i < o.requirements.size(); ++i) {
     const double bound = axis ? o.requirements[i].axis_deg : o.requirements[i].centre_mm;
-    plot += ", " + plot_num(bound) + " with lines lw 3 dt 2" + requirement_colour(i) + " title " +
-            script_text("requirement: " + o.requirements[i].name);
+    plot += ", " + number_text(bound) + " with lines lw 3 dt 2" + requirement_colour(i) +
+            " title " + script_text("requirement: " + o.requirements[i].name);
   }
   return s + plot + "\n";
 }
@@ -129,14 +124,14 @@ std::string navigation_data(const ExperimentStats& e) {
     if (!s.navigation) continue;
     const NavigationStats& n = *s.navigation;
     if (n.finished == 0) {  // no final record: missing values, the label kept
-      text += plot_num(i++) + " NaN NaN NaN NaN NaN NaN " + data_label(s.setting) +
+      text += number_text(i++) + " NaN NaN NaN NaN NaN NaN " + data_label(s.setting) +
               " \"no final record\"\n";
       continue;
     }
-    text += plot_num(i++) + " " + plot_num(n.inclination_deg.mean) + " " +
-            plot_num(n.inclination_deg.sd) + " " + plot_num(n.anteversion_deg.mean) + " " +
-            plot_num(n.anteversion_deg.sd) + " " + plot_num(n.rms_inclination_deg) + " " +
-            plot_num(n.rms_anteversion_deg) + " " + data_label(s.setting) + " \"\"\n";
+    text += number_text(i++) + " " + number_text(n.inclination_deg.mean) + " " +
+            number_text(n.inclination_deg.sd) + " " + number_text(n.anteversion_deg.mean) + " " +
+            number_text(n.anteversion_deg.sd) + " " + number_text(n.rms_inclination_deg) + " " +
+            number_text(n.rms_anteversion_deg) + " " + data_label(s.setting) + " \"\"\n";
   }
   return text;
 }
@@ -158,7 +153,8 @@ std::string navigation_script(const ExperimentStats& e, bool svg, const PlotOpti
                     n.rms_anteversion_deg});
   }
   for (const Requirement& r : o.requirements) top = std::max(top, r.axis_deg);
-  s += "set yrange [" + plot_num(-1.15 * top - 1e-9) + ":" + plot_num(1.15 * top + 1e-9) + "]\n";
+  s += "set yrange [" + number_text(-1.15 * top - 1e-9) + ":" + number_text(1.15 * top + 1e-9) +
+       "]\n";
   std::string plot =
       "plot 'data.txt' using 1:6:xtic(8) with points pt 6 ps 1.5 title "
       "'navigation RMS, inclination', "
@@ -171,9 +167,9 @@ std::string navigation_script(const ExperimentStats& e, bool svg, const PlotOpti
   for (std::size_t i = 0; i < o.requirements.size(); ++i) {
     const Requirement& r = o.requirements[i];
     const std::string line = " with lines lw 3 dt 2" + requirement_colour(i);
-    plot += ", " + plot_num(r.axis_deg) + line + " title " +
-            script_text("requirement: " + r.name + " (+-)") + ", " + plot_num(-r.axis_deg) + line +
-            " notitle";
+    plot += ", " + number_text(r.axis_deg) + line + " title " +
+            script_text("requirement: " + r.name + " (+-)") + ", " + number_text(-r.axis_deg) +
+            line + " notitle";
   }
   return s + plot + "\n";
 }

@@ -1,6 +1,7 @@
 #include "eval/tables.hpp"
 #include "core/json_text.hpp"
 #include "eval/navigation_tables.hpp"
+#include "eval/number_text.hpp"
 #include "sensor/file_util.hpp"
 
 #include <cstdio>
@@ -13,32 +14,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string table_num(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.9g", v);
-  return text;
-}
-
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string stats_cells(const ErrorStats& s) {
-  return table_num(s.mean) + "," + table_num(s.sd) + "," + table_num(s.rms) + "," +
-         table_num(s.p95) + "," + table_num(s.max);
+  return number_text(s.mean) + "," + number_text(s.sd) + "," + number_text(s.rms) + "," +
+         number_text(s.p95) + "," + number_text(s.max);
 }
 
 nlohmann::ordered_json stats_object(const ErrorStats& s) {
   // Through the same text as the CSV, so that both say the same digits.
   return {{"count", s.count},
-          {"mean", std::stod(table_num(s.mean))},
-          {"sd", std::stod(table_num(s.sd))},
-          {"rms", std::stod(table_num(s.rms))},
-          {"p95", std::stod(table_num(s.p95))},
-          {"max", std::stod(table_num(s.max))}};
+          {"mean", rounded_number(s.mean)},
+          {"sd", rounded_number(s.sd)},
+          {"rms", rounded_number(s.rms)},
+          {"p95", rounded_number(s.p95)},
+          {"max", rounded_number(s.max)}};
 }
 
 }  // namespace
@@ -50,12 +38,12 @@ std::string stats_csv(const ExperimentStats& e) {
       "centre_mean_mm,centre_sd_mm,centre_rms_mm,centre_p95_mm,centre_max_mm,"
       "ms_median,ms_p95\n";
   for (const SettingStats& s : e.settings) {
-    text += csv_field(s.setting) + "," + table_num(s.x) + "," + std::to_string(s.jobs) + "," +
+    text += csv_field(s.setting) + "," + number_text(s.x) + "," + std::to_string(s.jobs) + "," +
             std::to_string(s.frames) + "," + std::to_string(s.visible_frames) + "," +
-            std::to_string(s.verified) + "," + table_num(s.recognition_rate) + "," +
-            table_num(s.false_pose_rate) + "," + stats_cells(s.axis_deg) + "," +
-            stats_cells(s.centre_mm) + "," + table_num(s.ms_median) + "," + table_num(s.ms_p95) +
-            "\n";
+            std::to_string(s.verified) + "," + number_text(s.recognition_rate) + "," +
+            number_text(s.false_pose_rate) + "," + stats_cells(s.axis_deg) + "," +
+            stats_cells(s.centre_mm) + "," + number_text(s.ms_median) + "," +
+            number_text(s.ms_p95) + "\n";
   }
   return text;
 }
@@ -69,8 +57,8 @@ std::string stats_json_text(const ExperimentStats& e) {
                     {"frames", s.frames},
                     {"visible_frames", s.visible_frames},
                     {"verified", s.verified},
-                    {"recognition_rate", std::stod(table_num(s.recognition_rate))},
-                    {"false_pose_rate", std::stod(table_num(s.false_pose_rate))},
+                    {"recognition_rate", rounded_number(s.recognition_rate)},
+                    {"false_pose_rate", rounded_number(s.false_pose_rate)},
                     {"axis_error_deg", stats_object(s.axis_deg)},
                     {"centre_error_mm", stats_object(s.centre_mm)},
                     {"ms_per_frame", {{"median", s.ms_median}, {"p95", s.ms_p95}}}});
