@@ -5,7 +5,7 @@
 // navigation-phase cup-angle errors against the simulator's truth (navigation_job.hpp).
 // At least 60 frames per job (the workflow's 2 s); --frames beyond that holds the cup longer.
 #include <algorithm>
-#include <regex>
+#include <cctype>
 #include <string>
 
 #include "eval/experiment.hpp"
@@ -16,6 +16,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// The ID N of an atlas file named `RightHipN_cpd.vtk` (N of 1 to 3 digits), or -1.
+int atlas_id(const std::string& file) {
+  const std::string head = "RightHip", tail = "_cpd.vtk";
+  if (file.size() <= head.size() + tail.size() || file.compare(0, head.size(), head) != 0 ||
+      file.compare(file.size() - tail.size(), tail.size(), tail) != 0)
+    return -1;
+  const std::string digits = file.substr(head.size(), file.size() - head.size() - tail.size());
+  if (digits.size() > 3) return -1;
+  for (char c : digits)
+    if (!std::isdigit(static_cast<unsigned char>(c))) return -1;
+  return std::stoi(digits);
+}
+
 /// The atlas IDs with a right hip bone in `data_dir`/pelvis-atlas-jhu, ascending; the IDs
 /// shared/data holds when there are none (their jobs then fail naming the missing file).
 std::vector<int> atlas_subjects(const fs::path& data_dir) {
@@ -23,11 +36,9 @@ std::vector<int> atlas_subjects(const fs::path& data_dir) {
       (data_dir.empty() ? sim::default_data_dir() : data_dir) / "pelvis-atlas-jhu" / "right";
   std::vector<int> ids;
   std::error_code ec;
-  const std::regex name("RightHip([0-9]{1,3})_cpd\\.vtk");
   for (const auto& entry : fs::directory_iterator(right, ec)) {
-    std::smatch m;
-    const std::string file = entry.path().filename().string();
-    if (std::regex_match(file, m, name)) ids.push_back(std::stoi(m[1]));
+    const int id = atlas_id(entry.path().filename().string());
+    if (id >= 0) ids.push_back(id);
   }
   std::sort(ids.begin(), ids.end());
   if (ids.empty()) ids = {2, 3, 4, 5, 6, 8, 9, 10};
