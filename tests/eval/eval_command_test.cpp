@@ -129,6 +129,8 @@ TEST(EvalCommand, APhantomJobsFiguresAreNavigateJsonOnTheSameSimulatedRecording)
   const nlohmann::json result =
       nlohmann::json::parse(read(plan / "jobs" / job / "result.json"))["navigation"];
   ASSERT_TRUE(result.contains("final")) << result.dump();
+  // The merge scores a setting's seeds together from every frame's score.
+  EXPECT_EQ(nlohmann::json::parse(read(plan / "jobs" / job / "result.json"))["frames"].size(), 60u);
   for (const char* key : {"final", "final_truth"})
     for (const char* angle : {"radiographic_inclination_deg", "radiographic_anteversion_deg"})
       EXPECT_NEAR(result[key][angle].get<double>(), summary[key][angle].get<double>(), 1e-9)
