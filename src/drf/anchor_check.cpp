@@ -54,13 +54,33 @@ const char* to_string(AnchorState state) {
       return "baseline";
     case AnchorState::watching:
       return "watching";
+    case AnchorState::suspect:
+      return "suspect";
     case AnchorState::moved:
       return "moved";
   }
   return "?";
 }
 
+void AnchorCheck::reference_unverified() {
+  unverified_since_ = true;
+}
+
+void AnchorCheck::note_return(const Eigen::Isometry3d& reference_to_camera) {
+  const bool returning = unverified_since_;
+  unverified_since_ = false;
+  const std::optional<Eigen::Isometry3d> last = last_pose_;
+  last_pose_ = reference_to_camera;
+  if (!returning || !last || surface_.empty()) return;
+  const Eigen::Isometry3d step = last->inverse() * reference_to_camera;
+  const double turn_deg = Eigen::AngleAxisd(step.linear()).angle() * 180.0 / std::numbers::pi;
+  if (step.translation().norm() > params_.jump_mm || turn_deg > params_.jump_deg)
+    doubt_ = std::max(0, params_.doubt_after_jump_frames);
+}
+
 void AnchorCheck::reset() {
+  doubt_ = 0;
+  unverified_since_ = false;
   surface_.clear();
   baseline_.clear();
   recent_.clear();
@@ -69,14 +89,17 @@ void AnchorCheck::reset() {
 }
 
 bool AnchorCheck::capture(const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
-                          const Eigen::Isometry3d& reference_to_camera) {
+                          const Eigen::Isometry3d& reference_to_camera, const Image8* exclude) {
+  const bool masked = exclude && exclude->width == cloud.width && exclude->height == cloud.height;
   const Eigen::Vector3f origin = reference_to_camera.translation().cast<float>();
   const auto r_in = static_cast<float>(params_.inner_radius_mm);
   const auto r_out = static_cast<float>(params_.outer_radius_mm);
   std::vector<int> candidates;
   for (int i = 0; i < cloud.width * cloud.height; ++i) {
     const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
-    if (!camera::OrganizedCloud::valid(p)) continue;
+    if (!camera::OrganizedCloud::valid(p) ||
+        (masked && exclude->pixels[static_cast<std::size_t>(i)]))
+      continue;
     const float d = (p - origin).norm();
     if (d >= r_in && d <= r_out) candidates.push_back(i);
   }
@@ -111,7 +134,9 @@ bool AnchorCheck::capture(const camera::OrganizedCloud& cloud, const camera::Pin
 
 AnchorCheck::Fit AnchorCheck::fit(const camera::OrganizedCloud& cloud,
                                   const camera::PinholeCamera& camera,
-                                  const Eigen::Isometry3d& reference_to_camera) const {
+                                  const Eigen::Isometry3d& reference_to_camera,
+                                  const Image8* exclude) const {
+  const bool masked = exclude && exclude->width == cloud.width && exclude->height == cloud.height;
   // Surface point p moved by the small twist [t; w] about the centroid c (DRF frame):
   // p + w x (p - c) + t; its residual along the normal n is e = n . (m - p)
   // ~ n . t + ((p - c) x n) . w (point-to-plane, linearised); w is solved as w x scale_.
@@ -125,6 +150,7 @@ AnchorCheck::Fit AnchorCheck::fit(const camera::OrganizedCloud& cloud,
     const Eigen::Vector2d px = camera.project(c);
     const long u = std::lround(px.x()), v = std::lround(px.y());
     if (u < 0 || v < 0 || u >= cloud.width || v >= cloud.height) continue;
+    if (masked && (*exclude)(static_cast<int>(u), static_cast<int>(v))) continue;
     const Eigen::Vector3f& m = cloud.at(static_cast<int>(u), static_cast<int>(v));
     if (!camera::OrganizedCloud::valid(m)) continue;
     const double e = s.normal.dot(camera_to_reference * m.cast<double>() - s.point);
@@ -148,20 +174,26 @@ double AnchorCheck::normal_motion_mm(const Vector6d& twist, const Eigen::Matrix<
   return std::sqrt(std::max(0.0, twist.dot(info * twist)) / points);
 }
 
+double AnchorCheck::degrees_of(const Vector6d& twist) const {
+  return twist.tail<3>().norm() / scale_ * 180.0 / std::numbers::pi;
+}
+
 AnchorResult AnchorCheck::update(const camera::OrganizedCloud& cloud,
                                  const camera::PinholeCamera& camera,
-                                 const Eigen::Isometry3d& reference_to_camera) {
+                                 const Eigen::Isometry3d& reference_to_camera,
+                                 const Image8* exclude) {
   AnchorResult r;
   if (!params_.enabled) return r;
+  note_return(reference_to_camera);
   if (settle_ > 0) {  // after a move: the DRF's filter settles on the new place first
     --settle_;
     return r;
   }
   if (surface_.empty()) {
-    if (capture(cloud, camera, reference_to_camera)) r.state = AnchorState::baseline;
+    if (capture(cloud, camera, reference_to_camera, exclude)) r.state = AnchorState::baseline;
     return r;
   }
-  const Fit f = fit(cloud, camera, reference_to_camera);
+  const Fit f = fit(cloud, camera, reference_to_camera, exclude);
   r.points = f.points;
   const bool learning = static_cast<int>(baseline_.size()) < params_.baseline_frames;
   r.state = learning ? AnchorState::baseline : AnchorState::watching;
@@ -179,9 +211,16 @@ AnchorResult AnchorCheck::update(const camera::OrganizedCloud& cloud,
   Vector6d d = -zero_;
   for (const Vector6d& t : recent_) d += t / static_cast<double>(recent_.size());
   r.shift_mm = normal_motion_mm(d, f.information, f.points);
-  r.turn_deg = d.tail<3>().norm() / scale_ * 180.0 / std::numbers::pi;
+  r.turn_deg = degrees_of(d);
+  const Vector6d own = f.twist - zero_;
+  r.frame_shift_mm = normal_motion_mm(own, f.information, f.points);
+  r.frame_turn_deg = degrees_of(own);
   beyond_ = r.shift_mm > params_.moved_mm || r.turn_deg > params_.moved_deg ? beyond_ + 1 : 0;
   r.frames_beyond = beyond_;
+  if (beyond_ > 0 || doubt_ > 0 || r.frame_shift_mm > params_.suspect_mm ||
+      r.frame_turn_deg > params_.suspect_deg)
+    r.state = AnchorState::suspect;
+  doubt_ = std::max(0, doubt_ - 1);
   if (beyond_ >= params_.confirm_frames) {
     r.state = AnchorState::moved;
     reset();  // capture again at the new place, once settled

@@ -95,6 +95,10 @@ NavigationDisplay CupNavigator::update(const NavigationFrame& in) {
       add(reasons, std::string(name) + " pose unverified");
     }
   }
+  if (!in.reference_doubt.empty()) {
+    unverified = true;
+    add(reasons, in.reference_doubt);
+  }
   const bool both_tracking = !lost && !unverified;
   if (both_tracking) {
     if (const auto violation = geometry::rigid_violation(in.impactor_to_reference.matrix())) {

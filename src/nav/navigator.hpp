@@ -32,6 +32,9 @@ struct NavigationFrame {
   double impactor_t_ms = 0.0;  ///< capture time of the frame the impactor pose comes from
   TrackStatus reference_status = TrackStatus::lost;
   double reference_t_ms = 0.0;  ///< capture time of the frame the DRF pose comes from
+  /// Non-empty: the DRF may have moved on the bone in this frame (why, for the surgeon); the
+  /// frame's poses are then unverified and give no reading.
+  std::string reference_doubt;
 };
 
 /// impactor_to_reference from the two camera poses the trackers give.

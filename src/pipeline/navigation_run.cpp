@@ -15,6 +15,16 @@ namespace {
 
 using nav::Phase;
 
+/// Why this frame's DRF pose is in doubt (the check of the DRF on the bone is `suspect`), or "".
+std::string anchor_doubt(const FrameResult& r) {
+  if (!r.drf_anchor || r.drf_anchor->state != drf::AnchorState::suspect) return {};
+  char buf[120];
+  std::snprintf(buf, sizeof buf, "the DRF may have moved on the bone (%.1f mm, %.1f deg)",
+                std::max(r.drf_anchor->shift_mm, r.drf_anchor->frame_shift_mm),
+                std::max(r.drf_anchor->turn_deg, r.drf_anchor->frame_turn_deg));
+  return buf;
+}
+
 bool past(Phase phase, Phase than) {
   return static_cast<int>(phase) > static_cast<int>(than);
 }
@@ -319,6 +329,7 @@ void NavigationRun::navigate(const FrameResult& r, NavigationFrameReport& report
   }
   f.impactor_t_ms = r.t_ms;
   f.impactor_to_reference = r.reference_to_camera.inverse() * r.instrument.model_to_camera;
+  f.reference_doubt = anchor_doubt(r);
   if (resume_last_frame_ && r.index <= *resume_last_frame_) {
     report.display = session_.replay_navigation(f);  // journaled before the resume
     return;

@@ -176,6 +176,11 @@ class Fields {
     add(g, "smooth_frames", p.smooth_frames);
     add(g, "moved_mm", p.moved_mm);
     add(g, "moved_deg", p.moved_deg);
+    add(g, "suspect_mm", p.suspect_mm);
+    add(g, "suspect_deg", p.suspect_deg);
+    add(g, "doubt_after_jump_frames", p.doubt_after_jump_frames);
+    add(g, "jump_mm", p.jump_mm);
+    add(g, "jump_deg", p.jump_deg);
     add(g, "confirm_frames", p.confirm_frames);
     add(g, "recapture_after_frames", p.recapture_after_frames);
   }

@@ -90,6 +90,7 @@ FrameResult Pipeline::process(const sensor::Frame& frame) {
 
   if (drf_) process_drf(frame, cloud, r);
   if (instrument_) process_instrument(frame, cloud, r);
+  if (drf_) check_anchor(cloud, r);
   r.times.total_ms = ms_since(start);
   return r;
 }
@@ -116,10 +117,26 @@ void Pipeline::process_drf(const sensor::Frame& frame, const camera::OrganizedCl
     r.tools.push_back({tool.name, tool.status, tool.tool_to_camera, tool.markers_used, tool.fre_mm,
                        tool.covariance});
   }
-  if (config_.drf_anchor.enabled && r.reference_status == TrackStatus::tracking) {
+  r.times.drf_ms = ms_since(t);
+}
+
+void Pipeline::check_anchor(const camera::OrganizedCloud& cloud, FrameResult& r) {
+  if (!config_.drf_anchor.enabled) return;
+  if (r.reference_status == TrackStatus::unverified) anchor_.reference_unverified();
+  if (r.reference_status != TrackStatus::tracking) return;
+  const auto t = std::chrono::steady_clock::now();
+  // The instrument, wherever it is posed, is not bone: moving over the surface it would read
+  // as the surface moving.
+  const bool posed = r.has_instrument && (r.instrument.status == TrackStatus::tracking ||
+                                          r.instrument.status == TrackStatus::unverified);
+  if (posed) {
+    const Image8 exclude = instrument_pixels(*config_.instrument, r.instrument.model_to_camera,
+                                             rig_.depth, config_.background.instrument_margin_mm);
+    r.drf_anchor = anchor_.update(cloud, rig_.depth, r.reference_to_camera, &exclude);
+  } else {
     r.drf_anchor = anchor_.update(cloud, rig_.depth, r.reference_to_camera);
   }
-  r.times.drf_ms = ms_since(t);
+  r.times.drf_ms += ms_since(t);
 }
 
 void Pipeline::process_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,

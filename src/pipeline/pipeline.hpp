@@ -193,6 +193,9 @@ class Pipeline {
   void process_instrument(const sensor::Frame& frame, const camera::OrganizedCloud& cloud,
                           FrameResult& r);
   /// The foreground mask (unless !make_mask) and the hints it gives the tracker.
+  /// The check of the DRF on the bone (FrameResult::drf_anchor), after the instrument (whose
+  /// pixels it leaves out).
+  void check_anchor(const camera::OrganizedCloud& cloud, FrameResult& r);
   Image8 foreground_hints(const camera::OrganizedCloud& cloud, const FrameResult& r,
                           const Eigen::Isometry3d& camera_to_reference, pose::FrameHints& hints,
                           bool make_mask) const;

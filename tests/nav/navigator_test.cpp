@@ -79,6 +79,22 @@ TEST(Navigator, UnverifiedDrfIsNeverCurrent) {
   EXPECT_NE(d.reason.find("no reading yet"), std::string::npos) << d.reason;
 }
 
+TEST(Navigator, ADrfInDoubtGivesNoReadingAndKeepsTheLastOne) {
+  CupNavigator nav = make_navigator();
+  nav.update(tracked_frame(0, 1000, impactor_pose(radians(40), radians(15), HipSide::right)));
+  NavigationFrame f =
+      tracked_frame(1, 1033, impactor_pose(radians(50), radians(25), HipSide::right));
+  f.reference_doubt = "the DRF may have moved on the bone (3.1 mm, 1.0 deg)";
+  const NavigationDisplay d = nav.update(f);
+  EXPECT_EQ(d.validity, Validity::unverified);
+  EXPECT_FALSE(d.measured) << "nothing is measured through a DRF in doubt";
+  ASSERT_TRUE(d.reading);
+  EXPECT_EQ(d.reading->frame_index, 0);
+  EXPECT_NE(d.reason.find("may have moved on the bone"), std::string::npos) << d.reason;
+  ASSERT_TRUE(nav.last_reading());
+  EXPECT_EQ(nav.last_reading()->frame_index, 0);
+}
+
 TEST(Navigator, OldPosesAreStaleButStillShownWithTheirAge) {
   CupNavigator nav = make_navigator();
   const NavigationDisplay d = nav.update(

@@ -114,7 +114,9 @@ nlohmann::json navigation_frame_json(const pipeline::NavigationFrameReport& f) {
                          {"checked", a->checked},
                          {"points", a->points},
                          {"shift_mm", a->shift_mm},
-                         {"turn_deg", a->turn_deg}};
+                         {"turn_deg", a->turn_deg},
+                         {"frame_shift_mm", a->frame_shift_mm},
+                         {"frame_turn_deg", a->frame_turn_deg}};
     }
   }
   j["registration"] = f.registration;
