@@ -6,6 +6,7 @@
 #include <condition_variable>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -200,6 +201,42 @@ TEST(FaultInjection, ANaNPoseBurstInNavigationIsNeverCurrentAndTheReadingAfterIt
   auto summary = run_->finish();
   ASSERT_TRUE(summary) << summary.error();
   EXPECT_NEAR(summary->final->reading.angles.radiographic_inclination, scene.ri, 1e-9);
+}
+
+// The check of the DRF on the bone in doubt (a knock not yet confirmed): no reading from those
+// frames, the reason says why, the registration still holds, and readings resume after.
+TEST(FaultInjection, ADrfInDoubtIsNeverCurrentFromItsFirstFrame) {
+  Scene scene;
+  const int n = static_cast<int>(scene.frames.size());
+  const int doubt = n - 30;  // in navigation, the impactor in view
+  for (int k = doubt; k < doubt + 3; ++k) {
+    drf::AnchorResult a;
+    a.state = drf::AnchorState::suspect;
+    a.checked = true;
+    a.frame_shift_mm = 3.1;
+    scene.frames[k].drf_anchor = a;
+  }
+  auto run_ = NavigationRun::start(options(fresh_dir("drf_doubt")));
+  ASSERT_TRUE(run_) << run_.error();
+  std::map<int, nav::NavigationDisplay> shown;
+  std::map<int, std::string> registration;
+  run_->on_frame([&](const NavigationFrameReport& f) {
+    if (f.display) shown[f.index] = *f.display;
+    registration[f.index] = f.registration;
+  });
+  for (const FrameResult& f : scene.frames) run_->consume(f);
+  ASSERT_TRUE(shown.count(doubt - 1) && shown.at(doubt - 1).is_current());
+  for (int k = doubt; k < doubt + 3; ++k) {
+    const nav::NavigationDisplay& d = shown.at(k);
+    EXPECT_EQ(d.validity, nav::Validity::unverified) << "frame " << k;
+    EXPECT_NE(d.reason.find("the DRF may have moved on the bone (3.1 mm"), std::string::npos)
+        << "frame " << k << ": " << d.reason;
+    EXPECT_FALSE(d.measured) << "frame " << k;
+    ASSERT_TRUE(d.reading) << "frame " << k;
+    EXPECT_LT(d.reading->frame_index, doubt) << "frame " << k;
+    EXPECT_EQ(registration.at(k), "valid") << "frame " << k;
+  }
+  EXPECT_TRUE(shown.at(doubt + 3).is_current());
 }
 
 TEST(FaultInjection, ANaNDrfBurstWhilePivotingDoesNotHoldBackTheToolCheck) {
