@@ -90,7 +90,6 @@ void AnchorCheck::reset() {
 
 bool AnchorCheck::capture(const camera::OrganizedCloud& cloud, const camera::PinholeCamera& camera,
                           const Eigen::Isometry3d& reference_to_camera, const Image8* exclude) {
-  const bool masked = exclude && exclude->width == cloud.width && exclude->height == cloud.height;
   const Eigen::Vector3f origin = reference_to_camera.translation().cast<float>();
   const auto r_in = static_cast<float>(params_.inner_radius_mm);
   const auto r_out = static_cast<float>(params_.outer_radius_mm);
@@ -98,7 +97,7 @@ bool AnchorCheck::capture(const camera::OrganizedCloud& cloud, const camera::Pin
   for (int i = 0; i < cloud.width * cloud.height; ++i) {
     const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
     if (!camera::OrganizedCloud::valid(p) ||
-        (masked && exclude->pixels[static_cast<std::size_t>(i)]))
+        (exclude && exclude->pixels[static_cast<std::size_t>(i)]))
       continue;
     const float d = (p - origin).norm();
     if (d >= r_in && d <= r_out) candidates.push_back(i);
@@ -136,7 +135,6 @@ AnchorCheck::Fit AnchorCheck::fit(const camera::OrganizedCloud& cloud,
                                   const camera::PinholeCamera& camera,
                                   const Eigen::Isometry3d& reference_to_camera,
                                   const Image8* exclude) const {
-  const bool masked = exclude && exclude->width == cloud.width && exclude->height == cloud.height;
   // Surface point p moved by the small twist [t; w] about the centroid c (DRF frame):
   // p + w x (p - c) + t; its residual along the normal n is e = n . (m - p)
   // ~ n . t + ((p - c) x n) . w (point-to-plane, linearised); w is solved as w x scale_.
@@ -150,7 +148,7 @@ AnchorCheck::Fit AnchorCheck::fit(const camera::OrganizedCloud& cloud,
     const Eigen::Vector2d px = camera.project(c);
     const long u = std::lround(px.x()), v = std::lround(px.y());
     if (u < 0 || v < 0 || u >= cloud.width || v >= cloud.height) continue;
-    if (masked && (*exclude)(static_cast<int>(u), static_cast<int>(v))) continue;
+    if (exclude && (*exclude)(static_cast<int>(u), static_cast<int>(v))) continue;
     const Eigen::Vector3f& m = cloud.at(static_cast<int>(u), static_cast<int>(v));
     if (!camera::OrganizedCloud::valid(m)) continue;
     const double e = s.normal.dot(camera_to_reference * m.cast<double>() - s.point);
@@ -184,6 +182,8 @@ AnchorResult AnchorCheck::update(const camera::OrganizedCloud& cloud,
                                  const Image8* exclude) {
   AnchorResult r;
   if (!params_.enabled) return r;
+  if (exclude && (exclude->width != cloud.width || exclude->height != cloud.height))
+    exclude = nullptr;  // not this cloud's pixels
   note_return(reference_to_camera);
   if (settle_ > 0) {  // after a move: the DRF's filter settles on the new place first
     --settle_;

@@ -107,7 +107,6 @@ Result<JobOutcome> run_job(const JobSpec& spec, const std::function<void(int, in
   auto pipe = job_pipeline(info, {"pelvic-drf", "femoral-drf", "pointer"});
   if (!pipe) return fail("job " + spec.id + ": " + pipe.error());
   JobOutcome out;
-  out.tally.keep_scores = true;  // the seeds of a setting are scored together (merge.hpp)
   while (auto next = (*source)->next()) {
     if (!next->ok()) return fail("job " + spec.id + ": " + next->error());
     const pipeline::FrameResult f = pipe->process(next->value());

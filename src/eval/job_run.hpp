@@ -21,7 +21,12 @@
 namespace tofnav::eval {
 
 struct JobOutcome {
-  TrackTally tally;
+  /// Every frame's score kept: the seeds of a setting are scored together (merge.hpp).
+  TrackTally tally = [] {
+    TrackTally t;
+    t.keep_scores = true;
+    return t;
+  }();
   nlohmann::ordered_json report;                ///< exactly what `tofnav track --report` writes
   std::optional<NavigationFigures> navigation;  ///< navigation jobs (navigation_job.hpp)
 };

@@ -109,7 +109,6 @@ Result<JobOutcome> run_navigation_job(const JobSpec& spec, const fs::path& folde
         undone = "frame " + std::to_string(f.index) + ": " + e;
   });
   JobOutcome out;
-  out.tally.keep_scores = true;  // the seeds of a setting are scored together (merge.hpp)
   while (auto next = source.next()) {
     if (!next->ok()) return fail("job " + spec.id + ": " + next->error());
     const pipeline::FrameResult f = pipe->process(next->value());

@@ -75,8 +75,17 @@ Pipeline::Pipeline(const sensor::SourceInfo& info, PipelineConfig config)
   }
 }
 
+const Image8& Pipeline::instrument_mask(const FrameResult& r) {
+  if (!instrument_mask_) {
+    instrument_mask_ = instrument_pixels(*config_.instrument, r.instrument.model_to_camera,
+                                         rig_.depth, config_.background.instrument_margin_mm);
+  }
+  return *instrument_mask_;
+}
+
 FrameResult Pipeline::process(const sensor::Frame& frame) {
   const auto start = std::chrono::steady_clock::now();
+  instrument_mask_.reset();
   FrameResult r;
   r.index = frame.index;
   r.t_ms = frame.t_ms;
@@ -130,9 +139,7 @@ void Pipeline::check_anchor(const camera::OrganizedCloud& cloud, FrameResult& r)
   const bool posed = r.has_instrument && (r.instrument.status == TrackStatus::tracking ||
                                           r.instrument.status == TrackStatus::unverified);
   if (posed) {
-    const Image8 exclude = instrument_pixels(*config_.instrument, r.instrument.model_to_camera,
-                                             rig_.depth, config_.background.instrument_margin_mm);
-    r.drf_anchor = anchor_.update(cloud, rig_.depth, r.reference_to_camera, &exclude);
+    r.drf_anchor = anchor_.update(cloud, rig_.depth, r.reference_to_camera, &instrument_mask(r));
   } else {
     r.drf_anchor = anchor_.update(cloud, rig_.depth, r.reference_to_camera);
   }
@@ -366,9 +373,7 @@ void Pipeline::learn_background(const camera::OrganizedCloud& cloud, const Frame
   const bool posed = r.instrument.status == TrackStatus::tracking ||
                      (r.instrument.status == TrackStatus::unverified && !weak_acquisition);
   if (posed) {
-    const Image8 exclude = instrument_pixels(*config_.instrument, r.instrument.model_to_camera,
-                                             rig_.depth, config_.background.instrument_margin_mm);
-    background_->learn(cloud, rig_.depth, camera_to_reference, &exclude);
+    background_->learn(cloud, rig_.depth, camera_to_reference, &instrument_mask(r));
   } else {
     background_->learn(cloud, rig_.depth, camera_to_reference);
   }

@@ -196,6 +196,9 @@ class Pipeline {
   /// The check of the DRF on the bone (FrameResult::drf_anchor), after the instrument (whose
   /// pixels it leaves out).
   void check_anchor(const camera::OrganizedCloud& cloud, FrameResult& r);
+  /// The pixels around this frame's instrument pose (instrument_pixels), made once per frame
+  /// for both the background's learning and the DRF check.
+  const Image8& instrument_mask(const FrameResult& r);
   Image8 foreground_hints(const camera::OrganizedCloud& cloud, const FrameResult& r,
                           const Eigen::Isometry3d& camera_to_reference, pose::FrameHints& hints,
                           bool make_mask) const;
@@ -234,6 +237,7 @@ class Pipeline {
   std::unique_ptr<drf::DrfTracker> drf_;
   drf::AnchorCheck anchor_;  ///< the reference DRF on the bone
   std::unique_ptr<pose::InstrumentTracker> instrument_;
+  std::optional<Image8> instrument_mask_;  ///< this frame's instrument_mask, once made
   std::unique_ptr<segment::ReferenceVoxelBackground> background_;
   std::unique_ptr<DetectionWorker> worker_;  ///< with PipelineConfig::detect_on_worker
   bool instrument_was_tracking_ = false;     ///< the previous frame's pose was `tracking`
