@@ -196,6 +196,7 @@ class Fields {
     add("track", "max_step_deg", p.track.max_step_deg);
     add("", "detection_rounds", p.detection_rounds);
     add("", "full_search_within_ms", p.full_search_within_ms);
+    add("", "recent_detection_rounds", p.recent_detection_rounds);
     add("", "max_depth_mm", p.max_depth_mm);
     add("flip", "check_every", p.flip.check_every);
     add("flip", "max_ratio", p.flip.max_ratio);

@@ -59,11 +59,11 @@ DetectorParams detector_params(const TrackerParams& params, std::uint64_t seed) 
 }
 
 DetectOutcome detect_pose(const TrackFrame& frame, const FrameHints& hints,
-                          std::uint64_t& detections, bool confirming, bool give_up) {
+                          std::uint64_t& detections, bool confirming, bool give_up, bool recent) {
   const TrackerParams& p = frame.params();
   DetectOutcome out;
   const int masks = hints.foreground != nullptr && !hints.foreground_only ? 2 : 1;
-  const int rounds = std::max(1, p.detection_rounds);
+  const int rounds = std::max({1, p.detection_rounds, recent ? p.recent_detection_rounds : 0});
   for (int attempt = 0; attempt < masks * rounds; ++attempt) {
     // With a foreground: first the foreground alone, then the whole cloud.
     const auto* mask = attempt < rounds || hints.foreground_only ? hints.foreground : nullptr;

@@ -30,8 +30,9 @@ bool other_end(const Model& model, const Eigen::Isometry3d& pose, const Eigen::V
 DetectorParams detector_params(const TrackerParams& params, std::uint64_t seed);
 
 /// `detections` counts the detections run (each gets a new seed); `give_up`: the rounds may
-/// give up on evidence (DetectorParams::give_up_iterations).
+/// give up on evidence (DetectorParams::give_up_iterations); `recent`: a verified pose was
+/// seen lately (TrackerParams::recent_detection_rounds).
 DetectOutcome detect_pose(const TrackFrame& frame, const FrameHints& hints,
-                          std::uint64_t& detections, bool confirming, bool give_up);
+                          std::uint64_t& detections, bool confirming, bool give_up, bool recent);
 
 }  // namespace tofnav::pose

@@ -52,10 +52,12 @@ FlipOutcome check_end_over_end(const TrackFrame& frame, const PoseCandidate& pos
     if (frame.accept(turned, PoseOrigin::detected)) {
       out.turned = turned;
       out.ratio = 1.0 / flip->ratio();
-    } else {
-      out.rejection = Rejection::flip;
+      return out;
     }
-  } else if (flip->ratio() >= p.flip.max_ratio && ambiguous(frame, *flip, pose.slid)) {
+    // A rival that does not verify is no better account than one in the band below: the
+    // ranks decide (a cup seen end on close up: rivals explain more pixels, rank far lower).
+  }
+  if (flip->ratio() >= p.flip.max_ratio && ambiguous(frame, *flip, pose.slid)) {
     out.rejection = Rejection::flip;
   }
   return out;

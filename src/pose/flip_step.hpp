@@ -1,9 +1,10 @@
 #pragma once
 // Stage "end-over-end check" (check_flip, TrackerParams::flip_check_every): on every detection
-// and now and then while tracking. A detected pose whose turn explains the depth at least
-// max_flip_ratio as well stays `unverified`, unless the turn explains it clearly better
-// (>= switch_flip_ratio) and verifies: then the turn is taken. A tracked pose whose turn
-// explains the depth better than max_tracked_flip_ratio is dropped.
+// and now and then while tracking. A detected pose whose turn explains the depth clearly
+// better (>= flip.switch_ratio) is replaced by the turn when the turn verifies. Otherwise a
+// detected pose whose turn explains it at least flip.max_ratio as well stays `unverified`
+// unless detection's rank clearly prefers it. A tracked pose whose turn explains the depth
+// better than flip.max_tracked_ratio is dropped.
 
 #include <optional>
 #include <span>

@@ -70,9 +70,9 @@ void InstrumentTracker::forget_pose() {
 DetectOutcome InstrumentTracker::detect_from_scratch(const TrackFrame& frame,
                                                      const FrameHints& hints, double t_ms,
                                                      bool confirming) {
-  const bool give_up =
-      searched_in_vain_ && !motion_.seen_within(t_ms, frame.params().full_search_within_ms);
-  DetectOutcome detected = detect_pose(frame, hints, detections_, confirming, give_up);
+  const bool recent = motion_.seen_within(t_ms, frame.params().full_search_within_ms);
+  const bool give_up = searched_in_vain_ && !recent;
+  DetectOutcome detected = detect_pose(frame, hints, detections_, confirming, give_up, recent);
   if (!give_up && !tracking(detected.report)) searched_in_vain_ = true;
   return detected;
 }

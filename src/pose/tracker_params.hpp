@@ -125,6 +125,9 @@ struct TrackerParams {
   /// verified pose or a reset, search to the end; later ones, after a full search found
   /// nothing, give up on evidence (DetectorParams::give_up_*).
   double full_search_within_ms = 3000;
+  /// Rounds of a detection within full_search_within_ms after the last verified pose, at least:
+  /// the instrument is likely still in view, turned or partly hidden.
+  int recent_detection_rounds = 4;
   double max_depth_mm =
       1600;  ///< working volume: farther poses refused, farther points not sampled
   FlipParams flip;

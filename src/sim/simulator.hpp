@@ -76,6 +76,8 @@ class SimulatedSource final : public sensor::FrameSource {
   const std::string& metadata_json() const { return scene().metadata_json; }
   /// Renders frame `index` directly (random access; does not move next()).
   RenderedFrame render(int index) { return renderer_.render(index); }
+  /// The sensor frame `index` as next() gives it (random access; does not move next()).
+  sensor::Frame frame(int index) { return renderer_.frame(index); }
 
  private:
   Renderer renderer_;

@@ -9,8 +9,10 @@
 // a user would (docs/calibration.md) -- the simulator's `calibration` scene in a near and a
 // far sweep, the board found in the amplitude image, calib::calibrate_distance -- and the lab
 // scene's source wrapped in calib::with_calibration. LabAzureCorrected has LabAzure's figures;
-// LabPmd224Corrected prints pmd-224 at 1000 mm with and without the correction and requires
-// the correction to lower the axis error (issue 7's last item) and issue 4's pmd-224 figures.
+// LabPmd224Corrected has issue 4's pmd-224 figures at each distance, and at 1000 mm prints the
+// run without the correction too and requires the correction to lower the axis error (issue
+// 7's last item). The uncorrected LabAzure 400 mm and LabPmd224 400/700 mm fail on the
+// simulated systematic distance error (docs/calibration.md).
 // Under the sanitizers a tenth of the frames. Diagnostic runs (one distance, another seed or
 // sensor, per-frame output) change the request and the parameters here, in code.
 #include <map>
@@ -119,25 +121,29 @@ TEST(PoseAcceptance, LabAzureCorrected) {
 }
 
 TEST(PoseAcceptance, LabPmd224Corrected) {
-  const double distance = 1000.0;
-  sim::SceneRequest request;
-  request.preset = "pmd-224";
-  request.distance_mm = distance;
-  request.frames = frames_for(100);
-  const EvaluationReport corrected = run_corrected(request);
-  const std::string name = "lab pmd-224 " + std::to_string(int(distance));
-  test::print_report(name + " corrected", corrected);
-  EXPECT_GE(corrected.recognition_rate, 0.97);
-  EXPECT_LE(corrected.axis_error_deg.rms, distance > 850 ? 2.5 : 1.5);
-  const EvaluationReport raw = test::run_scene(request);
-  test::print_report(name, raw);
-  if (raw.verified == 0 || corrected.verified == 0) {
-    ADD_FAILURE() << name << ": verified poses without correction " << raw.verified << ", with "
-                  << corrected.verified << " of " << raw.frames
-                  << ": the axis errors cannot be compared (issue 7)";
-  } else {
-    EXPECT_LT(corrected.axis_error_deg.rms, raw.axis_error_deg.rms)
-        << "issue 7: the correction lowers the axis error";
+  // Issue 4's pmd-224 figures at each distance; at 1000 mm issue 7's comparison with the
+  // uncorrected depth too.
+  for (double distance : distances()) {
+    sim::SceneRequest request;
+    request.preset = "pmd-224";
+    request.distance_mm = distance;
+    request.frames = frames_for(100);
+    const EvaluationReport corrected = run_corrected(request);
+    const std::string name = "lab pmd-224 " + std::to_string(int(distance));
+    test::print_report(name + " corrected", corrected);
+    EXPECT_GE(corrected.recognition_rate, 0.97) << distance;
+    EXPECT_LE(corrected.axis_error_deg.rms, distance > 850 ? 2.5 : 1.5) << distance;
+    if (distance < 1000) continue;
+    const EvaluationReport raw = test::run_scene(request);
+    test::print_report(name, raw);
+    if (raw.verified == 0 || corrected.verified == 0) {
+      ADD_FAILURE() << name << ": verified poses without correction " << raw.verified
+                    << ", with " << corrected.verified << " of " << raw.frames
+                    << ": the axis errors cannot be compared (issue 7)";
+    } else {
+      EXPECT_LT(corrected.axis_error_deg.rms, raw.axis_error_deg.rms)
+          << "issue 7: the correction lowers the axis error";
+    }
   }
 }
 

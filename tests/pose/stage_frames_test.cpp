@@ -1,6 +1,8 @@
 // The tracker's stages on simulated frames (src/pose/{prepared_frame,track_frame,track_step,
 // detect_step,slide,flip_step}), each run on its own against the frames' truth.
+#include <algorithm>
 #include <cstdio>
+#include <span>
 
 #include <gtest/gtest.h>
 
@@ -23,8 +25,11 @@ struct Rendered {
   Eigen::Isometry3d truth;  ///< of the last frame
 };
 
-/// The first `frames` lab frames (the impactor held still) of `preset` at `distance`.
-Rendered lab(const std::string& preset, double distance, bool noise, int frames = 1) {
+/// The first `frames` lab frames (the impactor held still) of `preset` at `distance`, or the
+/// last `last_frames` of them; `systematic`: with the ToF systematic distance error
+/// (uncorrected depth).
+Rendered lab(const std::string& preset, double distance, bool noise, int frames = 1,
+             bool systematic = false, int last_frames = 1 << 30) {
   sim::SceneRequest request;
   request.preset = preset;
   request.distance_mm = distance;
@@ -32,7 +37,7 @@ Rendered lab(const std::string& preset, double distance, bool noise, int frames 
   request.noise = noise;
   request.color = false;
   sim::RenderOptions options = sim::render_options(request);
-  options.systematic_error = false;
+  options.systematic_error = systematic;
   auto scene = sim::build_scene(request);
   EXPECT_TRUE(scene.ok()) << scene.error();
   auto source = sim::make_simulated_source(std::move(scene.value()), request.preset, options);
@@ -41,8 +46,8 @@ Rendered lab(const std::string& preset, double distance, bool noise, int frames 
   Rendered out;
   out.camera = info.rig.depth;
   const camera::RayTable rays(info.rig.depth);
-  while (auto next = (*source)->next()) {
-    const sensor::Frame& f = next->value();
+  for (int k = std::max(0, frames - last_frames); k < frames; ++k) {
+    const sensor::Frame f = (*source)->frame(k);
     out.clouds.push_back(camera::backproject(f.depth, rays, info.rig.depth_unit_mm));
     out.t_ms.push_back(f.t_ms);
     out.truth = f.truth->objects.at("impactor").to_camera;
@@ -125,7 +130,7 @@ TEST(PoseDetectStep, FindsTheImpactorAndCountsItsDetections) {
   const auto model = test::impactor_model();
   const TrackFrame frame(*model, r.camera, prepared, effective);
   std::uint64_t detections = 0;
-  const DetectOutcome d = detect_pose(frame, FrameHints{}, detections, false, false);
+  const DetectOutcome d = detect_pose(frame, FrameHints{}, detections, false, false, false);
   ASSERT_TRUE(d.report);
   EXPECT_EQ(d.report->status, TrackStatus::tracking);
   EXPECT_GE(detections, 1u);
@@ -133,6 +138,57 @@ TEST(PoseDetectStep, FindsTheImpactorAndCountsItsDetections) {
   EXPECT_LT(e.axis_deg, 2.0);
   EXPECT_LT(e.centre_mm, 3.0);
   EXPECT_TRUE(d.tentative.empty());  // not confirming
+}
+
+TEST(PoseDetectStep, SearchesLongerSoonAfterAVerifiedPose) {
+  // A flat wall where the impactor was: nothing to find, so every round runs.
+  Rendered r = lab("azure-nfov", 700, false);
+  for (Eigen::Vector3f& p : r.clouds[0].points) {
+    if (camera::OrganizedCloud::valid(p)) p *= 700.0f / p.z();
+  }
+  const TrackerParams params;
+  ASSERT_GT(params.recent_detection_rounds, params.detection_rounds);
+  TemporalDepthFilter temporal(params.noisy.temporal);
+  const PreparedFrame prepared = prepare_frame(r.clouds[0], 0, params, temporal);
+  const FrameParams effective = frame_params(params, prepared);
+  const auto model = test::impactor_model();
+  const TrackFrame frame(*model, r.camera, prepared, effective);
+  std::uint64_t cold = 0, recent = 0;
+  const auto found = [](const DetectOutcome& d) {
+    return d.report && d.report->status == TrackStatus::tracking;
+  };
+  EXPECT_FALSE(found(detect_pose(frame, FrameHints{}, cold, false, false, false)));
+  EXPECT_FALSE(found(detect_pose(frame, FrameHints{}, recent, false, false, true)));
+  EXPECT_EQ(cold, std::uint64_t(params.detection_rounds));
+  EXPECT_EQ(recent, std::uint64_t(params.recent_detection_rounds));
+}
+
+TEST(PoseFlipStep, TakesADetectionOverARivalThatDoesNotVerify) {
+  // Lab 400 mm, uncorrected depth, frame 100: the cup seen nearly end on. A candidate of the
+  // detection explains more of the pixels than the true pose (turn ratio >= switch_ratio) but
+  // does not verify and ranks far below it: the true pose is taken, not refused.
+  const Rendered r = lab("azure-nfov", 400, true, 101, true, 1);
+  const TrackerParams params;
+  TemporalDepthFilter temporal(params.noisy.temporal);
+  const PreparedFrame prepared = prepare_frame(r.clouds.back(), r.t_ms.back(), params, temporal);
+  const FrameParams effective = frame_params(params, prepared);
+  const auto model = test::impactor_model();
+  const TrackFrame frame(*model, r.camera, prepared, effective);
+  std::uint64_t detections = 0;
+  DetectOutcome d = detect_pose(frame, FrameHints{}, detections, false, false, false);
+  ASSERT_TRUE(d.report);
+  ASSERT_EQ(d.report->status, TrackStatus::tracking);
+  const std::span<const Eigen::Isometry3d> alternatives(
+      d.opposite.data(), std::min<std::size_t>(d.opposite.size(), 7));
+  const FlipOutcome flip = check_end_over_end(frame, d.report->pose, true, alternatives);
+  ASSERT_TRUE(flip.ratio);
+  std::printf("turn ratio %.2f, %zu alternatives\n", *flip.ratio, alternatives.size());
+  EXPECT_GE(*flip.ratio, params.flip.switch_ratio);  // the case this test is about
+  EXPECT_FALSE(flip.turned);
+  EXPECT_EQ(flip.rejection, Rejection::none);
+  const PoseError e = pose_error(d.report->pose.icp.model_to_camera, r.truth);
+  EXPECT_LT(e.axis_deg, 1.5);
+  EXPECT_LT(e.centre_mm, 4.0);  // the uncorrected depth puts it about 3 mm behind
 }
 
 TEST(PoseFlipStep, KeepsTheTrueEndAndDropsATrackedTurn) {
