@@ -309,6 +309,9 @@ bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::Organi
         (previous_axis_ && dt > 0 && dt <= config_.acquisition.confirm_max_gap_ms &&
          degrees_from(*previous_axis_) <= config_.acquisition.confirm_step_deg +
                                               config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
+    r.instrument_confirmed = r.instrument_confirmed &&
+                             r.instrument.verification.support_share >=
+                                 config_.acquisition.min_shown_support_share;
     // (A pose the tracker confirmed over frames itself is not weak: the frames before
     // agreed with it, pose::TrackerParams::noisy.confirm.frames.)
     weak_acquisition = !r.instrument_confirmed && !r.instrument.confirmed &&

@@ -146,6 +146,10 @@ struct AcquisitionConfig {
   double confirm_step_deg = 1.0;
   double confirm_rate_deg_s = 60;
   double confirm_max_gap_ms = 100;
+  /// ... and only a pose with at least this share of its camera-facing points supported by
+  /// the depth (pose::Verification::support_share): with most of the instrument hidden the
+  /// tracker may hold it (pose::AcceptParams::min_support_share 0.25), but it is not shown.
+  double min_shown_support_share = 0.3;
   /// A pose not confirmed (a first acquisition) stays `tracking` only with a verification score
   /// of at least `acquire_min_score`, or when the tracker confirmed it over frames itself
   /// (pose::PoseResult::confirmed); a weaker one is `unverified` ("acquisition") and confirms
