@@ -87,7 +87,7 @@ Result<std::vector<JobSpec>> plan_jobs(const std::vector<std::string>& names,
       return fail("no experiment '" + name + "' (known: " + known + ", all)");
     }
     for (const JobSpec& setting : e->settings(options)) {
-      for (int seed = 1; seed <= options.seeds; ++seed) {
+      for (int seed = 1; seed <= (e->seeded ? options.seeds : 1); ++seed) {
         JobSpec j = setting;
         j.seed = static_cast<std::uint64_t>(seed);
         j.id = e->name + "-" + j.setting + "-s" + std::to_string(seed);

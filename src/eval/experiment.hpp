@@ -58,6 +58,9 @@ struct JobSpec {
   /// Also run `tofnav navigate`'s workflow on the frames (pipeline::NavigationRun, the scene's
   /// landmarks registered as a plan, journal in the job's folder): the cup angles' errors.
   bool navigate = false;
+  /// The real dataset of shared/data (folder name) this job measures instead of simulating
+  /// (the `real` experiment, real_dataset.hpp); empty = a simulated job.
+  std::string dataset;
 };
 
 struct Experiment {
@@ -69,6 +72,8 @@ struct Experiment {
   std::function<std::vector<JobSpec>(const ExperimentOptions&)> settings;
   /// Part of `all`; an experiment too slow for the default suite's 30 minutes is run by name.
   bool in_default_suite = true;
+  /// One job per setting and seed; false: deterministic settings, one job each (seed 1).
+  bool seeded = true;
 };
 
 bool register_experiment(Experiment experiment);

@@ -67,25 +67,27 @@ Result<nlohmann::json> parse_document(std::string_view text, const std::string& 
 }  // namespace
 
 nlohmann::ordered_json job_spec_json(const JobSpec& s) {
-  return {{"id", s.id},
-          {"experiment", s.experiment},
-          {"setting", s.setting},
-          {"x", s.x},
-          {"scene", s.scene},
-          {"preset", s.preset},
-          {"distance_mm", s.distance_mm},
-          {"occlusion", s.occlusion},
-          {"frames", s.frames},
-          {"seed", s.seed},
-          {"supersampling", s.supersampling},
-          {"artefacts", s.artefacts},
-          {"data_dir", s.data_dir.string()},
-          {"view_angle_deg", s.view_angle_deg},
-          {"resolution_scale", s.resolution_scale},
-          {"correction_frames", s.correction_frames},
-          {"turn_deg_s", s.turn_deg_s},
-          {"atlas_subject", s.atlas_subject},
-          {"navigate", s.navigate}};
+  nlohmann::ordered_json j = {{"id", s.id},
+                              {"experiment", s.experiment},
+                              {"setting", s.setting},
+                              {"x", s.x},
+                              {"scene", s.scene},
+                              {"preset", s.preset},
+                              {"distance_mm", s.distance_mm},
+                              {"occlusion", s.occlusion},
+                              {"frames", s.frames},
+                              {"seed", s.seed},
+                              {"supersampling", s.supersampling},
+                              {"artefacts", s.artefacts},
+                              {"data_dir", s.data_dir.string()},
+                              {"view_angle_deg", s.view_angle_deg},
+                              {"resolution_scale", s.resolution_scale},
+                              {"correction_frames", s.correction_frames},
+                              {"turn_deg_s", s.turn_deg_s},
+                              {"atlas_subject", s.atlas_subject},
+                              {"navigate", s.navigate}};
+  if (!s.dataset.empty()) j["dataset"] = s.dataset;  // simulated jobs' specs as before
+  return j;
 }
 
 Result<JobSpec> parse_job_spec(const nlohmann::json& j, const std::string& where) {
@@ -111,6 +113,11 @@ Result<JobSpec> parse_job_spec(const nlohmann::json& j, const std::string& where
   TOFNAV_TAKE(s.turn_deg_s, jf::number(j, "turn_deg_s", where));
   TOFNAV_TAKE(subject, jf::integer(j, "atlas_subject", where));
   TOFNAV_TAKE(s.navigate, jf::boolean(j, "navigate", where));
+  if (j.contains("dataset")) {  // absent in plans and results before the `real` experiment
+    TOFNAV_TAKE(s.dataset, jf::text(j, "dataset", where));
+  }
+  if (s.dataset.find_first_of("/\\") != std::string::npos || s.dataset.starts_with("."))
+    return fail(where + ".dataset: '" + s.dataset + "' is not a folder name");
   if (subject < 1 || subject > 999) return fail(where + ".atlas_subject: outside 1..999");
   s.atlas_subject = static_cast<int>(subject);
   if (s.turn_deg_s < 0 || s.turn_deg_s > 3600) return fail(where + ".turn_deg_s: outside 0..3600");
@@ -144,6 +151,7 @@ std::string job_result_json(const JobResult& r) {
                               {"plan", r.plan_id},           {"job", job_spec_json(r.spec)},
                               {"frames", std::move(frames)}, {"report", r.report}};
   if (r.navigation) j["navigation"] = navigation_json(*r.navigation);
+  if (r.real) j["real"] = real_json(*r.real);
   return json_text(j, 1) + "\n";
 }
 
@@ -170,6 +178,9 @@ Result<JobResult> parse_job_result(std::string_view text, const std::string& ori
   r.report = **report;
   if (j.contains("navigation")) {
     TOFNAV_TAKE(r.navigation, parse_navigation(j["navigation"], origin + ": navigation"));
+  }
+  if (j.contains("real")) {
+    TOFNAV_TAKE(r.real, parse_real(j["real"], origin + ": real"));
   }
   return r;
 }

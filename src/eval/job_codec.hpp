@@ -6,7 +6,8 @@
 //    "frames": [{"index", "status", "estimate": [16], "truth": [16] | null,
 //                "visible_fraction", "ms"}, ...],
 //    "report": {what `tofnav track --report` writes for the job's recording},
-//    "navigation": {navigation_figures.hpp}}      (navigation jobs only)
+//    "navigation": {navigation_figures.hpp},      (navigation jobs only)
+//    "real": {real_figures.hpp}}                  (real-dataset jobs only: no frames)
 //
 // Poses row-major (the recording format's convention); numbers written so that they read back
 // to the same doubles. Parse errors name the file, the JSON field and the problem.
@@ -21,6 +22,7 @@
 #include "core/result.hpp"
 #include "eval/experiment.hpp"
 #include "eval/navigation_figures.hpp"
+#include "eval/real_figures.hpp"
 #include "eval/track_tally.hpp"
 
 namespace tofnav::eval {
@@ -35,6 +37,7 @@ struct JobResult {
   std::vector<FrameScore> frames;
   nlohmann::ordered_json report;
   std::optional<NavigationFigures> navigation;  ///< JobSpec::navigate jobs
+  std::optional<RealFigures> real;              ///< JobSpec::dataset jobs (no frames)
 };
 
 std::string job_result_json(const JobResult& result);

@@ -7,6 +7,7 @@
 #include "drf/marker_geometry_io.hpp"
 #include "eval/distance_correction.hpp"
 #include "eval/navigation_job.hpp"
+#include "eval/real_dataset.hpp"
 #include "eval/scene_changes.hpp"
 #include "eval/track_report.hpp"
 #include "pipeline/pipeline.hpp"
@@ -101,6 +102,13 @@ Result<std::unique_ptr<sensor::FrameSource>> job_frames(const JobSpec& spec) {
 Result<JobOutcome> run_job(const JobSpec& spec, const std::function<void(int, int)>& progress,
                            const std::filesystem::path& folder) {
   if (spec.navigate) return run_navigation_job(spec, folder, progress);
+  if (!spec.dataset.empty()) {
+    JobOutcome out;
+    out.real = measure_real_dataset(spec.dataset, spec.data_dir);
+    out.report = nlohmann::ordered_json::object();
+    if (progress) progress(1, 1);
+    return out;
+  }
   auto source = job_frames(spec);
   if (!source) return source.take_error();
   const sensor::SourceInfo& info = (*source)->info();

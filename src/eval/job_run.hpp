@@ -15,6 +15,7 @@
 #include "core/result.hpp"
 #include "eval/experiment.hpp"
 #include "eval/navigation_figures.hpp"
+#include "eval/real_figures.hpp"
 #include "eval/track_tally.hpp"
 #include "sim/simulator.hpp"
 
@@ -29,6 +30,7 @@ struct JobOutcome {
   }();
   nlohmann::ordered_json report;                ///< exactly what `tofnav track --report` writes
   std::optional<NavigationFigures> navigation;  ///< navigation jobs (navigation_job.hpp)
+  std::optional<RealFigures> real;              ///< real-dataset jobs (real_dataset.hpp)
 };
 
 /// The job's simulated source: its scene request, the scene changed as the spec says (view
@@ -44,7 +46,9 @@ Result<pipeline::Pipeline> job_pipeline(const sensor::SourceInfo& info,
                                         const std::vector<std::string>& tools);
 
 /// The job run; `progress(done, total)` after every frame, when given. A navigation job
-/// (JobSpec::navigate) keeps its journal in `folder` (navigation_job.hpp), which it needs.
+/// (JobSpec::navigate) keeps its journal in `folder` (navigation_job.hpp), which it needs. A
+/// real-dataset job (JobSpec::dataset) measures its dataset and has no frames; a dataset it
+/// cannot measure (folder missing) is kept in RealFigures::error, not returned as an error.
 Result<JobOutcome> run_job(const JobSpec& spec,
                            const std::function<void(int, int)>& progress = nullptr,
                            const std::filesystem::path& folder = {});

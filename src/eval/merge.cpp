@@ -20,9 +20,13 @@ Result<JobResult> job_result(const Plan& plan, const JobSpec& job, const fs::pat
                 ", not to this folder's plan " + plan.id);
   if (r->spec.id != job.id)
     return fail("job " + job.id + ": " + file.string() + ": is the result of job " + r->spec.id);
-  if (static_cast<int>(r->frames.size()) != job.frames)
+  const bool real = !job.dataset.empty();
+  if (real && (!r->real || r->real->dataset != job.dataset))
+    return fail("job " + job.id + ": " + file.string() + ": no figures of dataset " + job.dataset);
+  const int planned = real ? 0 : job.frames;  // a real-dataset job has no frames
+  if (static_cast<int>(r->frames.size()) != planned)
     return fail("job " + job.id + ": " + file.string() + ": " + std::to_string(r->frames.size()) +
-                " frames, the plan has " + std::to_string(job.frames));
+                " frames, the plan has " + std::to_string(planned));
   if (job.navigate && !r->navigation)
     return fail("job " + job.id + ": " + file.string() + ": no navigation figures");
   return r;
@@ -62,7 +66,7 @@ Result<ExperimentStats> experiment_stats(const std::string& name,
                                          const std::vector<JobResult>& results) {
   const Experiment* e = find_experiment(name);
   if (!e) return fail("plan: experiment '" + name + "' is not known to this tofnav");
-  ExperimentStats out{e->name, e->description, e->x_label, e->categorical, {}, std::nullopt};
+  ExperimentStats out{e->name, e->description, e->x_label, e->categorical, {}, std::nullopt, {}};
   std::vector<std::string> order;
   std::map<std::string, std::vector<const JobResult*>> by_setting;
   std::vector<const JobResult*> all;
@@ -75,6 +79,8 @@ Result<ExperimentStats> experiment_stats(const std::string& name,
   for (const std::string& setting : order)
     out.settings.push_back(setting_stats(by_setting[setting]));
   out.navigation = navigation_of(all);
+  for (const JobResult* r : all)
+    if (r->real) out.real.push_back(*r->real);
   return out;
 }
 

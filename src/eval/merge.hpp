@@ -13,6 +13,7 @@
 #include "core/stats.hpp"
 #include "eval/navigation_stats.hpp"
 #include "eval/plan_io.hpp"
+#include "eval/real_figures.hpp"
 
 namespace tofnav::eval {
 
@@ -32,6 +33,7 @@ struct ExperimentStats {
   bool categorical = false;
   std::vector<SettingStats> settings;         ///< in the plan's order
   std::optional<NavigationStats> navigation;  ///< every navigation job of the experiment
+  std::vector<RealFigures> real;  ///< the real-dataset jobs' figures, in the plan's order
 };
 
 /// The plan's experiments from its jobs' results in `dir`.

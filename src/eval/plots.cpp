@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "eval/number_text.hpp"
+#include "eval/real_tables.hpp"
 #include "nav/gnuplot.hpp"
 
 namespace tofnav::eval {
@@ -202,6 +203,7 @@ std::vector<std::string> plot_names(const ExperimentStats& e) {
 Status write_plots(const std::vector<ExperimentStats>& stats, const fs::path& out,
                    const PlotOptions& o) {
   for (const ExperimentStats& e : stats) {
+    if (is_real_experiment(e)) continue;  // a table of datasets: nothing to plot
     for (bool axis : {true, false}) {
       const auto script = [&](bool svg, const std::string& output) {
         return error_script(e, axis, svg, o, output);

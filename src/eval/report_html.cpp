@@ -1,6 +1,7 @@
 #include "eval/report_html.hpp"
 #include "core/html_text.hpp"
 #include "eval/navigation_tables.hpp"
+#include "eval/real_tables.hpp"
 
 #include <cstdio>
 #include <fstream>
@@ -77,7 +78,16 @@ std::string navigation_table(const ExperimentStats& e) {
   return t;
 }
 
+std::string real_section(const ExperimentStats& e) {
+  return "<h2 id=\"" + esc(e.name) + "\">" + esc(e.name) + "</h2>\n<p>" + esc(e.description) +
+         ": each figure as tofnav measures it today beside its published reference, with the "
+         "tolerance of the dataset's test (tables: <a href=\"" +
+         esc(e.name) + ".csv\">" + esc(e.name) + ".csv</a>, <a href=\"" + esc(e.name) + ".json\">" +
+         esc(e.name) + ".json</a>)</p>\n" + real_html(e);
+}
+
 std::string section(const ExperimentStats& e) {
+  if (is_real_experiment(e)) return real_section(e);
   std::string s = "<h2 id=\"" + esc(e.name) + "\">" + esc(e.name) + "</h2>\n<p>" +
                   esc(e.description) + " (tables: <a href=\"" + esc(e.name) + ".csv\">" +
                   esc(e.name) + ".csv</a>, <a href=\"" + esc(e.name) + ".json\">" + esc(e.name) +

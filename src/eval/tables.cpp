@@ -2,6 +2,7 @@
 #include "core/json_text.hpp"
 #include "eval/navigation_tables.hpp"
 #include "eval/number_text.hpp"
+#include "eval/real_tables.hpp"
 #include "sensor/file_util.hpp"
 
 #include <cstdio>
@@ -72,9 +73,11 @@ std::string stats_json_text(const ExperimentStats& e) {
 
 Status write_tables(const std::vector<ExperimentStats>& stats, const fs::path& out) {
   for (const ExperimentStats& e : stats) {
-    if (Status s = sensor::write_file_atomic(out / (e.name + ".csv"), stats_csv(e)); !s) return s;
-    if (Status s = sensor::write_file_atomic(out / (e.name + ".json"), stats_json_text(e)); !s)
-      return s;
+    const bool real = is_real_experiment(e);  // its table is per dataset and measure
+    const std::string csv = real ? real_csv(e) : stats_csv(e);
+    const std::string json = real ? real_json_text(e) : stats_json_text(e);
+    if (Status s = sensor::write_file_atomic(out / (e.name + ".csv"), csv); !s) return s;
+    if (Status s = sensor::write_file_atomic(out / (e.name + ".json"), json); !s) return s;
     if (!e.navigation) continue;
     const fs::path stem = out / (e.name + "-navigation");
     if (Status s = sensor::write_file_atomic(stem.string() + ".csv", navigation_csv(e)); !s)

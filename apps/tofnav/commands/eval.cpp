@@ -86,9 +86,26 @@ void run_one(const eval::Plan& plan, const eval::JobSpec& job, const fs::path& d
   fs::create_directories(folder, ec);
   if (ec) throw CommandError{folder.string() + ": cannot create: " + ec.message()};
   eval::JobOutcome outcome = take(eval::run_job(job, nullptr, folder));
-  const eval::JobResult result{plan.id, job, std::move(outcome.tally.scores),
-                               std::move(outcome.report), std::move(outcome.navigation)};
+  const eval::JobResult result{plan.id,
+                               job,
+                               std::move(outcome.tally.scores),
+                               std::move(outcome.report),
+                               std::move(outcome.navigation),
+                               std::move(outcome.real)};
   check(eval::write_job_result(result, folder / "result.json"));
+}
+
+/// Each real dataset's count of figures within their reference's tolerance, or its error.
+void log_real(const eval::ExperimentStats& e) {
+  for (const eval::RealFigures& f : e.real) {
+    int within = 0;
+    for (const eval::RealMeasure& m : f.measures) within += m.within();
+    if (f.error.empty())
+      spdlog::info("eval {} {}: {} of {} figures within the reference's tolerance", e.name,
+                   f.dataset, within, f.measures.size());
+    else
+      spdlog::warn("eval {} {}: not measured: {}", e.name, f.dataset, f.error);
+  }
 }
 
 void merge(const eval::Plan& plan, const fs::path& dir, const fs::path& out) {
@@ -100,10 +117,13 @@ void merge(const eval::Plan& plan, const fs::path& dir, const fs::path& out) {
   const eval::PlotOptions plots;
   check(eval::write_plots(stats, out, plots));
   check(eval::write_report(stats, plots.requirements, plan.id, out));
-  for (const eval::ExperimentStats& e : stats)
+  for (const eval::ExperimentStats& e : stats) {
+    log_real(e);
+    if (!e.real.empty()) continue;  // real datasets have no pose statistics
     for (const eval::SettingStats& s : e.settings)
       spdlog::info("eval {} {}: recognition {:.3f}, axis RMS {:.3f} deg, centre RMS {:.3f} mm",
                    e.name, s.setting, s.recognition_rate, s.axis_deg.rms, s.centre_mm.rms);
+  }
   spdlog::info("eval: wrote {}/report.html", out.string());
 }
 
@@ -152,7 +172,8 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o, bool required) {
       ->capture_default_str();
   cmd.add_option("--supersampling", o.options.supersampling, "n x n sub-samples per ToF pixel")
       ->capture_default_str();
-  cmd.add_option("--data-dir", o.options.data_dir, "shared/data folder (pelvis atlas)");
+  cmd.add_option("--data-dir", o.options.data_dir,
+                 "shared/data folder (pelvis atlas, real datasets)");
 }
 
 const bool registered = register_command(
