@@ -9,3 +9,7 @@ tofnav_add_test(eval_command_tests
   LABELS slow TIMEOUT 600)
 target_compile_definitions(eval_command_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:tofnav>")
 add_dependencies(eval_command_tests tofnav)
+# The `real` experiment on the shared real data (a few seconds) and its hostile inputs.
+tofnav_add_test(eval_real_tests
+  SOURCES real_test.cpp
+  DEPS tofnav::eval)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -197,6 +198,59 @@ TEST(EvalCommand, TheDistanceCorrectedDepthGivesTheSmallerCentreError) {
     EXPECT_LT(corrected, raw) << mm << "\n" << csv;
     EXPECT_EQ(csv_value(csv, mm + "-corrected", "recognition_rate"), 1.0) << csv;
   }
+}
+
+/// The lines of a CSV without their last column (the real table's seconds: measured).
+std::string without_last_column(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line)) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+// `real` end to end on the shared data: every figure within its reference's tolerance (the
+// `within` column), the report's table, and the plan's jobs run one by one then merged give the
+// single run's table (the seconds aside).
+TEST(EvalCommand, TheRealExperimentPutsEveryRealDatasetWithinItsReference) {
+  const fs::path single = test::scratch_dir("real-single"), plan = test::scratch_dir("real-plan");
+  const std::string data = " --data-dir " + test::data_dir().string();
+  run(kExe + " eval real" + data + " -o " + single.string());
+  const std::string csv = read(single / "real.csv");
+  std::istringstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line,
+            "dataset,measure,unit,measured,reference,difference,rule,tolerance,within,"
+            "source,path,error,seconds");
+  std::set<std::string> datasets;
+  int rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    datasets.insert(line.substr(0, line.find(',')));
+    EXPECT_NE(line.find(",true,"), std::string::npos) << line;
+  }
+  EXPECT_GE(rows, 20);
+  EXPECT_EQ(datasets,
+            (std::set<std::string>{"azure-kinect-charuco-calibration", "opencv-stereo-chessboard",
+                                   "pcl-milk-recognition", "uwa-scene-rs1"}));
+  EXPECT_NE(read(single / "report.html").find("<h2 id=\"real\">"), std::string::npos);
+  run(kExe + " eval plan real" + data + " -o " + plan.string());
+  std::istringstream jobs(read(plan / "jobs.txt"));
+  while (std::getline(jobs, line)) run(line);
+  run(kExe + " eval merge " + plan.string());
+  EXPECT_EQ(without_last_column(read(plan / "real.csv")), without_last_column(csv));
+}
+
+// Without the data the experiment still runs: each dataset's row names its missing folder.
+TEST(EvalCommand, TheRealExperimentWithoutItsDataNamesTheMissingFolders) {
+  const fs::path dir = test::scratch_dir("real-nodata");
+  const test::CommandRun r = test::run_command(
+      kExe + " eval real --data-dir " + (dir / "none").string() + " -o " + dir.string() + " 2>&1");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  const std::string missing =
+      (dir / "none" / "uwa-scene-rs1").string() + ": no such dataset folder";
+  EXPECT_NE(r.out.find(missing), std::string::npos) << r.out;
+  EXPECT_NE(read(dir / "real.csv").find(missing), std::string::npos);
 }
 
 TEST(EvalCommand, MergeOfABrokenJobFailsNamingTheJobAndItsFile) {

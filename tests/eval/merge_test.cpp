@@ -70,8 +70,8 @@ Fixture write_fixture(const std::string& name) {
       {lost, scored_frame(1, 20, 1), scored_frame(2, 0.5, 1)}};
   for (std::size_t i = 0; i < f.plan.jobs.size(); ++i) {
     fs::create_directories(f.dir / "jobs" / f.plan.jobs[i].id);
-    const JobResult r{f.plan.id, f.plan.jobs[i], frames[i], nlohmann::ordered_json::object(),
-                      std::nullopt};
+    const JobResult r{f.plan.id,    f.plan.jobs[i], frames[i], nlohmann::ordered_json::object(),
+                      std::nullopt, std::nullopt};
     EXPECT_TRUE(write_job_result(r, f.dir / "jobs" / f.plan.jobs[i].id / "result.json"));
   }
   return f;

@@ -98,7 +98,8 @@ TEST(EvalNavigation, AMergeRefusesANavigationJobsResultWithoutItsFigures) {
   const Plan plan = make_plan({"phantom"}, {j});
   const std::filesystem::path file = dir / "jobs" / j.id / "result.json";
   std::filesystem::create_directories(file.parent_path());
-  const JobResult r{plan.id, j, {FrameScore{}}, nlohmann::ordered_json::object(), std::nullopt};
+  const JobResult r{plan.id,      j,           {FrameScore{}}, nlohmann::ordered_json::object(),
+                    std::nullopt, std::nullopt};
   ASSERT_TRUE(write_job_result(r, file));
   auto merged = merge_results(plan, dir);
   ASSERT_FALSE(merged);

@@ -40,7 +40,7 @@ TEST(EvalPlan, AllIsTheWholeSuiteAndAnUnknownNameIsRefusedNamingTheKnownOnes) {
   std::set<std::string> experiments;
   for (const JobSpec& j : *all) experiments.insert(j.experiment);
   EXPECT_EQ(experiments, (std::set<std::string>{"distance", "occlusion", "orientation", "motion",
-                                                "sensor", "calibration", "phantom"}))
+                                                "sensor", "calibration", "phantom", "real"}))
       << "artefacts renders every ToF artefact: too slow for the default suite, run by name";
   auto bad = plan_jobs({"distanse"}, {});
   ASSERT_FALSE(bad);
