@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "drf/landmark_pivots.hpp"
 #include "geometry/best_fit.hpp"
 #include "geometry/rotation.hpp"
 #include "io/plus_sequence.hpp"
@@ -21,56 +22,6 @@ Eigen::Matrix4d row_major(std::initializer_list<double> v) {
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 4; ++c) m(r, c) = *it++;
   return m;
-}
-
-struct StillGroup {
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  int frames = 0;
-  int first = 0, last = 0;
-  double pivot_deg = 0.0;  ///< largest stylus rotation within the group (relative to the reference)
-};
-
-// Frames whose tip stays within `radius` of the tips of its +-`half` neighbours are still; runs
-// of still frames whose tips stay within `join` of the run's mean form one group.
-std::vector<StillGroup> still_groups(const std::vector<Eigen::Vector3d>& tips,
-                                     const std::vector<Eigen::Matrix3d>& stylus_in_reference,
-                                     int half, double radius, double join, int min_frames) {
-  const int n = static_cast<int>(tips.size());
-  std::vector<bool> still(static_cast<std::size_t>(n), false);
-  for (int i = half; i + half < n; ++i) {
-    bool s = true;
-    for (int k = i - half; k <= i + half && s; ++k)
-      s = (tips[static_cast<std::size_t>(k)] - tips[static_cast<std::size_t>(i)]).norm() <= radius;
-    still[static_cast<std::size_t>(i)] = s;
-  }
-  std::vector<StillGroup> groups;
-  StillGroup cur;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  auto close = [&] {
-    if (cur.frames >= min_frames) {
-      cur.mean = sum / cur.frames;
-      for (int i = cur.first; i <= cur.last; ++i)
-        cur.pivot_deg = std::max(
-            cur.pivot_deg,
-            geometry::rotation_angle(stylus_in_reference[static_cast<std::size_t>(cur.first)],
-                                     stylus_in_reference[static_cast<std::size_t>(i)]) *
-                180.0 / M_PI);
-      groups.push_back(cur);
-    }
-    cur = StillGroup{};
-    sum.setZero();
-  };
-  for (int i = 0; i < n; ++i) {
-    if (!still[static_cast<std::size_t>(i)]) continue;
-    const Eigen::Vector3d& p = tips[static_cast<std::size_t>(i)];
-    if (cur.frames > 0 && (p - sum / cur.frames).norm() > join) close();
-    if (cur.frames == 0) cur.first = i;
-    cur.last = i;
-    sum += p;
-    ++cur.frames;
-  }
-  close();
-  return groups;
 }
 
 TEST(PlusLandmarkRegistration, HornAgreesWithThePlusBaseline) {
@@ -104,12 +55,10 @@ TEST(PlusLandmarkRegistration, HornAgreesWithThePlusBaseline) {
   }
   // A landmark is digitised by pivoting the stylus on it: the tip stays still while the stylus
   // turns. A stylus merely lying still (start and end of the recording) does not turn.
-  std::vector<StillGroup> groups;
-  for (const auto& g : still_groups(tips, stylus_rotation, 3, 1.0, 3.0, 15)) {
+  for (const auto& g : drf::still_groups(tips, stylus_rotation))
     std::cout << "still group: frames " << g.first << "-" << g.last << " (" << g.frames << ") tip "
               << g.mean.transpose() << ", stylus turned " << g.pivot_deg << " deg\n";
-    if (g.pivot_deg >= 5.0) groups.push_back(g);
-  }
+  const std::vector<drf::StillGroup> groups = drf::pivot_groups(tips, stylus_rotation);
   ASSERT_EQ(groups.size(), landmarks.size());
 
   std::vector<Eigen::Vector3d> measured;

@@ -230,9 +230,9 @@ TEST(EvalCommand, TheRealExperimentPutsEveryRealDatasetWithinItsReference) {
     EXPECT_NE(line.find(",true,"), std::string::npos) << line;
   }
   EXPECT_GE(rows, 20);
-  EXPECT_EQ(datasets,
-            (std::set<std::string>{"azure-kinect-charuco-calibration", "opencv-stereo-chessboard",
-                                   "pcl-milk-recognition", "uwa-scene-rs1"}));
+  EXPECT_EQ(datasets, (std::set<std::string>{"azure-kinect-charuco-calibration",
+                                             "opencv-stereo-chessboard", "pcl-milk-recognition",
+                                             "pluslib-tracker-recordings", "uwa-scene-rs1"}));
   EXPECT_NE(read(single / "report.html").find("<h2 id=\"real\">"), std::string::npos);
   run(kExe + " eval plan real" + data + " -o " + plan.string());
   std::istringstream jobs(read(plan / "jobs.txt"));

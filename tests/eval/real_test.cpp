@@ -1,6 +1,7 @@
 // The `real` experiment (eval/real_dataset.hpp): every real dataset's job run on the shared
 // data, its figures checked against the published references written out here from the files
-// (left_intrinsics.yml, intrinsics.yml, calib.yml, the PROVENANCE.md criteria) with the
+// (left_intrinsics.yml, intrinsics.yml, calib.yml, PLUS's results.xml, the PROVENANCE.md
+// criteria) with the
 // tolerances of the datasets' own tests; and hostile inputs: a missing data folder (kept as each
 // job's error, merged into the table), a damaged or foreign result.json (refused by the merge,
 // naming the file).
@@ -72,6 +73,12 @@ void check_figures(const RealFigures& f) {
     EXPECT_LT(rel(m.at("colour_cx").measured, 2053.0513940692376), 0.01);
     EXPECT_LT(rel(m.at("colour_cy").measured, 1556.1975992628666), 0.01);
     EXPECT_LT(m.at("colour_reprojection_rms").measured, 2.0);
+  } else if (f.dataset == "pluslib-tracker-recordings") {
+    // PhantomRegistrationLandmarkDetection.results.xml: Error 0.198046; the test's bounds.
+    EXPECT_DOUBLE_EQ(m.at("registration_fre").reference, 0.198046);
+    EXPECT_LT(m.at("registration_fre").measured, 0.5);
+    EXPECT_LE(m.at("translation_difference").measured, 0.5);
+    EXPECT_LE(m.at("largest_landmark_difference").measured, 0.5);
   } else {
     ADD_FAILURE() << "a dataset this test does not check: " << f.dataset;
   }
@@ -79,7 +86,7 @@ void check_figures(const RealFigures& f) {
 
 TEST(EvalReal, EveryDatasetsFiguresAgreeWithItsPublishedReference) {
   const std::vector<JobSpec> jobs = real_jobs(test::data_dir());
-  ASSERT_EQ(jobs.size(), 4u);
+  ASSERT_EQ(jobs.size(), 5u);
   for (const JobSpec& job : jobs) {
     EXPECT_EQ(job.id, "real-" + job.dataset + "-s1");
     auto out = run_job(job);
@@ -88,7 +95,7 @@ TEST(EvalReal, EveryDatasetsFiguresAgreeWithItsPublishedReference) {
     const RealFigures& f = *out->real;
     ASSERT_EQ(f.error, "") << job.id;
     EXPECT_EQ(f.path, (test::data_dir() / job.dataset).string());
-    EXPECT_GE(f.measures.size(), 4u) << job.id;
+    EXPECT_GE(f.measures.size(), 3u) << job.id;
     check_figures(f);
   }
 }
@@ -114,7 +121,7 @@ TEST(EvalReal, AMissingDataFolderIsEachJobsErrorNamingThePathAndStillMerges) {
   ASSERT_TRUE(stats.ok()) << stats.error();
   ASSERT_EQ(stats->size(), 1u);
   const ExperimentStats& e = stats->front();
-  ASSERT_EQ(e.real.size(), 4u);
+  ASSERT_EQ(e.real.size(), 5u);
   for (const RealFigures& f : e.real) {
     EXPECT_TRUE(f.measures.empty());
     EXPECT_NE(f.error.find((nowhere / f.dataset).string() + ": no such dataset folder"),

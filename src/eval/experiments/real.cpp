@@ -23,7 +23,7 @@ std::vector<JobSpec> real_settings(const ExperimentOptions& o) {
 const bool registered = register_experiment(
     {"real",
      "real datasets of shared/data against their published references (milk, UWA rs1, OpenCV "
-     "stereo, Azure Kinect ChArUco)",
+     "stereo, Azure Kinect ChArUco, PLUS landmark recording)",
      "dataset", true, real_settings, true, false});
 
 }  // namespace
