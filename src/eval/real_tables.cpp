@@ -79,8 +79,8 @@ std::string real_html(const ExperimentStats& e) {
     for (const RealMeasure& m : f.measures)
       t += "<tr>" + name + "<td>" + html_escape(m.measure) + " (" + html_escape(m.unit) +
            ")</td><td>" + fmt(m.measured) + "</td><td>" + fmt(m.reference) + "</td><td>" +
-           fmt(m.difference()) + "</td><td>" + rule_text(m) + "</td><td>" +
-           (m.within() ? "yes" : "<b style=\"color:#b00\">no</b>") +
+           fmt(m.difference()) + "</td><td style=\"white-space:nowrap\">" + rule_text(m) +
+           "</td><td>" + (m.within() ? "yes" : "<b style=\"color:#b00\">no</b>") +
            "</td><td style=\"text-align:left\">" + html_escape(m.source) + "</td><td>" +
            html_escape(number_text(f.seconds)) + "</td></tr>\n";
   }
