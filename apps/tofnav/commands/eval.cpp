@@ -156,10 +156,9 @@ int run_merge(const MergeOptions& o) {
 /// `required` false on `tofnav eval` itself: a required positional there would take the
 /// subcommands' names (CLI11 fills required positionals first); run_all checks instead.
 void add_plan_options(CLI::App& cmd, PlanOptions& o, bool required) {
-  CLI::Option* e =
-      cmd.add_option("EXPERIMENT", o.experiments,
-                     "distance, occlusion, orientation, motion, sensor, calibration, phantom; a "
-                     "comma list; or all");
+  std::string names;
+  for (const std::string& name : eval::experiment_names()) names += name + ", ";
+  CLI::Option* e = cmd.add_option("EXPERIMENT", o.experiments, names + "a comma list, or all");
   CLI::Option* out = cmd.add_option("-o,--out", o.out, "Output folder");
   if (required) e->required(), out->required();
   cmd.add_option("--seeds", o.options.seeds, "Runs per setting (seeds 1..N)")
