@@ -11,5 +11,5 @@ target_compile_definitions(eval_command_tests PRIVATE TOFNAV_EXE="$<TARGET_FILE:
 add_dependencies(eval_command_tests tofnav)
 # The `real` experiment on the shared real data (a few seconds) and its hostile inputs.
 tofnav_add_test(eval_real_tests
-  SOURCES real_test.cpp
+  SOURCES real_test.cpp real_readers_test.cpp
   DEPS tofnav::eval)
