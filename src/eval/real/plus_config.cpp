@@ -1,6 +1,7 @@
 #include "eval/real/plus_config.hpp"
 
-#include <fstream>
+#include "core/json_fields.hpp"
+
 #include <optional>
 #include <sstream>
 
@@ -8,11 +9,7 @@ namespace tofnav::eval {
 namespace {
 
 Result<std::string> read_text(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return fail(file.string() + ": cannot open");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return json::read_text(file, "PLUS file");
 }
 
 /// The value of attribute `name` at or after `from` in `text`, or nothing.
