@@ -137,8 +137,8 @@ TEST(PoseAcceptance, LabPmd224Corrected) {
     const EvaluationReport raw = test::run_scene(request);
     test::print_report(name, raw);
     if (raw.verified == 0 || corrected.verified == 0) {
-      ADD_FAILURE() << name << ": verified poses without correction " << raw.verified
-                    << ", with " << corrected.verified << " of " << raw.frames
+      ADD_FAILURE() << name << ": verified poses without correction " << raw.verified << ", with "
+                    << corrected.verified << " of " << raw.frames
                     << ": the axis errors cannot be compared (issue 7)";
     } else {
       EXPECT_LT(corrected.axis_error_deg.rms, raw.axis_error_deg.rms)
