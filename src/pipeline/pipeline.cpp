@@ -304,17 +304,18 @@ bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::Organi
   bool weak_acquisition = false;
   if (r.instrument.status == TrackStatus::tracking) {
     const double dt = frame.t_ms - previous_t_ms_;
-    r.instrument_confirmed =
+    const bool agrees_with_previous =
         config_.acquisition.confirm_step_deg <= 0 ||
         (previous_axis_ && dt > 0 && dt <= config_.acquisition.confirm_max_gap_ms &&
          degrees_from(*previous_axis_) <= config_.acquisition.confirm_step_deg +
                                               config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
-    r.instrument_confirmed = r.instrument_confirmed &&
-                             r.instrument.verification.support_share >=
-                                 config_.acquisition.min_shown_support_share;
+    // Too little of it seen: tracked on, not shown.
+    r.instrument_confirmed =
+        agrees_with_previous &&
+        r.instrument.verification.support_share >= config_.acquisition.min_shown_support_share;
     // (A pose the tracker confirmed over frames itself is not weak: the frames before
     // agreed with it, pose::TrackerParams::noisy.confirm.frames.)
-    weak_acquisition = !r.instrument_confirmed && !r.instrument.confirmed &&
+    weak_acquisition = !agrees_with_previous && !r.instrument.confirmed &&
                        r.instrument.score < config_.acquisition.acquire_min_score;
     if (weak_acquisition) {
       // Not yet confirmed, and weak: not taken, not tracked on from, and it confirms
