@@ -68,13 +68,15 @@ std::vector<std::string> default_suite() {
 
 Result<std::vector<JobSpec>> plan_jobs(const std::vector<std::string>& names,
                                        const ExperimentOptions& options) {
-  if (options.seeds < 1) return fail("--seeds must be at least 1");
+  if (options.seeds && *options.seeds < 1) return fail("--seeds must be at least 1");
   if (options.frames < 1) return fail("--frames must be at least 1");
   if (options.supersampling < 1 || options.supersampling > 16)
     return fail("--supersampling must be 1..16");
   if (auto a = sim::parse_artefacts(options.artefacts); !a)
     return fail("--artefacts: " + a.error());
   if (auto p = sim::preset(options.preset); !p) return fail("--preset: " + p.error());
+  if (options.landmarks != "pointer" && options.landmarks != "plan")
+    return fail("--landmarks: '" + options.landmarks + "' is neither pointer nor plan");
   std::vector<std::string> chosen = names;
   if (std::find(names.begin(), names.end(), "all") != names.end()) chosen = default_suite();
   std::vector<JobSpec> jobs;
@@ -87,7 +89,8 @@ Result<std::vector<JobSpec>> plan_jobs(const std::vector<std::string>& names,
       return fail("no experiment '" + name + "' (known: " + known + ", all)");
     }
     for (const JobSpec& setting : e->settings(options)) {
-      for (int seed = 1; seed <= (e->seeded ? options.seeds : 1); ++seed) {
+      const int seeds = e->seeded ? options.seeds.value_or(e->default_seeds) : 1;
+      for (int seed = 1; seed <= seeds; ++seed) {
         JobSpec j = setting;
         j.seed = static_cast<std::uint64_t>(seed);
         j.id = e->name + "-" + j.setting + "-s" + std::to_string(seed);

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,12 +20,16 @@ namespace tofnav::eval {
 
 /// The options every experiment takes (`tofnav eval EXPERIMENT [options]`).
 struct ExperimentOptions {
-  int seeds = 2;                      ///< runs per setting, seeds 1..seeds
+  /// Runs per setting, seeds 1..seeds; unset: each experiment's Experiment::default_seeds.
+  std::optional<int> seeds;
   int frames = 30;                    ///< frames per job (the lab scene: 3 blocks of 10 poses)
   std::string preset = "azure-nfov";  ///< sensor preset (the `sensor` experiment sweeps its own)
   std::string artefacts = "none";     ///< ToF artefacts (sim::parse_artefacts)
   int supersampling = 3;              ///< n x n sub-samples per ToF pixel
   std::filesystem::path data_dir;     ///< shared/data (pelvis atlas); empty = the simulator's
+  /// How navigation jobs (`phantom`) register the pelvis: "pointer" (digitised in the thr
+  /// workflow) or "plan" (the scene's exact landmarks).
+  std::string landmarks = "pointer";
 };
 
 /// One job: one simulated recording, tracked, scored. Its folder is DIR/jobs/<id>/.
@@ -55,9 +60,12 @@ struct JobSpec {
   double turn_deg_s = 0;
   /// The pelvis atlas subject (atlas ID) of scenes with a pelvis (sim::SceneRequest).
   int atlas_subject = 2;
-  /// Also run `tofnav navigate`'s workflow on the frames (pipeline::NavigationRun, the scene's
-  /// landmarks registered as a plan, journal in the job's folder): the cup angles' errors.
+  /// Also run `tofnav navigate`'s workflow on the frames (pipeline::NavigationRun, journal in
+  /// the job's folder): the cup angles' errors.
   bool navigate = false;
+  /// A navigation job's registration: "plan" (the scene's landmarks registered as a plan, as
+  /// `navigate --plan`) or "pointer" (digitised with the pointer in the scene's workflow).
+  std::string landmarks = "plan";
   /// The real dataset of shared/data (folder name) this job measures instead of simulating
   /// (the `real` experiment, real_dataset.hpp); empty = a simulated job.
   std::string dataset;
@@ -74,6 +82,8 @@ struct Experiment {
   bool in_default_suite = true;
   /// One job per setting and seed; false: deterministic settings, one job each (seed 1).
   bool seeded = true;
+  /// Seeds per setting when --seeds is not given (phantom: 1, its jobs are the whole workflow).
+  int default_seeds = 2;
 };
 
 bool register_experiment(Experiment experiment);

@@ -87,6 +87,7 @@ nlohmann::ordered_json job_spec_json(const JobSpec& s) {
                               {"atlas_subject", s.atlas_subject},
                               {"navigate", s.navigate}};
   if (!s.dataset.empty()) j["dataset"] = s.dataset;  // simulated jobs' specs as before
+  if (s.navigate) j["landmarks"] = s.landmarks;
   return j;
 }
 
@@ -116,6 +117,11 @@ Result<JobSpec> parse_job_spec(const nlohmann::json& j, const std::string& where
   if (j.contains("dataset")) {  // absent in plans and results before the `real` experiment
     TOFNAV_TAKE(s.dataset, jf::text(j, "dataset", where));
   }
+  if (j.contains("landmarks")) {  // absent in plans before the pointer's phantom study
+    TOFNAV_TAKE(s.landmarks, jf::text(j, "landmarks", where));
+  }
+  if (s.landmarks != "plan" && s.landmarks != "pointer")
+    return fail(where + ".landmarks: '" + s.landmarks + "' is neither plan nor pointer");
   if (s.dataset.find_first_of("/\\") != std::string::npos || s.dataset.starts_with("."))
     return fail(where + ".dataset: '" + s.dataset + "' is not a folder name");
   if (subject < 1 || subject > 999) return fail(where + ".atlas_subject: outside 1..999");

@@ -50,11 +50,52 @@ Status read_counts(const nlohmann::json& j, const std::string& where, Navigation
   return ok_status();
 }
 
+/// A non-negative distance (mm) below 1e6, or an error naming it.
+Result<double> distance_mm(const nlohmann::json& j, const std::string& key,
+                           const std::string& where) {
+  auto d = jf::number(j, key, where);
+  if (!d) return d.take_error();
+  if (*d < 0 || *d > 1e6) return fail(where + "." + key + ": outside 0..1e6 mm");
+  return *d;
+}
+
+/// "landmarks" (absent: plan) and "registration_error_mm" (pointer jobs; optional).
+Status read_registration(const nlohmann::json& j, const std::string& where, NavigationFigures& f) {
+  if (j.contains("landmarks")) {
+    auto l = jf::text(j, "landmarks", where);
+    if (!l) return l.take_error();
+    if (*l != "plan" && *l != "pointer")
+      return fail(where + ".landmarks: '" + *l + "' is neither plan nor pointer");
+    f.landmarks = *l;
+  }
+  if (!j.contains("registration_error_mm")) return ok_status();
+  auto r = jf::member(j, "registration_error_mm", where);
+  if (!r) return r.take_error();
+  const std::string w = where + ".registration_error_mm";
+  auto rms = distance_mm(**r, "landmarks_rms", w);
+  if (!rms) return rms.take_error();
+  auto max = distance_mm(**r, "landmarks_max", w);
+  if (!max) return max.take_error();
+  f.landmark_rms_mm = *rms, f.landmark_max_mm = *max;
+  if ((*r)->contains("tip") && !(**r)["tip"].is_null()) {
+    auto tip = distance_mm(**r, "tip", w);
+    if (!tip) return tip.take_error();
+    f.tip_error_mm = *tip;
+  }
+  return ok_status();
+}
+
 }  // namespace
 
 ordered_json navigation_json(const NavigationFigures& f) {
   ordered_json j;
   j["target"] = angles(f.target_inclination_deg, f.target_anteversion_deg);
+  if (f.landmarks != "plan") j["landmarks"] = f.landmarks;
+  if (f.landmark_rms_mm && f.landmark_max_mm)
+    j["registration_error_mm"] = {
+        {"landmarks_rms", *f.landmark_rms_mm},
+        {"landmarks_max", *f.landmark_max_mm},
+        {"tip", f.tip_error_mm ? ordered_json(*f.tip_error_mm) : ordered_json()}};
   if (!f.finished()) {
     j["error"] = f.error;
     return j;
@@ -80,6 +121,7 @@ Result<NavigationFigures> parse_navigation(const nlohmann::json& j, const std::s
           read_angles(j, "target", where, f.target_inclination_deg, f.target_anteversion_deg);
       !s)
     return s.take_error();
+  if (Status s = read_registration(j, where, f); !s) return s.take_error();
   if (j.contains("error")) {
     auto e = jf::text(j, "error", where);
     if (!e) return e.take_error();

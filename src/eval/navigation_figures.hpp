@@ -2,9 +2,11 @@
 // What a navigation job (JobSpec::navigate) measured: `tofnav navigate`'s final record and
 // navigation-phase errors against the simulator's truth, under the same JSON names as the
 // summary line of `tofnav navigate --json` ("final", "final_truth", "final_error_deg",
-// "navigation_error_deg", ...), radiographic angles only. In a job's result.json as
+// "navigation_error_deg", ...), radiographic angles only; a pointer job (JobSpec::landmarks)
+// also its registration's errors ("registration_error_mm"). In a job's result.json as
 // "navigation".
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +26,11 @@ struct NavigationFigures {
   double rms_inclination_deg = 0, rms_anteversion_deg = 0;
   double max_inclination_deg = 0, max_anteversion_deg = 0;
   int navigation_frames = 0, current_frames = 0, false_current_frames = 0;
+  std::string landmarks = "plan";  ///< how the pelvis was registered: plan or pointer
+  /// Pointer jobs with a registration: the digitised landmarks' distances from the scene's
+  /// truth (DRF frame; RMS and max over the four), and the pivot-calibrated tip's distance from
+  /// the pointer's true tip (mm).
+  std::optional<double> landmark_rms_mm, landmark_max_mm, tip_error_mm;
 
   bool finished() const { return error.empty(); }
   double inclination_error_deg() const { return final_inclination_deg - true_inclination_deg; }

@@ -1,9 +1,14 @@
 #include "eval/navigation_job.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
 #include <nlohmann/json.hpp>
 
 #include "core/json_text.hpp"
 #include "eval/track_report.hpp"
+#include "nav/pelvic_frame.hpp"
 #include "nav/plan_io.hpp"
 #include "pipeline/navigation_run.hpp"
 #include "sensor/file_util.hpp"
@@ -31,8 +36,40 @@ Result<pipeline::NavigationRunOptions> run_options(const JobSpec& spec, const js
   auto plan = nav::parse_plan(plan_text, "job " + spec.id + " plan");
   if (!plan) return plan.take_error();
   if (plan->target) run.setup.navigation.target = *plan->target;
-  run.plan = *plan;
+  if (spec.landmarks == "plan") run.plan = *plan;  // else the pointer digitises them
   return run;
+}
+
+/// A pointer job's registration against the truth: the digitised landmarks' distances from
+/// the scene's (metadata landmarks_drf_mm, DRF frame) and the calibrated tip's from `tip`.
+void registration_errors(const pipeline::NavigationRun& run, const json& meta,
+                         const std::optional<Eigen::Vector3d>& tip, NavigationFigures& f) {
+  const nav::Workflow& workflow = run.session().workflow();
+  if (const auto& check = workflow.tool_check(); check && check->pivot && tip)
+    f.tip_error_mm = (check->pivot->tip_in_marker - *tip).norm();
+  const auto& reg = workflow.registration();
+  if (!reg || !meta.contains("landmarks_drf_mm")) return;
+  double sum_sq = 0, max = 0;
+  int n = 0;
+  for (const auto& [name, v] : meta["landmarks_drf_mm"].items()) {
+    const auto landmark = nav::landmark_from_name(name);
+    const auto measured = landmark ? reg->landmarks.get(*landmark) : std::nullopt;
+    if (!measured || !v.is_array() || v.size() != 3) continue;
+    const Eigen::Vector3d truth(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
+    const double d = (*measured - truth).norm();
+    sum_sq += d * d, max = std::max(max, d), ++n;
+  }
+  if (n == 0) return;
+  f.landmark_rms_mm = std::sqrt(sum_sq / n);
+  f.landmark_max_mm = max;
+}
+
+/// The true tip of the tool named `name` among `tools`, if it has one.
+std::optional<Eigen::Vector3d> true_tip(const std::vector<drf::MarkerGeometry>& tools,
+                                        const std::string& name) {
+  for (const drf::MarkerGeometry& g : tools)
+    if (g.name == name) return g.tip;
+  return std::nullopt;
 }
 
 NavigationFigures figures(const Result<pipeline::NavigationSummary>& summary,
@@ -91,8 +128,9 @@ Result<JobOutcome> run_navigation_job(const JobSpec& spec, const fs::path& folde
   fs::remove_all(dir, ec);
   fs::create_directories(dir, ec);
   if (ec) return fail(dir.string() + ": cannot create: " + ec.message());
-  if (Status s = sensor::write_file_atomic(dir / "plan.json", *plan_text); !s)
-    return s.take_error();
+  if (spec.landmarks == "plan")
+    if (Status s = sensor::write_file_atomic(dir / "plan.json", *plan_text); !s)
+      return s.take_error();
   sensor::FrameSource& source = **simulated;
   auto options = run_options(spec, meta, *plan_text, source.info(), dir);
   if (!options) return options.take_error();
@@ -118,7 +156,15 @@ Result<JobOutcome> run_navigation_job(const JobSpec& spec, const fs::path& folde
     if (run->error()) return fail("job " + spec.id + ": journal: " + *run->error());
     if (progress) progress(out.tally.frames, spec.frames);
   }
+  NavigationFigures registration;
+  registration.landmarks = spec.landmarks;
+  if (spec.landmarks == "pointer")
+    registration_errors(*run, meta, true_tip(pipe->config().tools, options->pointer), registration);
   out.navigation = figures(run->finish(), options->setup.navigation.target);
+  out.navigation->landmarks = registration.landmarks;
+  out.navigation->landmark_rms_mm = registration.landmark_rms_mm;
+  out.navigation->landmark_max_mm = registration.landmark_max_mm;
+  out.navigation->tip_error_mm = registration.tip_error_mm;
   if (!out.navigation->finished() && !undone.empty())
     out.navigation->error += " (registration undone at " + undone + ")";
   out.report = track_report_json(out.tally.evaluation.report(), out.tally, pipe->config().tools,

@@ -1,11 +1,14 @@
 #pragma once
 // A navigation job (JobSpec::navigate; the `phantom` experiment): its simulated frames through
-// the pipeline as `tofnav navigate DIR --plan PLAN` runs them (the built-in pelvic-drf and
-// pointer, pelvic-drf the reference, the built-in impactor model, default parameters), into
-// pipeline::NavigationRun with the scene's own landmarks (DRF coordinates) registered as the
-// plan; its journal and report in FOLDER/navigation/. The final record and navigation-phase
-// errors against the simulator's truth are navigate's summary; each frame is also scored as
-// `tofnav track --report` scores it.
+// the pipeline as `tofnav navigate` runs them (the built-in pelvic-drf and pointer, pelvic-drf
+// the reference, the built-in impactor model, default parameters), into
+// pipeline::NavigationRun; its journal and report in FOLDER/navigation/. JobSpec::landmarks
+// "plan": the scene's own landmarks (DRF coordinates) registered as the plan, as `navigate DIR
+// --plan PLAN` (FOLDER/navigation/plan.json); "pointer": digitised by the scene's pointer, as
+// `navigate DIR --side S --target-inclination I --target-anteversion A`, and the registration
+// scored against the scene's landmarks. The final record and navigation-phase errors against
+// the simulator's truth are navigate's summary; each frame is also scored as `tofnav track
+// --report` scores it.
 
 #include <filesystem>
 #include <functional>

@@ -6,6 +6,30 @@
 #include "nav/cup_angles.hpp"
 
 namespace tofnav::eval {
+namespace {
+
+/// The pointer jobs' registration errors pooled into `s` (finished or not: the registration
+/// is made before the navigation).
+void pool_registration(const std::vector<std::pair<std::string, const NavigationFigures*>>& jobs,
+                       NavigationStats& s) {
+  double landmark_sq = 0, landmark_max = 0, tip_sq = 0;
+  int landmark_jobs = 0, tip_jobs = 0;
+  for (const auto& job : jobs) {
+    const NavigationFigures& f = *job.second;
+    if (f.landmark_rms_mm && f.landmark_max_mm) {
+      landmark_sq += *f.landmark_rms_mm * *f.landmark_rms_mm, ++landmark_jobs;
+      landmark_max = std::max(landmark_max, *f.landmark_max_mm);
+    }
+    if (f.tip_error_mm) tip_sq += *f.tip_error_mm * *f.tip_error_mm, ++tip_jobs;
+  }
+  if (landmark_jobs > 0) {
+    s.landmark_rms_mm = std::sqrt(landmark_sq / landmark_jobs);
+    s.landmark_max_mm = landmark_max;
+  }
+  if (tip_jobs > 0) s.tip_rms_mm = std::sqrt(tip_sq / tip_jobs);
+}
+
+}  // namespace
 
 NavigationStats navigation_stats(
     const std::vector<std::pair<std::string, const NavigationFigures*>>& jobs) {
@@ -45,6 +69,7 @@ NavigationStats navigation_stats(
     s.rms_anteversion_deg = std::sqrt(sq_anteversion / s.finished);
   }
   if (s.jobs > 0) s.lewinnek_share = double(in_zone) / s.jobs;
+  pool_registration(jobs, s);
   return s;
 }
 

@@ -5,6 +5,7 @@
 // Lewinnek zone (RI 40 +- 10, RA 15 +- 10 deg) when the surgeon turns the cup until the display
 // reads the plan: the cup then truly sits at plan - error.
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +26,10 @@ struct NavigationStats {
   /// Finished jobs whose cup, aligned by the display to the plan, is inside the Lewinnek zone,
   /// over all jobs (an unfinished job counts as outside).
   double lewinnek_share = 0;
+  /// Pointer jobs: the landmarks' distance from the truth, sqrt(mean over the jobs of their
+  /// RMS^2) and the largest; the calibrated tip's RMS distance from the true tip (mm). Empty
+  /// when no job digitised.
+  std::optional<double> landmark_rms_mm, landmark_max_mm, tip_rms_mm;
   std::vector<std::string> unfinished;  ///< "JOB: why it made no final record"
 };
 

@@ -17,6 +17,15 @@ nlohmann::ordered_json error_object(const ErrorStats& s, double max_abs) {
           {"max_abs", rounded_number(max_abs)}};
 }
 
+/// The CSV cell of an optional figure: empty when absent.
+std::string optional_text(const std::optional<double>& v) {
+  return v ? number_text(*v) : "";
+}
+
+nlohmann::ordered_json optional_number(const std::optional<double>& v) {
+  return v ? nlohmann::ordered_json(rounded_number(*v)) : nlohmann::ordered_json();
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, const NavigationStats*>> navigation_rows(
@@ -37,7 +46,8 @@ std::string navigation_csv(const ExperimentStats& e) {
       "final_anteversion_max_abs_deg,"
       "navigation_inclination_rms_deg,navigation_inclination_max_deg,"
       "navigation_anteversion_rms_deg,navigation_anteversion_max_deg,"
-      "false_current_frames,lewinnek_share\n";
+      "false_current_frames,lewinnek_share,"
+      "landmark_error_rms_mm,landmark_error_max_mm,tip_error_rms_mm\n";
   for (const auto& [setting, n] : navigation_rows(e)) {
     const ErrorStats& i = n->inclination_deg;
     const ErrorStats& a = n->anteversion_deg;
@@ -48,7 +58,9 @@ std::string navigation_csv(const ExperimentStats& e) {
             number_text(n->max_abs_anteversion_deg) + "," + number_text(n->rms_inclination_deg) +
             "," + number_text(n->max_inclination_deg) + "," + number_text(n->rms_anteversion_deg) +
             "," + number_text(n->max_anteversion_deg) + "," +
-            std::to_string(n->false_current_frames) + "," + number_text(n->lewinnek_share) + "\n";
+            std::to_string(n->false_current_frames) + "," + number_text(n->lewinnek_share) + "," +
+            optional_text(n->landmark_rms_mm) + "," + optional_text(n->landmark_max_mm) + "," +
+            optional_text(n->tip_rms_mm) + "\n";
   }
   return text;
 }
@@ -72,7 +84,11 @@ std::string navigation_json_text(const ExperimentStats& e) {
                        {{"rms", rounded_number(n->rms_anteversion_deg)},
                         {"max", rounded_number(n->max_anteversion_deg)}}}}},
                     {"false_current_frames", n->false_current_frames},
-                    {"lewinnek_share", rounded_number(n->lewinnek_share)}});
+                    {"lewinnek_share", rounded_number(n->lewinnek_share)},
+                    {"registration_error_mm",
+                     {{"landmarks_rms", optional_number(n->landmark_rms_mm)},
+                      {"landmarks_max", optional_number(n->landmark_max_mm)},
+                      {"tip_rms", optional_number(n->tip_rms_mm)}}}});
   }
   const nlohmann::ordered_json j = {
       {"experiment", e.name}, {"description", e.description}, {"rows", std::move(rows)}};

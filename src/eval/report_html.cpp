@@ -41,9 +41,29 @@ std::string table(const ExperimentStats& e) {
   return t + "</table>\n";
 }
 
-std::string navigation_table(const ExperimentStats& e) {
+/// The pointer jobs' registration errors per setting (none: empty).
+std::string registration_table(const ExperimentStats& e) {
+  if (!e.navigation || !e.navigation->landmark_rms_mm) return "";
   std::string t =
-      "<p>Navigated as <code>tofnav navigate --plan</code>: the final record's cup angles "
+      "<p>Registration by the pointer: the digitised landmarks' distance from the scene's "
+      "(DRF frame) and the pivot-calibrated tip's distance from the pointer's true tip.</p>\n"
+      "<table><tr><th>setting</th><th>landmarks RMS (mm)</th><th>landmarks max (mm)</th>"
+      "<th>tip RMS (mm)</th></tr>\n";
+  const auto mm = [](const std::optional<double>& v) {
+    return v ? fmt(*v, 2) : std::string("&ndash;");
+  };
+  for (const auto& [setting, n] : navigation_rows(e))
+    t += "<tr><td>" + esc(setting) + "</td><td>" + mm(n->landmark_rms_mm) + "</td><td>" +
+         mm(n->landmark_max_mm) + "</td><td>" + mm(n->tip_rms_mm) + "</td></tr>\n";
+  return t + "</table>\n";
+}
+
+std::string navigation_table(const ExperimentStats& e) {
+  const bool pointer = e.navigation && e.navigation->landmark_rms_mm;
+  std::string t =
+      std::string("<p>Navigated as <code>tofnav navigate") +
+      (pointer ? "</code>, the pelvis registered by the pointer" : " --plan</code>") +
+      ": the final record's cup angles "
       "against the simulator's truth (signed, navigated - true; mean = trueness, SD = "
       "precision), the navigation phase's error RMS, and the share of cups inside the Lewinnek "
       "zone (RI 40 &plusmn; 10, RA 15 &plusmn; 10 deg) when the display is aligned to the plan. "
@@ -75,7 +95,7 @@ std::string navigation_table(const ExperimentStats& e) {
     for (const std::string& u : e.navigation->unfinished) t += "<li>" + esc(u) + "</li>\n";
     t += "</ul>\n";
   }
-  return t;
+  return t + registration_table(e);
 }
 
 std::string real_section(const ExperimentStats& e) {

@@ -106,14 +106,20 @@ std::string last_line(const std::string& text) {
   return t.substr(t.rfind('\n') + 1);
 }
 
-TEST(EvalCommand, APhantomJobsFiguresAreNavigateJsonOnTheSameSimulatedRecording) {
-  const fs::path dir = test::scratch_dir("phantom-vs-navigate");
-  const fs::path plan = dir / "plan", rec = dir / "rec", landmarks = dir / "landmarks.json";
+/// A phantom job's navigation figures against `tofnav navigate --json` on `tofnav simulate
+/// SCENE_ARGS` (subject 5, seed 1, supersampling 1), navigated with `navigate_args` ("PLAN"
+/// replaced by a plan of the recording's own landmarks); the job's result.json "navigation".
+nlohmann::json phantom_job_against_navigate(const std::string& name, const std::string& landmarks,
+                                            const std::string& scene_args, int frames,
+                                            const std::string& navigate_args) {
+  const fs::path dir = test::scratch_dir(name);
+  const fs::path plan = dir / "plan", rec = dir / "rec", plan_file = dir / "landmarks.json";
   const std::string job = "phantom-subject-5-s1";
-  run(kExe + " eval plan phantom --seeds 1 --supersampling 1 -o " + plan.string());
+  run(kExe + " eval plan phantom --seeds 1 --supersampling 1 --landmarks " + landmarks + " -o " +
+      plan.string());
   run(kExe + " eval job " + plan.string() + " " + job);
-  run(kExe + " simulate --scene phantom --atlas-subject 5 --frames 60 --supersampling 1 --seed 1 " +
-      "--no-color -o " + rec.string());
+  run(kExe + " simulate " + scene_args + " --atlas-subject 5 --frames " + std::to_string(frames) +
+      " --supersampling 1 --seed 1 --no-color -o " + rec.string());
   // The plan navigate takes, made here from the recording's own truth (simulation.json).
   const nlohmann::json meta = nlohmann::json::parse(read(rec / "simulation.json"))["metadata"];
   const nlohmann::json plan_json = {
@@ -121,17 +127,22 @@ TEST(EvalCommand, APhantomJobsFiguresAreNavigateJsonOnTheSameSimulatedRecording)
       {"side", meta["side"]},
       {"landmarks", meta["landmarks_drf_mm"]},
       {"target", {{"radiographic_inclination_deg", 40.0}, {"radiographic_anteversion_deg", 15.0}}}};
-  std::ofstream(landmarks) << plan_json.dump();
+  std::ofstream(plan_file) << plan_json.dump();
+  std::string args = navigate_args;
+  if (const auto at = args.find("PLAN"); at != std::string::npos)
+    args.replace(at, 4, plan_file.string());
   const test::CommandRun nav =
-      test::run_command(kExe + " navigate " + rec.string() + " --plan " + landmarks.string() +
-                        " --session " + (dir / "nav" / "session.db").string() + " --json");
-  ASSERT_EQ(nav.exit_code, 0) << nav.out;
-  const nlohmann::json summary = nlohmann::json::parse(last_line(nav.out));
-  const nlohmann::json result =
-      nlohmann::json::parse(read(plan / "jobs" / job / "result.json"))["navigation"];
-  ASSERT_TRUE(result.contains("final")) << result.dump();
+      test::run_command(kExe + " navigate " + rec.string() + " " + args + " --session " +
+                        (dir / "nav" / "session.db").string() + " --json");
+  EXPECT_EQ(nav.exit_code, 0) << nav.out;
+  const nlohmann::json summary = nlohmann::json::parse(last_line(nav.out), nullptr, false);
+  const nlohmann::json whole = nlohmann::json::parse(read(plan / "jobs" / job / "result.json"));
+  const nlohmann::json& result = whole["navigation"];
+  EXPECT_TRUE(result.contains("final")) << result.dump();
+  EXPECT_TRUE(summary.contains("final")) << nav.out;
+  if (!result.contains("final") || !summary.contains("final")) return result;
   // The merge scores a setting's seeds together from every frame's score.
-  EXPECT_EQ(nlohmann::json::parse(read(plan / "jobs" / job / "result.json"))["frames"].size(), 60u);
+  EXPECT_EQ(whole["frames"].size(), static_cast<std::size_t>(frames));
   for (const char* key : {"final", "final_truth"})
     for (const char* angle : {"radiographic_inclination_deg", "radiographic_anteversion_deg"})
       EXPECT_NEAR(result[key][angle].get<double>(), summary[key][angle].get<double>(), 1e-9)
@@ -149,6 +160,32 @@ TEST(EvalCommand, APhantomJobsFiguresAreNavigateJsonOnTheSameSimulatedRecording)
   EXPECT_NEAR(summary["final_truth"]["radiographic_inclination_deg"].get<double>(), 40, 0.05);
   EXPECT_LT(std::abs(result["final_error_deg"]["radiographic_inclination"].get<double>()), 2.0);
   EXPECT_GT(result["current_frames"].get<int>(), 30);
+  // The plan the job registered, where navigate --plan would take it from (plan jobs only).
+  EXPECT_EQ(fs::exists(plan / "jobs" / job / "navigation" / "plan.json"), landmarks == "plan");
+  return result;
+}
+
+TEST(EvalCommand, APhantomJobsFiguresAreNavigateJsonOnTheSameSimulatedRecording) {
+  const nlohmann::json result = phantom_job_against_navigate("phantom-vs-navigate", "plan",
+                                                             "--scene phantom", 60, "--plan PLAN");
+  EXPECT_FALSE(result.contains("registration_error_mm"));
+}
+
+// The default phantom study digitises: the whole thr workflow on the subject, the pelvis
+// registered by the pointer, as `navigate` without a plan; its registration scored against
+// the scene's landmarks.
+TEST(EvalCommand, APointerPhantomJobIsNavigateJsonOnTheThrWorkflow) {
+  const nlohmann::json result =
+      phantom_job_against_navigate("phantom-pointer-vs-navigate", "pointer", "--scene thr", 560,
+                                   "--side right --target-inclination 40 --target-anteversion 15");
+  EXPECT_EQ(result.value("landmarks", ""), "pointer");
+  ASSERT_TRUE(result.contains("registration_error_mm")) << result.dump();
+  const nlohmann::json& r = result["registration_error_mm"];
+  EXPECT_GT(r["landmarks_rms"].get<double>(), 0.0);
+  EXPECT_LE(r["landmarks_rms"].get<double>(), r["landmarks_max"].get<double>());
+  // The landmarks are 80 mm or more apart: within 10 mm, each is the one it is named.
+  EXPECT_LT(r["landmarks_max"].get<double>(), 10.0);
+  EXPECT_LT(r["tip"].get<double>(), 3.0);
 }
 
 TEST(EvalCommand, TheSlurmArrayScriptRunsTheTasksLineOfJobsTxt) {

@@ -86,6 +86,44 @@ TEST(EvalNavigation, AResultWithNavigationFiguresReadsBackToTheSameBytes) {
       << refused.error();
 }
 
+TEST(EvalNavigation, PointerJobsPoolTheirRegistrationErrorsAndReadThemBack) {
+  NavigationFigures a = finished(0.2, 0.1, 0.3, 0.1), b = finished(-0.1, 0.4, 0.2, 0.2);
+  a.landmarks = b.landmarks = "pointer";
+  a.landmark_rms_mm = 1.0, a.landmark_max_mm = 1.5, a.tip_error_mm = 0.3;
+  b.landmark_rms_mm = 2.0, b.landmark_max_mm = 3.5, b.tip_error_mm = 0.4;
+  // A job whose registration was made but whose navigation made no final record still counts.
+  NavigationFigures c;
+  c.landmarks = "pointer", c.error = "no final record";
+  c.landmark_rms_mm = 3.0, c.landmark_max_mm = 4.0;
+  const NavigationStats s = navigation_stats({{"a", &a}, {"b", &b}, {"c", &c}});
+  ASSERT_TRUE(s.landmark_rms_mm && s.landmark_max_mm && s.tip_rms_mm);
+  EXPECT_NEAR(*s.landmark_rms_mm, std::sqrt((1.0 + 4.0 + 9.0) / 3), 1e-12);
+  EXPECT_EQ(*s.landmark_max_mm, 4.0);
+  EXPECT_NEAR(*s.tip_rms_mm, std::sqrt((0.09 + 0.16) / 2), 1e-12);
+  const NavigationFigures plan = finished(0.2, 0.1, 0.3, 0.1);
+  EXPECT_FALSE(navigation_stats({{"plan", &plan}}).landmark_rms_mm);
+
+  for (const NavigationFigures* f : {&a, &c}) {
+    const nlohmann::ordered_json j = navigation_json(*f);
+    auto back = parse_navigation(nlohmann::json::parse(j.dump()), "navigation");
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(navigation_json(*back).dump(), j.dump());
+    EXPECT_EQ(back->landmarks, "pointer");
+    EXPECT_EQ(back->landmark_max_mm, f->landmark_max_mm);
+    EXPECT_EQ(back->tip_error_mm, f->tip_error_mm);
+  }
+  nlohmann::json bad = nlohmann::json::parse(navigation_json(a).dump());
+  bad["registration_error_mm"]["landmarks_rms"] = -1;
+  auto refused = parse_navigation(bad, "navigation");
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().find("navigation.registration_error_mm.landmarks_rms: outside"),
+            std::string::npos)
+      << refused.error();
+  bad = nlohmann::json::parse(navigation_json(a).dump());
+  bad["landmarks"] = "telepathy";
+  EXPECT_FALSE(parse_navigation(bad, "navigation"));
+}
+
 TEST(EvalNavigation, AMergeRefusesANavigationJobsResultWithoutItsFigures) {
   const std::filesystem::path dir = test::scratch_dir("no-figures");
   JobSpec j;

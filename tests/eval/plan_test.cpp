@@ -85,6 +85,49 @@ TEST(EvalPlan, BadOptionsAreRefusedBeforeAnyJobIsPlanned) {
   EXPECT_FALSE(plan_jobs({"distance"}, o));
 }
 
+TEST(EvalPlan, ThePhantomStudyDigitisesWithThePointerUnlessAskedForAPlan) {
+  ExperimentOptions o;  // --seeds not given: one job per subject (each the whole workflow)
+  auto pointer = plan_jobs({"phantom"}, o);
+  ASSERT_TRUE(pointer) << pointer.error();
+  ASSERT_EQ(pointer->size(), 8u);  // the atlas subjects of shared/data
+  EXPECT_EQ(pointer->back().id, "phantom-subject-10-s1");
+  o.seeds = 2;
+  EXPECT_EQ(plan_jobs({"phantom"}, o)->size(), 16u);
+  EXPECT_EQ(plan_jobs({"distance"}, {})->size(), 7u * 2);  // the others: 2 seeds by default
+  for (const JobSpec& j : *pointer) {
+    EXPECT_EQ(j.scene, "thr") << j.id;
+    EXPECT_EQ(j.landmarks, "pointer") << j.id;
+    EXPECT_EQ(j.frames, 560) << j.id;  // the whole thr workflow
+    EXPECT_TRUE(j.navigate) << j.id;
+  }
+  o.landmarks = "plan";
+  auto plan = plan_jobs({"phantom"}, o);
+  ASSERT_TRUE(plan) << plan.error();
+  EXPECT_EQ(plan->front().scene, "phantom");
+  EXPECT_EQ(plan->front().landmarks, "plan");
+  EXPECT_EQ(plan->front().frames, 60);
+  o.landmarks = "guess";
+  auto bad = plan_jobs({"phantom"}, o);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().find("--landmarks: 'guess'"), std::string::npos) << bad.error();
+
+  // The spec carries it; a spec without it (a plan made before) reads as "plan".
+  nlohmann::ordered_json spec = job_spec_json(pointer->front());
+  auto back = parse_job_spec(nlohmann::json::parse(spec.dump()), "job");
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back->landmarks, "pointer");
+  spec.erase("landmarks");
+  back = parse_job_spec(nlohmann::json::parse(spec.dump()), "job");
+  ASSERT_TRUE(back) << back.error();
+  EXPECT_EQ(back->landmarks, "plan");
+  spec["landmarks"] = "../x";
+  auto refused = parse_job_spec(nlohmann::json::parse(spec.dump()), "job");
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().find("job.landmarks: '../x' is neither plan nor pointer"),
+            std::string::npos)
+      << refused.error();
+}
+
 TEST(EvalPlan, PlanJsonReadsBackToTheSamePlanAndAnEditedOneIsRefused) {
   const fs::path dir = test::scratch_dir("plan");
   ExperimentOptions o;

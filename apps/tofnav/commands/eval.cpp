@@ -161,8 +161,7 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o, bool required) {
   CLI::Option* e = cmd.add_option("EXPERIMENT", o.experiments, names + "a comma list, or all");
   CLI::Option* out = cmd.add_option("-o,--out", o.out, "Output folder");
   if (required) e->required(), out->required();
-  cmd.add_option("--seeds", o.options.seeds, "Runs per setting (seeds 1..N)")
-      ->capture_default_str();
+  cmd.add_option("--seeds", o.options.seeds, "Runs per setting (seeds 1..N); default 2, phantom 1");
   cmd.add_option("--frames", o.options.frames, "Frames per job")->capture_default_str();
   cmd.add_option("--preset", o.options.preset, "Sensor preset: azure-nfov, kinect-v2, pmd-224")
       ->capture_default_str();
@@ -173,6 +172,10 @@ void add_plan_options(CLI::App& cmd, PlanOptions& o, bool required) {
       ->capture_default_str();
   cmd.add_option("--data-dir", o.options.data_dir,
                  "shared/data folder (pelvis atlas, real datasets)");
+  cmd.add_option("--landmarks", o.options.landmarks,
+                 "phantom: pelvis registered by the pointer (thr workflow) or from a plan")
+      ->check(CLI::IsMember({"pointer", "plan"}))
+      ->capture_default_str();
 }
 
 const bool registered = register_command(

@@ -1,9 +1,10 @@
 // `phantom`: the phantom study (thesis ch. 7.2), simulated: every pelvis atlas subject of the
-// shared data (sim::SceneRequest::atlas_subject), the `phantom` scene (the thr workflow's
-// navigation: tool check, approach, adjust, hold; landmarks as a plan) with the cup planned
-// at RI 40 / RA 15 (right hip), navigated as `tofnav navigate --plan` does; the final and
-// navigation-phase cup-angle errors against the simulator's truth (navigation_job.hpp).
-// At least 60 frames per job (the workflow's 2 s); --frames beyond that holds the cup longer.
+// shared data (sim::SceneRequest::atlas_subject), the cup planned at RI 40 / RA 15 (right hip),
+// navigated as `tofnav navigate` does; the final and navigation-phase cup-angle errors against
+// the simulator's truth (navigation_job.hpp). `--landmarks pointer` (the default): the whole
+// `thr` workflow, the pelvis registered by the pointer's pivot and landmarks (at least 560
+// frames, its 18.6 s). `--landmarks plan`: the `phantom` scene, the navigation alone with the
+// scene's exact landmarks as a plan (at least 60 frames, its 2 s).
 #include <algorithm>
 #include <cctype>
 #include <string>
@@ -49,10 +50,12 @@ std::vector<JobSpec> phantom_settings(const ExperimentOptions& o) {
   std::vector<JobSpec> jobs;
   for (int id : atlas_subjects(o.data_dir)) {
     JobSpec j = base_job(o, "phantom", "subject-" + std::to_string(id), id);
-    j.scene = "phantom";
+    const bool pointer = o.landmarks == "pointer";
+    j.scene = pointer ? "thr" : "phantom";
     j.atlas_subject = id;
     j.navigate = true;
-    j.frames = std::max(o.frames, 60);
+    j.landmarks = o.landmarks;
+    j.frames = std::max(o.frames, pointer ? 560 : 60);
     jobs.push_back(std::move(j));
   }
   return jobs;
@@ -60,9 +63,10 @@ std::vector<JobSpec> phantom_settings(const ExperimentOptions& o) {
 
 const bool registered = register_experiment(
     {"phantom",
-     "phantom study: every pelvis atlas subject, the thr workflow's navigation (plan landmarks), "
-     "cup planned at RI 40 / RA 15",
-     "pelvis atlas subject", true, phantom_settings});
+     "phantom study: every pelvis atlas subject, the thr workflow (landmarks by the pointer, or "
+     "--landmarks plan), cup planned at RI 40 / RA 15",
+     "pelvis atlas subject", true, phantom_settings, /*in_default_suite=*/true, /*seeded=*/true,
+     /*default_seeds=*/1});
 
 }  // namespace
 }  // namespace tofnav::eval
