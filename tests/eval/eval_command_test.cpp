@@ -78,7 +78,10 @@ TEST(EvalCommand, APlanRunThroughGnuParallelMergesToTheSingleRunsTablesAndPlots)
       << "GNU parallel is missing: scripts/bootstrap installs it";
   const fs::path dir = test::scratch_dir("parallel");
   const fs::path single = dir / "single", plan = dir / "plan", merged = dir / "merged";
-  run(kExe + " eval distance,motion" + kSmall + " -o " + single.string());
+  const fs::path children = dir / "children";
+  run(kExe + " eval distance,motion" + kSmall + " --jobs 1 -o " + single.string());
+  // Its jobs two at a time as child processes (`eval job`), as the default on this machine.
+  run(kExe + " eval distance,motion" + kSmall + " --jobs 2 -o " + children.string());
   run(kExe + " eval plan distance,motion" + kSmall + " -o " + plan.string());
   // `--sshlogin 2/:` = two job slots on this machine through parallel's remote-login path.
   run("parallel --will-cite --halt now,fail=1 --sshlogin 2/: < " + (plan / "jobs.txt").string());
@@ -87,6 +90,10 @@ TEST(EvalCommand, APlanRunThroughGnuParallelMergesToTheSingleRunsTablesAndPlots)
     EXPECT_EQ(without_timing_columns(read(merged / (name + ".csv"))),
               without_timing_columns(read(single / (name + ".csv"))))
         << name;
+    EXPECT_EQ(without_timing_columns(read(children / (name + ".csv"))),
+              without_timing_columns(read(single / (name + ".csv"))))
+        << name;
+    EXPECT_EQ(read(children / (name + "-axis.svg")), read(single / (name + "-axis.svg")));
     EXPECT_EQ(without_timing(nlohmann::json::parse(read(merged / (name + ".json")))),
               without_timing(nlohmann::json::parse(read(single / (name + ".json")))));
     // The plots show no timing: the same SVG bytes.
@@ -186,6 +193,24 @@ TEST(EvalCommand, APointerPhantomJobIsNavigateJsonOnTheThrWorkflow) {
   // The landmarks are 80 mm or more apart: within 10 mm, each is the one it is named.
   EXPECT_LT(r["landmarks_max"].get<double>(), 10.0);
   EXPECT_LT(r["tip"].get<double>(), 3.0);
+}
+
+TEST(EvalCommand, AJobFailingInItsChildProcessFailsTheRunNamingTheJobAndItsLog) {
+  const fs::path dir = test::scratch_dir("child-fails");
+  const test::CommandRun r =
+      test::run_command(kExe + " eval phantom --data-dir " + (dir / "none").string() +
+                        " --jobs 2 -o " + (dir / "out").string() + " 2>&1");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.out.find("job phantom-subject-"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("failed (exit 1)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pelvis-atlas-jhu"), std::string::npos) << r.out;  // the child's reason
+  EXPECT_NE(r.out.find("log.txt"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "out" / "report.html"));
+  // No job started after the first failed: at most one per slot ran.
+  int started = 0;
+  for (const auto& e : fs::directory_iterator(dir / "out" / "jobs"))
+    started += fs::exists(e.path() / "log.txt") ? 1 : 0;
+  EXPECT_LE(started, 2);
 }
 
 TEST(EvalCommand, TheSlurmArrayScriptRunsTheTasksLineOfJobsTxt) {

@@ -1,14 +1,18 @@
-// tofnav eval EXPERIMENT [--seeds N] [--frames N] [--preset P] [--artefacts ...] -o DIR
+// tofnav eval EXPERIMENT [--seeds N] [--frames N] [--preset P] [--artefacts ...] [--jobs N]
+//                                                  -o DIR
 // tofnav eval plan EXPERIMENT [options] -o DIR     DIR/plan.json, DIR/jobs.txt (a shell
 //                                                  command per job), DIR/jobs/
 // tofnav eval job DIR ID                           runs one job: DIR/jobs/ID/result.json
 // tofnav eval merge DIR [-o OUT]                   tables, plots, report from the results
 // The experiments of issue 25 (docs/eval.md). EXPERIMENT: a name, a comma list, or `all`.
-// The single-process run is plan + every job in this process + merge, so that its files are
-// those a GNU parallel or Slurm run of jobs.txt followed by `eval merge` gives.
+// `tofnav eval EXPERIMENT` is plan + every job (--jobs at once, each `tofnav eval job` as
+// jobs.txt runs it; or one after another in this process) + merge, so that its files are those
+// a GNU parallel or Slurm run of jobs.txt followed by `eval merge` gives.
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <spdlog/spdlog.h>
@@ -23,6 +27,7 @@
 #include "eval/plots.hpp"
 #include "eval/report_html.hpp"
 #include "eval/tables.hpp"
+#include "eval_children.hpp"
 #include "progress.hpp"
 
 namespace tofnav::app::eval_command {
@@ -34,6 +39,7 @@ struct PlanOptions {
   std::string experiments;
   eval::ExperimentOptions options;
   std::string out;
+  int jobs = 0;  ///< `eval` alone: jobs at once (child processes); 0 = the cores; 1 = in process
 };
 
 struct JobOptions {
@@ -130,11 +136,22 @@ void merge(const eval::Plan& plan, const fs::path& dir, const fs::path& out) {
 int run_all(const PlanOptions& o) {
   if (o.experiments.empty() || o.out.empty())
     throw CommandError{"give EXPERIMENT and -o DIR (or a subcommand: plan, job, merge)"};
+  if (o.jobs < 0) throw CommandError{"--jobs must be 0 (the cores) or more"};
   const eval::Plan plan = write_plan(o);
   Progress progress("eval", static_cast<int>(plan.jobs.size()), 1);
-  for (std::size_t i = 0; i < plan.jobs.size(); ++i) {
-    progress.update(static_cast<int>(i), plan.jobs[i].id);
-    run_one(plan, plan.jobs[i], o.out);
+  const int parallel =
+      o.jobs > 0 ? o.jobs : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  if (parallel == 1) {
+    for (std::size_t i = 0; i < plan.jobs.size(); ++i) {
+      progress.update(static_cast<int>(i), plan.jobs[i].id);
+      run_one(plan, plan.jobs[i], o.out);
+    }
+  } else {
+    std::vector<std::string> ids;
+    for (const eval::JobSpec& j : plan.jobs) ids.push_back(j.id);
+    check(run_job_processes(
+        fs::read_symlink("/proc/self/exe"), fs::absolute(o.out), ids, parallel,
+        [&progress](int done, const std::string& id) { progress.update(done, id + " done"); }));
   }
   progress.update(static_cast<int>(plan.jobs.size()));
   merge(plan, o.out, o.out);
@@ -183,6 +200,10 @@ const bool registered = register_command(
      [](CLI::App& cmd) {
        auto all = std::make_shared<PlanOptions>();
        add_plan_options(cmd, *all, false);
+       cmd.add_option("--jobs", all->jobs,
+                      "Jobs at once, each a `tofnav eval job` process (0 = the machine's cores, "
+                      "1 = one after another in this process)")
+           ->capture_default_str();
        auto plan = std::make_shared<PlanOptions>();
        CLI::App* p = cmd.add_subcommand("plan", "Write DIR/jobs.txt: one shell command per job");
        add_plan_options(*p, *plan, true);
