@@ -54,7 +54,9 @@ void registration_errors(const pipeline::NavigationRun& run, const json& meta,
   for (const auto& [name, v] : meta["landmarks_drf_mm"].items()) {
     const auto landmark = nav::landmark_from_name(name);
     const auto measured = landmark ? reg->landmarks.get(*landmark) : std::nullopt;
-    if (!measured || !v.is_array() || v.size() != 3) continue;
+    if (!measured || !v.is_array() || v.size() != 3 || !v[0].is_number() || !v[1].is_number() ||
+        !v[2].is_number())
+      continue;
     const Eigen::Vector3d truth(v[0].get<double>(), v[1].get<double>(), v[2].get<double>());
     const double d = (*measured - truth).norm();
     sum_sq += d * d, max = std::max(max, d), ++n;
