@@ -44,6 +44,8 @@ double diffuse_albedo(const Material& m, bool optics) {
 IndirectRatio point_ratio(const IndirectField::Request& q, const Eigen::Vector3f& origin,
                           const Eigen::Vector3f& dir, const Hit& h, std::uint64_t cell) {
   const Raycaster& rc = *q.raycaster;
+  // A retro-reflector at P2 sends P1's light back to P1, not to the camera.
+  if (rc.material(h).retro_reflective) return {};
   Eigen::Vector3f n2 = rc.normal(h);
   if (n2.dot(dir) > 0) n2 = -n2;
   const double cos2 = std::max(static_cast<double>(-n2.dot(dir)), 0.05);
@@ -52,8 +54,10 @@ IndirectRatio point_ratio(const IndirectField::Request& q, const Eigen::Vector3f
   const Eigen::Vector3f u = n2.unitOrthogonal(), v = n2.cross(u);
   const int n = q.params.samples;
   // Stratified cosine-weighted directions: a Hammersley set, shifted per point (Cranley-Patterson).
+  // The shift depends on the pixel, not the frame: multipath is a function of the geometry, so a
+  // still scene keeps one estimate instead of fresh Monte Carlo noise every frame.
   const std::uint64_t hash =
-      counter_hash(q.seed, q.frame, cell, static_cast<std::uint64_t>(Stream::multipath));
+      counter_hash(q.seed, 0, cell, static_cast<std::uint64_t>(Stream::multipath));
   const double s1 = uniform_open(hash), s2 = uniform_open(mix64(hash));
   std::vector<Eigen::Vector3f> dirs(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {

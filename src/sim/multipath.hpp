@@ -40,7 +40,6 @@ class IndirectField {
     bool material_optics = false;  ///< diffuse albedo of MaterialOptics for P1
     MultipathParams params;
     std::uint64_t seed = 1;
-    std::uint64_t frame = 0;
   };
   static IndirectField estimate(const Request& request);
 

@@ -59,7 +59,7 @@ void Renderer::render_tof(int frame, const SceneState& state, ToFImage& out) con
   const Artefacts& a = options_.artefacts;
   if (a.multipath || a.motion) {
     IndirectField indirect;
-    if (a.multipath) indirect = estimate_indirect(frame, state);
+    if (a.multipath) indirect = estimate_indirect(state);
     std::vector<SceneState> captures;
     if (a.motion) captures = capture_states(frame, state);
     if (a.motion && moves_during_frame(captures, state)) {

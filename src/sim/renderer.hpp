@@ -58,6 +58,9 @@ struct MixedImage {
   int width = 0;
   std::vector<MixedPixel> pixels;
   std::vector<float> albedo;  ///< mean albedo over the pixel's sub-samples (ambient light)
+  /// Share of the pixel's direct return from diffuse surfaces: a retro-reflector sends light
+  /// from another surface back to that surface, so only this share carries multipath.
+  std::vector<float> diffuse_share;
 };
 
 struct RenderedFrame {
@@ -98,7 +101,7 @@ class Renderer {
   /// Noise, systematic error, ambient light, validity (renderer.cpp).
   void emit_tof(int frame, const MixedImage& mixed, ToFImage& out) const;
   // The multipath and motion artefacts (renderer_artefacts.cpp).
-  IndirectField estimate_indirect(int frame, const SceneState& state) const;
+  IndirectField estimate_indirect(const SceneState& state) const;
   void add_indirect(const IndirectField& indirect, const Image8& mask, MixedImage& mixed) const;
   /// The scene at each raw capture of the frame; a pose equal to the frame's but for rounding
   /// (a held key) is the frame's.

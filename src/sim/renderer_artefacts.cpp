@@ -28,9 +28,17 @@ FrequencyPhase disturbed(double k, double radial, double amplitude, std::complex
   return {k, wrap_2pi(std::arg(total)), std::abs(total)};
 }
 
+// The indirect ratio carried by the diffuse share of a pixel's direct return
+// (MixedImage::diffuse_share): a retro-reflector's return carries none.
+IndirectRatio diffuse_part(IndirectRatio r, double diffuse_share) {
+  r.light *= diffuse_share;
+  for (auto& p : r.phasor) p *= diffuse_share;
+  return r;
+}
+
 }  // namespace
 
-IndirectField Renderer::estimate_indirect(int frame, const SceneState& state) const {
+IndirectField Renderer::estimate_indirect(const SceneState& state) const {
   IndirectField::Request q;
   q.raycaster = raycaster_.get();
   q.camera = &model_.preset().depth;
@@ -40,7 +48,6 @@ IndirectField Renderer::estimate_indirect(int frame, const SceneState& state) co
   q.material_optics = options_.artefacts.materials;
   q.params = options_.multipath;
   q.seed = options_.seed;
-  q.frame = static_cast<std::uint64_t>(frame);
   return IndirectField::estimate(q);
 }
 
@@ -50,30 +57,32 @@ void Renderer::add_indirect(const IndirectField& indirect, const Image8& mask,
   const int nf = static_cast<int>(k.size());
   const double max_mm = kSearchRange * model_.preset().max_range_mm;
   const Eigen::AlignedBox2i box = roi();
-  tbb::parallel_for(
-      tbb::blocked_range<int>(box.min().y(), box.max().y() + 1, 8),
-      [&](const tbb::blocked_range<int>& rows) {
-        for (int y = rows.begin(); y < rows.end(); ++y) {
-          for (int x = box.min().x(); x <= box.max().x(); ++x) {
-            MixedPixel& px =
-                mixed.pixels[static_cast<std::size_t>(y) * static_cast<std::size_t>(mixed.width) +
-                             static_cast<std::size_t>(x)];
-            if (!px.hit || mask(x, y) == 0) continue;
-            const IndirectRatio r = indirect.at(x, y, mask(x, y) - 1);
-            if (r.light <= 0) continue;
-            FrequencyPhase phases[kMaxFrequencies];
-            double amplitude = 0;
-            for (int f = 0; f < nf; ++f) {
-              phases[f] = disturbed(k[static_cast<std::size_t>(f)], px.radial_mm, px.amplitude,
-                                    r.phasor[static_cast<std::size_t>(f)]);
-              amplitude += phases[f].amplitude / nf;
-            }
-            px.radial_mm = unwrap_distance(phases, nf, max_mm, px.radial_mm);
-            px.amplitude = amplitude;
-            px.light *= 1.0 + r.light;
-          }
-        }
-      });
+  tbb::parallel_for(tbb::blocked_range<int>(box.min().y(), box.max().y() + 1, 8),
+                    [&](const tbb::blocked_range<int>& rows) {
+                      for (int y = rows.begin(); y < rows.end(); ++y) {
+                        for (int x = box.min().x(); x <= box.max().x(); ++x) {
+                          const std::size_t i =
+                              static_cast<std::size_t>(y) * static_cast<std::size_t>(mixed.width) +
+                              static_cast<std::size_t>(x);
+                          MixedPixel& px = mixed.pixels[i];
+                          if (!px.hit || mask(x, y) == 0) continue;
+                          const IndirectRatio r = diffuse_part(indirect.at(x, y, mask(x, y) - 1),
+                                                               mixed.diffuse_share[i]);
+                          if (r.light <= 0) continue;
+                          FrequencyPhase phases[kMaxFrequencies];
+                          double amplitude = 0;
+                          for (int f = 0; f < nf; ++f) {
+                            phases[f] =
+                                disturbed(k[static_cast<std::size_t>(f)], px.radial_mm,
+                                          px.amplitude, r.phasor[static_cast<std::size_t>(f)]);
+                            amplitude += phases[f].amplitude / nf;
+                          }
+                          px.radial_mm = unwrap_distance(phases, nf, max_mm, px.radial_mm);
+                          px.amplitude = amplitude;
+                          px.light *= 1.0 + r.light;
+                        }
+                      }
+                    });
 }
 
 namespace {
@@ -215,20 +224,21 @@ MixedImage Renderer::mix_captures(const std::vector<SceneState>& states,
   MixedImage mixed = at_frame;
   if (indirect) add_indirect(*indirect, out.mask, mixed);
   for (const Eigen::AlignedBox2i& b : boxes) {
-    tbb::parallel_for(tbb::blocked_range<int>(b.min().y(), b.max().y() + 1, 8),
-                      [&](const tbb::blocked_range<int>& rows) {
-                        for (int y = rows.begin(); y < rows.end(); ++y) {
-                          for (int x = b.min().x(); x <= b.max().x(); ++x) {
-                            const std::size_t i = static_cast<std::size_t>(y) *
-                                                      static_cast<std::size_t>(mixed.width) +
-                                                  static_cast<std::size_t>(x);
-                            IndirectRatio r;
-                            if (indirect && out.mask(x, y) > 0)
-                              r = indirect->at(x, y, out.mask(x, y) - 1);
-                            demodulate_pixel(model_, raw, i, r, mixed);
-                          }
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<int>(b.min().y(), b.max().y() + 1, 8),
+        [&](const tbb::blocked_range<int>& rows) {
+          for (int y = rows.begin(); y < rows.end(); ++y) {
+            for (int x = b.min().x(); x <= b.max().x(); ++x) {
+              const std::size_t i =
+                  static_cast<std::size_t>(y) * static_cast<std::size_t>(mixed.width) +
+                  static_cast<std::size_t>(x);
+              IndirectRatio r;
+              if (indirect && out.mask(x, y) > 0)
+                r = diffuse_part(indirect->at(x, y, out.mask(x, y) - 1), mixed.diffuse_share[i]);
+              demodulate_pixel(model_, raw, i, r, mixed);
+            }
+          }
+        });
   }
   return mixed;
 }

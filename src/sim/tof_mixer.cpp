@@ -43,10 +43,11 @@ class Mixer {
   }
   Shaded shade(const Hit& hit, const Eigen::Vector3f& dir) const;
   // Pixel (x, y)'s mixed returns, kept for the artefacts and the noise (emit_tof).
-  void emit(int x, int y, const MixedPixel& px, double albedo) {
+  void emit(int x, int y, const MixedPixel& px, double albedo, double diffuse_share = 1.0) {
     const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(cam_.width) + x;
     mixed_.pixels[i] = px;
     mixed_.albedo[i] = static_cast<float>(albedo);
+    mixed_.diffuse_share[i] = static_cast<float>(diffuse_share);
   }
   void centre_pass();
   bool centre_only(int x, int y) const;
@@ -94,6 +95,7 @@ Mixer::Mixer(const ToFModel& model, const Raycaster& raycaster, const RenderOpti
     mixed_.width = w;
     mixed_.pixels.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), MixedPixel{});
     mixed_.albedo.assign(mixed_.pixels.size(), 0.f);
+    mixed_.diffuse_share.assign(mixed_.pixels.size(), 1.f);
   }
   x0_ = roi.min().x();
   cols_ = roi.max().x() - x0_ + 1;
@@ -276,7 +278,7 @@ void Mixer::full_pixels(int y, RowScratch& s) {
     const int x = x0_ + s.full[k];
     out_.samples(x, y) = static_cast<std::uint8_t>(per_pixel);
     PixelReturns acc;
-    double albedo = 0;
+    double albedo = 0, retro = 0, total = 0;
     for (std::size_t i = k * per_pixel; i < (k + 1) * per_pixel; ++i) {
       const Hit& hit = s.hits[i];
       if (!hit.hit()) continue;
@@ -286,10 +288,12 @@ void Mixer::full_pixels(int y, RowScratch& s) {
       const Shaded sh = shade(hit, s.dirs[i]);
       model_.add(acc, hit.t + sh.extra_mm, sh.amplitude);
       albedo += sh.albedo;
+      total += sh.amplitude;
+      if (raycaster_.material(hit).retro_reflective) retro += sh.amplitude;
     }
     const double ray_length = pixel_ray(cam_, x, y).norm();
     emit(x, y, model_.combine(acc, n * n, model_.vignetting(1.0 / ray_length)),
-         albedo / static_cast<double>(per_pixel));
+         albedo / static_cast<double>(per_pixel), total > 0 ? 1.0 - retro / total : 1.0);
   }
 }
 

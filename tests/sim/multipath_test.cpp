@@ -209,6 +209,92 @@ TEST(BowlMultipath, BiasesTheBottomAwayFromTheCameraAsTheClosedFormSays) {
   EXPECT_GT(with - clean, 0.5);
 }
 
+// The corner as one object of two parts, wall B retro-reflective (marker sheeting; gain 1, so
+// it does not saturate): a retro-reflector returns the light it receives along its way in, so
+// wall A's light falling on B goes back to A, never to the camera (Born and Wolf's corner cube;
+// the same reason B lights nothing on A). Depth along a row of B from the edge (pixels whose
+// sub-samples and interpolation nodes reach wall A too) to 300 mm out, on the coarse grid.
+std::vector<std::pair<double, double>> retro_wall_row(int grid_step_px) {
+  Scene s = corner_scene();
+  SceneObject corner;
+  corner.name = "corner";
+  for (const SceneObject& wall : s.objects) {
+    auto mesh = std::make_shared<geometry::Mesh>();
+    append(*mesh, *wall.parts.front().mesh, wall.pose.at(0));
+    corner.parts.push_back({mesh, wall.parts.front().material});
+  }
+  corner.parts.back().material.retro_reflective = true;
+  corner.pose = Trajectory::fixed(Eigen::Isometry3d::Identity());
+  s.objects = {corner};
+  ToFPreset p = preset_or_die("azure-nfov");
+  p.retro_gain = 1;
+  const camera::PinholeCamera& cam = p.depth;
+  const Vector3d near_edge = kEdge + 2.0 * kDirB, far = kEdge + 300.0 * kDirB;
+  const int u0 = static_cast<int>(std::lround(cam.cx + cam.fx * near_edge.x() / near_edge.z()));
+  const int u1 = static_cast<int>(std::lround(cam.cx + cam.fx * far.x() / far.z()));
+  const int v = static_cast<int>(cam.cy);
+  RenderOptions o = ideal(3);
+  o.roi = Eigen::AlignedBox2i(Eigen::Vector2i(u0 - 16, v - 16), Eigen::Vector2i(u1 + 16, v + 16));
+  const ToFImage clean = Renderer(s, p, o).render(0).tof;
+  o.artefacts.multipath = true;
+  o.multipath.grid_step_px = grid_step_px;
+  o.multipath.samples = 1024;
+  const ToFImage with = Renderer(s, p, o).render(0).tof;
+  std::vector<std::pair<double, double>> row;
+  for (int u = u0; u <= u1; ++u) row.emplace_back(clean.depth_mm(u, v), with.depth_mm(u, v));
+  return row;
+}
+
+TEST(Multipath, LeavesARetroReflectorsDepthAlone) {
+  for (const int step : {1, 8}) {
+    int measured = 0;
+    double worst = 0;
+    for (const auto& [clean, with] : retro_wall_row(step)) {
+      if (!(clean > 0) || !(with > 0)) continue;
+      ++measured;
+      worst = std::max(worst, std::abs(with - clean));
+    }
+    std::printf("[ retro wall, grid %d px ] %d pixels, largest multipath bias %.4f mm\n", step,
+                measured, worst);
+    EXPECT_GT(measured, 50);
+    EXPECT_LT(worst, 1e-3);
+  }
+}
+
+// Multipath is a function of the geometry: a still corner, rendered without noise, measures the
+// same biased depth in every frame (the Monte Carlo estimate is not drawn afresh per frame,
+// which would add a temporal noise no sensor shows).
+TEST(Multipath, GivesAStillSceneTheSameDepthEveryFrame) {
+  Scene s = corner_scene();
+  s.frames = 3;
+  const ToFPreset p = preset_or_die("azure-nfov");
+  const camera::PinholeCamera& cam = p.depth;
+  const Vector3d on_a = kEdge + 120.0 * kDirA;
+  const int u = static_cast<int>(std::lround(cam.cx + cam.fx * on_a.x() / on_a.z()));
+  const int v = static_cast<int>(cam.cy);
+  RenderOptions o = ideal(1);
+  o.roi = Eigen::AlignedBox2i(Eigen::Vector2i(u - 20, v - 20), Eigen::Vector2i(u + 20, v + 20));
+  const double clean = Renderer(s, p, o).render(0).tof.depth_mm(u, v);
+  o.artefacts.multipath = true;
+  o.multipath.samples = 16;  // a noisy estimate: frames drawn afresh would differ by mm
+  Renderer r(s, p, o);
+  std::vector<ToFImage> frames;
+  for (int f = 0; f < s.frames; ++f) frames.push_back(r.render(f).tof);
+  std::printf("[ still corner ] multipath bias %+.3f mm at frame 0\n",
+              frames[0].depth_mm(u, v) - clean);
+  EXPECT_GT(frames[0].depth_mm(u, v) - clean, 1.0);
+  int compared = 0;
+  for (int y = v - 20; y <= v + 20; ++y) {
+    for (int x = u - 20; x <= u + 20; ++x) {
+      for (int f = 1; f < s.frames; ++f) {
+        EXPECT_EQ(frames[f].depth_mm(x, y), frames[0].depth_mm(x, y)) << x << ", " << y;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2 * 41 * 41);
+}
+
 TEST(Multipath, LeavesAFlatPlaneAloneAndIsOffByDefault) {
   // A single plane cannot light itself: no indirect return, the same depth.
   const Scene plane = plane_scene(700, 20 * kDeg);
