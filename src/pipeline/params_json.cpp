@@ -162,6 +162,7 @@ class Fields {
     add(s, "step_mm", p.slide.step_mm);
     add(s, "min_gain", p.slide.min_gain);
     add(g, "focused_flip_search", p.focused_flip_search);
+    add(g, "refuse_unverified_turn", p.refuse_unverified_turn);
   }
   void anchor(const std::string& g, drf::AnchorCheckParams& p) {
     add(g, "enabled", p.enabled);

@@ -56,6 +56,11 @@ FlipOutcome check_end_over_end(const TrackFrame& frame, const PoseCandidate& pos
     }
     // A rival that does not verify is no better account than one in the band below: the
     // ranks decide (a cup seen end on close up: rivals explain more pixels, rank far lower).
+    // Not on a noisy frame: there the ranks took poses 10 deg and 130 deg wrong.
+    if (frame.noisy() && p.noisy.refuse_unverified_turn) {
+      out.rejection = Rejection::flip;
+      return out;
+    }
   }
   if (flip->ratio() >= p.flip.max_ratio && ambiguous(frame, *flip, pose.slid)) {
     out.rejection = Rejection::flip;

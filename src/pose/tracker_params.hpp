@@ -110,6 +110,9 @@ struct NoisyParams {
   ConfirmParams confirm;
   SlideParams slide;
   bool focused_flip_search = true;  ///< a detection's other end searched for around it
+  /// A detection whose turn explains switch_ratio x more but does not verify is refused, not
+  /// left to the ranks (FlipParams).
+  bool refuse_unverified_turn = true;
 };
 
 struct TrackerParams {

@@ -213,6 +213,20 @@ TEST(EvalCommand, AJobFailingInItsChildProcessFailsTheRunNamingTheJobAndItsLog) 
   EXPECT_LE(started, 2);
 }
 
+// pmd-224 (noisy depth) through its distance correction, a hand over the impactor: a detection
+// whose turn explains more of the depth but does not verify is refused, not ranked (ranked,
+// 4 of 13 verified poses were false: 10 deg off, and one 532 mm / 131 deg off).
+TEST(EvalCommand, NoisyDepthUnderAHandGivesNoFalsePose) {
+  const fs::path dir = test::scratch_dir("pmd-occlusion");
+  run(kExe + " eval plan artefacts --seeds 1 --frames 40 -o " + dir.string());
+  const std::string job = "artefacts-pmd-224-occlusion-none-s1";
+  run(kExe + " eval job " + dir.string() + " " + job);
+  const nlohmann::json report =
+      nlohmann::json::parse(read(dir / "jobs" / job / "result.json"))["report"];
+  EXPECT_EQ(report["false_pose_rate"].get<double>(), 0.0) << report.dump();
+  EXPECT_GT(report["recognition_rate"].get<double>(), 0.1) << report.dump();
+}
+
 TEST(EvalCommand, TheSlurmArrayScriptRunsTheTasksLineOfJobsTxt) {
   const fs::path dir = test::scratch_dir("slurm");
   run(kExe + " eval plan motion" + kSmall + " -o " + dir.string());
