@@ -28,6 +28,11 @@ FrequencyPhase disturbed(double k, double radial, double amplitude, std::complex
   return {k, wrap_2pi(std::arg(total)), std::abs(total)};
 }
 
+std::size_t pixel_index(const MixedImage& m, int x, int y) {
+  return static_cast<std::size_t>(y) * static_cast<std::size_t>(m.width) +
+         static_cast<std::size_t>(x);
+}
+
 // The indirect ratio carried by the diffuse share of a pixel's direct return
 // (MixedImage::diffuse_share): a retro-reflector's return carries none.
 IndirectRatio diffuse_part(IndirectRatio r, double diffuse_share) {
@@ -61,9 +66,7 @@ void Renderer::add_indirect(const IndirectField& indirect, const Image8& mask,
                     [&](const tbb::blocked_range<int>& rows) {
                       for (int y = rows.begin(); y < rows.end(); ++y) {
                         for (int x = box.min().x(); x <= box.max().x(); ++x) {
-                          const std::size_t i =
-                              static_cast<std::size_t>(y) * static_cast<std::size_t>(mixed.width) +
-                              static_cast<std::size_t>(x);
+                          const std::size_t i = pixel_index(mixed, x, y);
                           MixedPixel& px = mixed.pixels[i];
                           if (!px.hit || mask(x, y) == 0) continue;
                           const IndirectRatio r = diffuse_part(indirect.at(x, y, mask(x, y) - 1),
@@ -224,21 +227,19 @@ MixedImage Renderer::mix_captures(const std::vector<SceneState>& states,
   MixedImage mixed = at_frame;
   if (indirect) add_indirect(*indirect, out.mask, mixed);
   for (const Eigen::AlignedBox2i& b : boxes) {
-    tbb::parallel_for(
-        tbb::blocked_range<int>(b.min().y(), b.max().y() + 1, 8),
-        [&](const tbb::blocked_range<int>& rows) {
-          for (int y = rows.begin(); y < rows.end(); ++y) {
-            for (int x = b.min().x(); x <= b.max().x(); ++x) {
-              const std::size_t i =
-                  static_cast<std::size_t>(y) * static_cast<std::size_t>(mixed.width) +
-                  static_cast<std::size_t>(x);
-              IndirectRatio r;
-              if (indirect && out.mask(x, y) > 0)
-                r = diffuse_part(indirect->at(x, y, out.mask(x, y) - 1), mixed.diffuse_share[i]);
-              demodulate_pixel(model_, raw, i, r, mixed);
-            }
-          }
-        });
+    tbb::parallel_for(tbb::blocked_range<int>(b.min().y(), b.max().y() + 1, 8),
+                      [&](const tbb::blocked_range<int>& rows) {
+                        for (int y = rows.begin(); y < rows.end(); ++y) {
+                          for (int x = b.min().x(); x <= b.max().x(); ++x) {
+                            const std::size_t i = pixel_index(mixed, x, y);
+                            IndirectRatio r;
+                            if (indirect && out.mask(x, y) > 0)
+                              r = diffuse_part(indirect->at(x, y, out.mask(x, y) - 1),
+                                               mixed.diffuse_share[i]);
+                            demodulate_pixel(model_, raw, i, r, mixed);
+                          }
+                        }
+                      });
   }
   return mixed;
 }

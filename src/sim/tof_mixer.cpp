@@ -18,6 +18,7 @@ namespace {
 // light) and the extra distance of a subsurface return (materials artefact).
 struct Shaded {
   double amplitude, albedo, extra_mm;
+  bool retro = false;  ///< a retro-reflector's return (it carries no multipath)
 };
 
 // Per-row scratch of the supersampled pixels.
@@ -127,7 +128,8 @@ Shaded Mixer::shade(const Hit& hit, const Eigen::Vector3f& dir) const {
     albedo += dark * (m.checker.dark_tof_albedo - albedo);
   }
   if (!materials_ || m.retro_reflective) {
-    return {model_.return_amplitude(albedo, cos_inc, hit.t, m.retro_reflective), albedo, 0.0};
+    return {model_.return_amplitude(albedo, cos_inc, hit.t, m.retro_reflective), albedo, 0.0,
+            m.retro_reflective};
   }
   const double diffuse = m.optics.diffuse_albedo >= 0 ? m.optics.diffuse_albedo : albedo;
   const double reflect =
@@ -289,7 +291,7 @@ void Mixer::full_pixels(int y, RowScratch& s) {
       model_.add(acc, hit.t + sh.extra_mm, sh.amplitude);
       albedo += sh.albedo;
       total += sh.amplitude;
-      if (raycaster_.material(hit).retro_reflective) retro += sh.amplitude;
+      if (sh.retro) retro += sh.amplitude;
     }
     const double ray_length = pixel_ray(cam_, x, y).norm();
     emit(x, y, model_.combine(acc, n * n, model_.vignetting(1.0 / ray_length)),
