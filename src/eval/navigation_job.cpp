@@ -158,15 +158,11 @@ Result<JobOutcome> run_navigation_job(const JobSpec& spec, const fs::path& folde
     if (run->error()) return fail("job " + spec.id + ": journal: " + *run->error());
     if (progress) progress(out.tally.frames, spec.frames);
   }
-  NavigationFigures registration;
-  registration.landmarks = spec.landmarks;
-  if (spec.landmarks == "pointer")
-    registration_errors(*run, meta, true_tip(pipe->config().tools, options->pointer), registration);
   out.navigation = figures(run->finish(), options->setup.navigation.target);
-  out.navigation->landmarks = registration.landmarks;
-  out.navigation->landmark_rms_mm = registration.landmark_rms_mm;
-  out.navigation->landmark_max_mm = registration.landmark_max_mm;
-  out.navigation->tip_error_mm = registration.tip_error_mm;
+  out.navigation->landmarks = spec.landmarks;
+  if (spec.landmarks == "pointer")  // the registration outlives the final record
+    registration_errors(*run, meta, true_tip(pipe->config().tools, options->pointer),
+                        *out.navigation);
   if (!out.navigation->finished() && !undone.empty())
     out.navigation->error += " (registration undone at " + undone + ")";
   out.report = track_report_json(out.tally.evaluation.report(), out.tally, pipe->config().tools,
