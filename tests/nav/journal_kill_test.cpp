@@ -168,13 +168,15 @@ TEST(JournalKill, AcknowledgedRowsSurviveSigkillAndResumeCompletesTheSession) {
     const std::size_t before = acks.measurements.size();
     parse(run, acks);
     const int journaled = check_journal(db(), acks);
-    if (run.killed) {
+    // A kill that lands after the writer printed "done" (while it exits) interrupted nothing.
+    const bool interrupted = run.killed && !acks.done;
+    if (interrupted) {
       ++kills;
       ++round_kills;
       if (!acks.measurements.empty() || !acks.events.empty()) ++round_kills_acknowledged;
     }
     std::printf("run %d: %s after %d ms, %zu rows acknowledged, %d frames journaled\n", runs,
-                run.killed ? "killed" : "finished before the kill", after,
+                interrupted ? "killed" : "finished before the kill", after,
                 acks.measurements.size() - before, journaled);
     if (acks.done) {
       check_completed(db(), report(), acks, round_kills, round_kills_acknowledged);
