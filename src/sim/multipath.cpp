@@ -14,6 +14,15 @@ namespace tofnav::sim {
 namespace {
 
 constexpr double kOffsetMm = 0.05;  // secondary rays start this far off the surface
+// A grid point lends its G to pixels facing within acos(this) of it: G is the light falling on
+// the surface from its hemisphere, which turns with the surface (a bar's flank sees the wall
+// behind it, its front does not).
+constexpr float kSameFacing = 0.97f;
+
+Eigen::Vector3f facing_normal(const Raycaster& rc, const Hit& h, const Eigen::Vector3f& dir) {
+  Eigen::Vector3f n = rc.normal(h);
+  return n.dot(dir) > 0 ? Eigen::Vector3f(-n) : n;
+}
 
 // Grid positions along one axis: lo, lo + step, ..., the last clamped to hi.
 std::vector<int> grid_positions(int lo, int hi, int step) {
@@ -40,15 +49,11 @@ double diffuse_albedo(const Material& m, bool optics) {
   return optics && m.optics.diffuse_albedo >= 0 ? m.optics.diffuse_albedo : m.tof_albedo;
 }
 
-// The indirect ratio of the surface point seen along `dir` from `origin` (hit `h`).
+// G of the surface point seen along `dir` from `origin` (hit `h`).
 IndirectRatio point_ratio(const IndirectField::Request& q, const Eigen::Vector3f& origin,
                           const Eigen::Vector3f& dir, const Hit& h, std::uint64_t cell) {
   const Raycaster& rc = *q.raycaster;
-  // A retro-reflector at P2 sends P1's light back to P1, not to the camera.
-  if (rc.material(h).retro_reflective) return {};
-  Eigen::Vector3f n2 = rc.normal(h);
-  if (n2.dot(dir) > 0) n2 = -n2;
-  const double cos2 = std::max(static_cast<double>(-n2.dot(dir)), 0.05);
+  const Eigen::Vector3f n2 = facing_normal(rc, h, dir);
   const double d2 = h.t;
   const Eigen::Vector3f p2 = origin + h.t * dir + static_cast<float>(kOffsetMm) * n2;
   const Eigen::Vector3f u = n2.unitOrthogonal(), v = n2.cross(u);
@@ -91,7 +96,7 @@ IndirectRatio point_ratio(const IndirectField::Request& q, const Eigen::Vector3f
     const double gap = 0.5 * (d1 + (p1 - p2).norm() - d2);
     if (gap < q.params.min_gap_mm) continue;
     to_p1.push_back(-to_camera / static_cast<float>(d1));
-    weight.push_back(rho1 * cos1 * d2 * d2 / (d1 * d1 * cos2 * n));
+    weight.push_back(rho1 * cos1 / (d1 * d1 * n));
     excess.push_back(gap);
     d1s.push_back(d1);
   }
@@ -132,6 +137,7 @@ IndirectField IndirectField::estimate(const Request& q) {
         Node& node = f.nodes_[static_cast<std::size_t>(j * f.nx_ + i)];
         if (!h.hit()) continue;
         node.object = h.object;
+        node.normal = facing_normal(*q.raycaster, h, dir);
         const auto cell = static_cast<std::uint64_t>(y) * 65536u + static_cast<std::uint64_t>(x);
         node.ratio = point_ratio(q, origin, dir, h, cell);
       }
@@ -139,10 +145,23 @@ IndirectField IndirectField::estimate(const Request& q) {
   });
   f.xs_ = xs;
   f.ys_ = ys;
+  f.request_ = q;
   return f;
 }
 
-IndirectRatio IndirectField::at(int x, int y, int object) const {
+IndirectRatio IndirectField::at_pixel(int x, int y, int object) const {
+  const Request& q = request_;
+  const Eigen::Vector3f dir = q.camera_to_world.linear().cast<float>() *
+                              pixel_ray(*q.camera, x, y).normalized().cast<float>();
+  const Eigen::Vector3f origin = q.camera_to_world.translation().cast<float>();
+  Hit h;
+  q.raycaster->intersect(origin, &dir, 1, &h);
+  if (!h.hit() || h.object != object) return {};
+  const auto cell = static_cast<std::uint64_t>(y) * 65536u + static_cast<std::uint64_t>(x);
+  return point_ratio(q, origin, dir, h, cell);
+}
+
+IndirectRatio IndirectField::at(int x, int y, int object, const Eigen::Vector3f& normal) const {
   IndirectRatio out;
   if (nodes_.empty()) return out;
   const auto [i, fx] = locate(xs_, step_, x);
@@ -153,17 +172,25 @@ IndirectRatio IndirectField::at(int x, int y, int object) const {
       const int ii = std::min(i + di, nx_ - 1), jj = std::min(j + dj, ny_ - 1);
       const double w = (di ? fx : 1 - fx) * (dj ? fy : 1 - fy);
       const Node& n = node(ii, jj);
-      if (n.object != object || w <= 0) continue;
+      if (n.object != object || w <= 0 || n.normal.dot(normal) < kSameFacing) continue;
       total += w;
       out.light += w * n.ratio.light;
       for (int k = 0; k < frequencies_; ++k)
         out.phasor[static_cast<std::size_t>(k)] += w * n.ratio.phasor[static_cast<std::size_t>(k)];
     }
   }
-  if (total <= 0) return IndirectRatio{};
+  if (total <= 0) return at_pixel(x, y, object);
   out.light /= total;
   for (auto& p : out.phasor) p /= total;
   return out;
+}
+
+IndirectRatio IndirectField::ratio(IndirectRatio g, double indirect_gain, double amplitude) {
+  if (!(amplitude > 0) || !(indirect_gain > 0)) return {};
+  const double scale = indirect_gain / amplitude;
+  g.light *= scale;
+  for (auto& p : g.phasor) p *= scale;
+  return g;
 }
 
 }  // namespace tofnav::sim

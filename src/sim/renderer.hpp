@@ -58,9 +58,13 @@ struct MixedImage {
   int width = 0;
   std::vector<MixedPixel> pixels;
   std::vector<float> albedo;  ///< mean albedo over the pixel's sub-samples (ambient light)
-  /// Share of the pixel's direct return from diffuse surfaces: a retro-reflector sends light
-  /// from another surface back to that surface, so only this share carries multipath.
-  std::vector<float> diffuse_share;
+  /// The pixel's return per unit irradiance (1/mm^2) reflected diffusely: the vignetted
+  /// amplitude of its sub-samples' mean diffuse albedo. A retro-reflector sends light from
+  /// another surface back to that surface, so its sub-samples add none (multipath.hpp).
+  std::vector<float> indirect_gain;
+  /// With multipath: the albedo-weighted mean normal of those sub-samples (world, towards the
+  /// camera), which the multipath estimate depends on.
+  std::vector<Eigen::Vector3f> normal;
 };
 
 struct RenderedFrame {

@@ -33,12 +33,12 @@ std::size_t pixel_index(const MixedImage& m, int x, int y) {
          static_cast<std::size_t>(x);
 }
 
-// The indirect ratio carried by the diffuse share of a pixel's direct return
-// (MixedImage::diffuse_share): a retro-reflector's return carries none.
-IndirectRatio diffuse_part(IndirectRatio r, double diffuse_share) {
-  r.light *= diffuse_share;
-  for (auto& p : r.phasor) p *= diffuse_share;
-  return r;
+// The indirect ratio R of pixel i on `object` (multipath.hpp).
+IndirectRatio pixel_ratio(const IndirectField& indirect, const MixedImage& m, int x, int y,
+                          int object) {
+  const std::size_t i = pixel_index(m, x, y);
+  return IndirectField::ratio(indirect.at(x, y, object, m.normal[i]), m.indirect_gain[i],
+                              m.pixels[i].amplitude);
 }
 
 }  // namespace
@@ -62,30 +62,29 @@ void Renderer::add_indirect(const IndirectField& indirect, const Image8& mask,
   const int nf = static_cast<int>(k.size());
   const double max_mm = kSearchRange * model_.preset().max_range_mm;
   const Eigen::AlignedBox2i box = roi();
-  tbb::parallel_for(tbb::blocked_range<int>(box.min().y(), box.max().y() + 1, 8),
-                    [&](const tbb::blocked_range<int>& rows) {
-                      for (int y = rows.begin(); y < rows.end(); ++y) {
-                        for (int x = box.min().x(); x <= box.max().x(); ++x) {
-                          const std::size_t i = pixel_index(mixed, x, y);
-                          MixedPixel& px = mixed.pixels[i];
-                          if (!px.hit || mask(x, y) == 0) continue;
-                          const IndirectRatio r = diffuse_part(indirect.at(x, y, mask(x, y) - 1),
-                                                               mixed.diffuse_share[i]);
-                          if (r.light <= 0) continue;
-                          FrequencyPhase phases[kMaxFrequencies];
-                          double amplitude = 0;
-                          for (int f = 0; f < nf; ++f) {
-                            phases[f] =
-                                disturbed(k[static_cast<std::size_t>(f)], px.radial_mm,
-                                          px.amplitude, r.phasor[static_cast<std::size_t>(f)]);
-                            amplitude += phases[f].amplitude / nf;
-                          }
-                          px.radial_mm = unwrap_distance(phases, nf, max_mm, px.radial_mm);
-                          px.amplitude = amplitude;
-                          px.light *= 1.0 + r.light;
-                        }
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<int>(box.min().y(), box.max().y() + 1, 8),
+      [&](const tbb::blocked_range<int>& rows) {
+        for (int y = rows.begin(); y < rows.end(); ++y) {
+          for (int x = box.min().x(); x <= box.max().x(); ++x) {
+            const std::size_t i = pixel_index(mixed, x, y);
+            MixedPixel& px = mixed.pixels[i];
+            if (!px.hit || mask(x, y) == 0) continue;
+            const IndirectRatio r = pixel_ratio(indirect, mixed, x, y, mask(x, y) - 1);
+            if (r.light <= 0) continue;
+            FrequencyPhase phases[kMaxFrequencies];
+            double amplitude = 0;
+            for (int f = 0; f < nf; ++f) {
+              phases[f] = disturbed(k[static_cast<std::size_t>(f)], px.radial_mm, px.amplitude,
+                                    r.phasor[static_cast<std::size_t>(f)]);
+              amplitude += phases[f].amplitude / nf;
+            }
+            px.radial_mm = unwrap_distance(phases, nf, max_mm, px.radial_mm);
+            px.amplitude = amplitude;
+            px.light *= 1.0 + r.light;
+          }
+        }
+      });
 }
 
 namespace {
@@ -234,8 +233,7 @@ MixedImage Renderer::mix_captures(const std::vector<SceneState>& states,
                             const std::size_t i = pixel_index(mixed, x, y);
                             IndirectRatio r;
                             if (indirect && out.mask(x, y) > 0)
-                              r = diffuse_part(indirect->at(x, y, out.mask(x, y) - 1),
-                                               mixed.diffuse_share[i]);
+                              r = pixel_ratio(*indirect, at_frame, x, y, out.mask(x, y) - 1);
                             demodulate_pixel(model_, raw, i, r, mixed);
                           }
                         }

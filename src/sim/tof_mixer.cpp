@@ -44,11 +44,19 @@ class Mixer {
   }
   Shaded shade(const Hit& hit, const Eigen::Vector3f& dir) const;
   // Pixel (x, y)'s mixed returns, kept for the artefacts and the noise (emit_tof).
-  void emit(int x, int y, const MixedPixel& px, double albedo, double diffuse_share = 1.0) {
+  void emit(int x, int y, const MixedPixel& px, double albedo, double indirect_gain,
+            const Eigen::Vector3f& normal) {
     const std::size_t i = static_cast<std::size_t>(y) * static_cast<std::size_t>(cam_.width) + x;
     mixed_.pixels[i] = px;
     mixed_.albedo[i] = static_cast<float>(albedo);
-    mixed_.diffuse_share[i] = static_cast<float>(diffuse_share);
+    mixed_.indirect_gain[i] = static_cast<float>(indirect_gain);
+    if (multipath_) mixed_.normal[i] = normal.normalized();
+  }
+  // The surface normal at `hit` turned towards the camera (multipath only).
+  Eigen::Vector3f facing(const Hit& hit, const Eigen::Vector3f& dir) const {
+    if (!multipath_) return Eigen::Vector3f::Zero();
+    const Eigen::Vector3f n = raycaster_.normal(hit);
+    return n.dot(dir) > 0 ? Eigen::Vector3f(-n) : n;
   }
   void centre_pass();
   bool centre_only(int x, int y) const;
@@ -66,7 +74,7 @@ class Mixer {
   Eigen::Matrix3f r_;
   Eigen::Vector3f origin_;
   Eigen::AlignedBox2i roi_;
-  bool materials_, adaptive_;
+  bool materials_, adaptive_, multipath_;
   int n_, x0_, cols_, gx0_, gy0_, gx1_, gy1_, gw_;
   std::vector<Eigen::Isometry3d> world_to_object_;
   double pixel_angle_, sub_pixel_angle_;
@@ -89,6 +97,7 @@ Mixer::Mixer(const ToFModel& model, const Raycaster& raycaster, const RenderOpti
       origin_(state.camera_to_world.translation().cast<float>()),
       roi_(roi),
       materials_(options.artefacts.materials),
+      multipath_(options.artefacts.multipath),
       n_(options.supersampling),
       world_to_object_(world_to_objects(state)) {
   const int w = cam_.width, h = cam_.height, n = n_;
@@ -96,7 +105,10 @@ Mixer::Mixer(const ToFModel& model, const Raycaster& raycaster, const RenderOpti
     mixed_.width = w;
     mixed_.pixels.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h), MixedPixel{});
     mixed_.albedo.assign(mixed_.pixels.size(), 0.f);
-    mixed_.diffuse_share.assign(mixed_.pixels.size(), 1.f);
+    mixed_.indirect_gain.assign(mixed_.pixels.size(), 0.f);
+  }
+  if (multipath_ && mixed_.normal.size() != mixed_.pixels.size()) {
+    mixed_.normal.assign(mixed_.pixels.size(), Eigen::Vector3f::Zero());
   }
   x0_ = roi.min().x();
   cols_ = roi.max().x() - x0_ + 1;
@@ -229,8 +241,11 @@ void Mixer::centre_pixel(int x, int y) {
   px.hit = amplitude > 0;
   const auto& [albedo, extra] = centre_albedo_extra_[cell(x, y)];
   px.radial_mm = hit.t + quadratic_ * d2 + extra;
-  px.amplitude = px.light = model_.vignetting(1.0 / ray_length) * amplitude;
-  emit(x, y, px, albedo);
+  const double vignetting = model_.vignetting(1.0 / ray_length);
+  px.amplitude = px.light = vignetting * amplitude;
+  // Per unit irradiance (1/mm^2): the amplitude of the albedo at 1 mm, frontal.
+  emit(x, y, px, albedo, vignetting * model_.amplitude_of_reflectance(albedo, 1.0),
+       facing(hit, ray(x, y)));
 }
 
 void Mixer::row(int y, RowScratch& s) {
@@ -280,7 +295,8 @@ void Mixer::full_pixels(int y, RowScratch& s) {
     const int x = x0_ + s.full[k];
     out_.samples(x, y) = static_cast<std::uint8_t>(per_pixel);
     PixelReturns acc;
-    double albedo = 0, retro = 0, total = 0;
+    double albedo = 0, diffuse = 0;
+    Eigen::Vector3f normal = Eigen::Vector3f::Zero();
     for (std::size_t i = k * per_pixel; i < (k + 1) * per_pixel; ++i) {
       const Hit& hit = s.hits[i];
       if (!hit.hit()) continue;
@@ -290,12 +306,16 @@ void Mixer::full_pixels(int y, RowScratch& s) {
       const Shaded sh = shade(hit, s.dirs[i]);
       model_.add(acc, hit.t + sh.extra_mm, sh.amplitude);
       albedo += sh.albedo;
-      total += sh.amplitude;
-      if (sh.retro) retro += sh.amplitude;
+      if (!sh.retro) {
+        diffuse += sh.albedo;
+        normal += static_cast<float>(sh.albedo) * facing(hit, s.dirs[i]);
+      }
     }
     const double ray_length = pixel_ray(cam_, x, y).norm();
-    emit(x, y, model_.combine(acc, n * n, model_.vignetting(1.0 / ray_length)),
-         albedo / static_cast<double>(per_pixel), total > 0 ? 1.0 - retro / total : 1.0);
+    const double vignetting = model_.vignetting(1.0 / ray_length);
+    const auto samples = static_cast<double>(per_pixel);
+    emit(x, y, model_.combine(acc, n * n, vignetting), albedo / samples,
+         vignetting * model_.amplitude_of_reflectance(diffuse / samples, 1.0), normal);
   }
 }
 

@@ -11,6 +11,7 @@
 #include <complex>
 #include <functional>
 #include <numbers>
+#include <numeric>
 
 #include "analytic.hpp"
 
@@ -303,6 +304,72 @@ TEST(Multipath, LeavesAFlatPlaneAloneAndIsOffByDefault) {
       render_pixel(plane, static_cast<int>(cam.cx), static_cast<int>(cam.cy), 0, 256);
   EXPECT_EQ(clean, with);
   EXPECT_FALSE(RenderOptions{}.artefacts.multipath);
+}
+
+// A bar of radius 12 mm lying 40 mm in front of a wall of albedo 0.6 (the shaft over the
+// drapes): its pixels near the silhouette see the wall at grazing incidence, so their indirect
+// ratio is many times the frontal pixels'. The coarse grid must interpolate the light falling on
+// the bar (smooth), not that ratio, or a frontal pixel takes a grazing node's bias. Depth rows
+// across the bar with grid 8 against grid 1 (every pixel its own estimate), 1024 samples.
+TEST(Multipath, TheCoarseGridGivesAFrontalPixelItsOwnRatioNotAGrazingNeighbours) {
+  constexpr double kBar = 12, kBarZ = 700, kWallZ = kBarZ + kBar + 40;
+  Scene s;
+  s.name = "bar";
+  s.frames = 1;
+  s.camera.base = Trajectory::fixed(Eigen::Isometry3d::Identity());
+  SceneObject wall = flat("wall", 800, 800, 0.6);
+  wall.pose = Trajectory::fixed(plane_pose(kWallZ, 0));
+  SceneObject bar;
+  bar.name = "bar";
+  const std::vector<Eigen::Vector2d> profile{{0, -150}, {kBar, -150}, {kBar, 150}, {0, 150}};
+  bar.parts.push_back({std::make_shared<geometry::Mesh>(lathe(profile, 96)),
+                       Material{0.6, {0.6, 0.6, 0.6}, false}});
+  bar.pose = Trajectory::fixed(
+      pose_of(Eigen::AngleAxisd(0.5 * std::numbers::pi, Vector3d::UnitY()).toRotationMatrix(),
+              Vector3d(0, 0, kBarZ)));
+  s.objects = {wall, bar};
+  const ToFPreset p = preset_or_die("azure-nfov");
+  const camera::PinholeCamera& cam = p.depth;
+  const int u0 = static_cast<int>(cam.cx) - 40, u1 = u0 + 80;
+  const int v0 = static_cast<int>(cam.cy) - 24, v1 = v0 + 48;
+  RenderOptions o = ideal(3);
+  o.roi = Eigen::AlignedBox2i(Eigen::Vector2i(u0, v0), Eigen::Vector2i(u1, v1));
+  const ToFImage clean = Renderer(s, p, o).render(0).tof;
+  o.artefacts.multipath = true;
+  o.multipath.samples = 1024;
+  // Biases of the bar's frontal pixels (within half its radius of its centre line) or of its
+  // flanks (the rest).
+  auto biases = [&](int step, bool frontal) {
+    o.multipath.grid_step_px = step;
+    const ToFImage with = Renderer(s, p, o).render(0).tof;
+    std::vector<double> out;
+    for (int v = v0; v <= v1; ++v) {
+      for (int u = u0; u <= u1; ++u) {
+        const double y_mm = (v - cam.cy) / cam.fy * clean.depth_mm(u, v);
+        if (clean.mask(u, v) != 2 || (std::abs(y_mm) <= 0.5 * kBar) != frontal) continue;
+        if (with.depth_mm(u, v) > 0) out.push_back(with.depth_mm(u, v) - clean.depth_mm(u, v));
+      }
+    }
+    return out;
+  };
+  const std::vector<double> fine = biases(1, true), coarse = biases(8, true);
+  const std::vector<double> flanks = biases(1, false);
+  const double flank_mean = std::accumulate(flanks.begin(), flanks.end(), 0.0) /
+                            static_cast<double>(std::max<std::size_t>(flanks.size(), 1));
+  ASSERT_EQ(fine.size(), coarse.size());
+  ASSERT_GT(fine.size(), 200u);
+  double fine_mean = 0, worst = 0;
+  for (std::size_t i = 0; i < fine.size(); ++i) {
+    fine_mean += fine[i] / static_cast<double>(fine.size());
+    worst = std::max(worst, std::abs(coarse[i] - fine[i]));
+  }
+  std::printf(
+      "[ bar over a wall ] %zu frontal pixels: bias %.2f mm (grid 1), grid 8 off by at "
+      "most %.2f mm; %zu flank pixels: bias %.2f mm\n",
+      fine.size(), fine_mean, worst, flanks.size(), flank_mean);
+  EXPECT_GT(fine_mean, 0.2);               // the wall lights the bar's front a little
+  EXPECT_GT(flank_mean, 4.0 * fine_mean);  // and its flanks, which face it, much more
+  EXPECT_LT(worst, 0.25 * fine_mean + 0.3);
 }
 
 }  // namespace
