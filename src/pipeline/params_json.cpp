@@ -94,6 +94,7 @@ class Fields {
     add(g, "contour_margin", p.contour_margin);
     add(g, "self_occlusion", p.self_occlusion);
     add(g, "discontinuity_neutral", p.discontinuity_neutral);
+    add(g, "grazing_cos", p.grazing_cos);
   }
   void accept(const std::string& g, pose::AcceptParams& p) {
     add(g, "min_facing_share", p.min_facing_share);
@@ -147,6 +148,7 @@ class Fields {
     add(g, "tracked_anchor_min_support", p.tracked_anchor_min_support);
     add(g, "detection_rounds", p.detection_rounds);
     add(g, "give_up_keep_share", p.give_up_keep_share);
+    add(g, "grazing_cos", p.grazing_cos);
     const std::string c = g + ".confirm";
     add(c, "frames", p.confirm.frames);
     add(c, "min_score", p.confirm.min_score);

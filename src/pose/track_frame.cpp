@@ -13,6 +13,7 @@ FrameParams frame_params(const TrackerParams& params, const PreparedFrame& frame
   if (frame.smoothed) {
     f.params.detection_rounds = params.noisy.detection_rounds;
     f.params.detector.give_up_keep_share = params.noisy.give_up_keep_share;
+    f.params.verify.grazing_cos = params.noisy.grazing_cos;
   }
   const double noise = frame.noise_mm(), raw_noise = frame.raw_noise_mm;
   f.params.verify.tolerance_mm = std::max(params.verify.tolerance_mm, 3.0 * noise);

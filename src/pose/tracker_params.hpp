@@ -107,6 +107,9 @@ struct NoisyParams {
   double tracked_anchor_min_support = 0.09;  ///< AnchorParams::min_support, for a tracked pose
   int detection_rounds = 4;                  ///< TrackerParams::detection_rounds
   double give_up_keep_share = 0.5;           ///< DetectorParams::give_up_keep_share
+  /// VerifyParams::grazing_cos: 0, every measurement behind the model counts (at pmd-224's
+  /// noise and resolution, neutral grazing points let end-over-end and shifted poses verify).
+  double grazing_cos = 0;
   ConfirmParams confirm;
   SlideParams slide;
   bool focused_flip_search = true;  ///< a detection's other end searched for around it

@@ -124,8 +124,10 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
     }
     const float tol = float(tolerance_scale * (params.tolerance_mm + params.tolerance_rel * p.z()));
     const float dz = m.z() - p.z();
+    const float incidence = std::abs(normal.dot(p)) / p.norm();  // |cos|, 0 = grazing
     if (dz > tol) {
-      if (near_surface(cloud, camera, x, y, p, m.z(), tol, params.discontinuity_neutral)) {
+      if (incidence < params.grazing_cos ||
+          near_surface(cloud, camera, x, y, p, m.z(), tol, params.discontinuity_neutral)) {
         ++v.occluded;  // neutral
         v.anchor_occluded += anchor;
       } else {
@@ -150,8 +152,7 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
         v.anchor_supported += anchor;
         normal_sum += normal;
         normal_moments.noalias() += normal * normal.transpose();
-        const float grazing = std::abs(normal.dot(p)) / p.norm();
-        if (grazing < params.contour_cos && (model.outer.empty() || model.outer[i] != 0)) {
+        if (incidence < params.contour_cos && (model.outer.empty() || model.outer[i] != 0)) {
           test_contour(v, projector, cloud, camera, p, normal, tol, params);
         }
       }

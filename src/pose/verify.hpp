@@ -43,6 +43,10 @@ struct VerifyParams {
   /// across a step (the centre off the neighbours' midpoints by more than the tolerance: a
   /// 3-pixel shaft in front of the cup); the depth agreement alone decides there.
   bool discontinuity_neutral = false;
+  /// A measurement behind a model point seen at |n . view| below this is neutral, not free
+  /// space: at grazing incidence the direct return is weak, and multipath (light from the
+  /// surfaces the point faces) or a mixed pixel carries the depth tens of mm away.
+  double grazing_cos = 0.4;
 };
 
 struct Verification {

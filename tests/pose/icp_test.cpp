@@ -157,6 +157,48 @@ TEST(PoseVerify, TruePoseBeatsShiftedAndSunkPoses) {
   }
 }
 
+// A box turned 78 deg about the camera's y axis: its +x face seen nearly frontally
+// (|cos| 0.98), its -z face at grazing incidence (|cos| 0.21). Where a face's measured depth lies
+// 30 mm behind it (multipath carries a grazing pixel's depth away), the grazing face is no
+// evidence of free space, the frontal face still is.
+TEST(PoseVerify, DepthBehindAGrazingFaceIsNeutralBehindAFrontalFaceFreeSpace) {
+  const camera::PinholeCamera cam = test::test_camera();
+  const Eigen::Vector3d half(40, 30, 20);
+  Eigen::Isometry3d truth = Eigen::Isometry3d::Identity();
+  truth.linear() = Eigen::AngleAxisd(78 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  truth.translation() = Eigen::Vector3d(0, 0, 520);
+  // Depth with the face whose outward normal in the box frame is `pushed` moved back 30 mm.
+  auto cloud_with = [&](const Eigen::Vector3d& pushed) {
+    return test::cast(cam, [&](const Eigen::Vector3d& ray) -> std::optional<double> {
+      std::optional<double> z = test::box_hit(ray, truth, half);
+      if (!z) return test::plane_hit(ray, Eigen::Vector3d(0, 0, -1), -900.0);
+      const Eigen::Vector3d q = truth.inverse() * (ray * *z);
+      if (q.cwiseQuotient(half).dot(pushed) > 0.999) *z += 30;
+      return z;
+    });
+  };
+  ModelParams mp;
+  mp.symmetric_about_z = false;
+  mp.sample_step_mm = 2.0;
+  const auto model = build_model(test::box_mesh(half), mp);
+  ASSERT_TRUE(model.ok()) << model.error();
+  VerifyParams off;
+  off.grazing_cos = 0;
+  auto check = [&](const Eigen::Vector3d& pushed, const VerifyParams& p) {
+    return verify_pose(*model, model->verify_points, truth, cloud_with(pushed), cam, p);
+  };
+  const Verification grazing = check(-Eigen::Vector3d::UnitZ(), VerifyParams{});
+  const Verification grazing_off = check(-Eigen::Vector3d::UnitZ(), off);
+  const Verification frontal = check(Eigen::Vector3d::UnitX(), VerifyParams{});
+  std::printf("violation share: grazing face pushed %.3f (rule off %.3f), frontal face %.3f\n",
+              grazing.violation_share, grazing_off.violation_share, frontal.violation_share);
+  EXPECT_LT(grazing.violation_share, 0.03);
+  EXPECT_GT(grazing.score, 0.9);
+  EXPECT_GT(grazing_off.violation_share, 0.3);  // what the rule takes away
+  EXPECT_GT(frontal.violation_share, 0.2);      // a frontal face seen through stays free space
+  EXPECT_LT(frontal.score, 0.7);
+}
+
 TEST(PoseModel, RejectsBadInput) {
   EXPECT_FALSE(build_model(geometry::Mesh{}).ok());
   geometry::Mesh degenerate;
