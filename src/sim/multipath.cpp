@@ -19,11 +19,6 @@ constexpr double kOffsetMm = 0.05;  // secondary rays start this far off the sur
 // behind it, its front does not).
 constexpr float kSameFacing = 0.97f;
 
-Eigen::Vector3f facing_normal(const Raycaster& rc, const Hit& h, const Eigen::Vector3f& dir) {
-  Eigen::Vector3f n = rc.normal(h);
-  return n.dot(dir) > 0 ? Eigen::Vector3f(-n) : n;
-}
-
 // Grid positions along one axis: lo, lo + step, ..., the last clamped to hi.
 std::vector<int> grid_positions(int lo, int hi, int step) {
   std::vector<int> out;
@@ -53,7 +48,7 @@ double diffuse_albedo(const Material& m, bool optics) {
 IndirectRatio point_ratio(const IndirectField::Request& q, const Eigen::Vector3f& origin,
                           const Eigen::Vector3f& dir, const Hit& h, std::uint64_t cell) {
   const Raycaster& rc = *q.raycaster;
-  const Eigen::Vector3f n2 = facing_normal(rc, h, dir);
+  const Eigen::Vector3f n2 = rc.facing_normal(h, dir);
   const double d2 = h.t;
   const Eigen::Vector3f p2 = origin + h.t * dir + static_cast<float>(kOffsetMm) * n2;
   const Eigen::Vector3f u = n2.unitOrthogonal(), v = n2.cross(u);
@@ -86,8 +81,7 @@ IndirectRatio point_ratio(const IndirectField::Request& q, const Eigen::Vector3f
     if (!h1.hit()) continue;
     const Eigen::Vector3f& w = dirs[static_cast<std::size_t>(i)];
     const Eigen::Vector3f p1 = p2 + h1.t * w;
-    Eigen::Vector3f n1 = rc.normal(h1);
-    if (n1.dot(w) > 0) n1 = -n1;  // the side facing P2
+    const Eigen::Vector3f n1 = rc.facing_normal(h1, w);  // the side facing P2
     const Eigen::Vector3f to_camera = origin - p1;
     const double d1 = to_camera.norm();
     const double cos1 = n1.dot(to_camera) / d1;
@@ -125,21 +119,11 @@ IndirectField IndirectField::estimate(const Request& q) {
   f.frequencies_ = static_cast<int>(q.k_per_mm.size());
   f.step_ = step;
   f.nodes_.resize(xs.size() * ys.size());
-  const Eigen::Matrix3f r = q.camera_to_world.linear().cast<float>();
-  const Eigen::Vector3f origin = q.camera_to_world.translation().cast<float>();
   tbb::parallel_for(tbb::blocked_range<int>(0, f.ny_), [&](const tbb::blocked_range<int>& rows) {
     for (int j = rows.begin(); j < rows.end(); ++j) {
       for (int i = 0; i < f.nx_; ++i) {
-        const int x = xs[static_cast<std::size_t>(i)], y = ys[static_cast<std::size_t>(j)];
-        const Eigen::Vector3f dir = r * pixel_ray(*q.camera, x, y).normalized().cast<float>();
-        Hit h;
-        q.raycaster->intersect(origin, &dir, 1, &h);
-        Node& node = f.nodes_[static_cast<std::size_t>(j * f.nx_ + i)];
-        if (!h.hit()) continue;
-        node.object = h.object;
-        node.normal = facing_normal(*q.raycaster, h, dir);
-        const auto cell = static_cast<std::uint64_t>(y) * 65536u + static_cast<std::uint64_t>(x);
-        node.ratio = point_ratio(q, origin, dir, h, cell);
+        f.nodes_[static_cast<std::size_t>(j * f.nx_ + i)] =
+            centre_node(q, xs[static_cast<std::size_t>(i)], ys[static_cast<std::size_t>(j)]);
       }
     }
   });
@@ -149,16 +133,19 @@ IndirectField IndirectField::estimate(const Request& q) {
   return f;
 }
 
-IndirectRatio IndirectField::at_pixel(int x, int y, int object) const {
-  const Request& q = request_;
+IndirectField::Node IndirectField::centre_node(const Request& q, int x, int y) {
   const Eigen::Vector3f dir = q.camera_to_world.linear().cast<float>() *
                               pixel_ray(*q.camera, x, y).normalized().cast<float>();
   const Eigen::Vector3f origin = q.camera_to_world.translation().cast<float>();
   Hit h;
   q.raycaster->intersect(origin, &dir, 1, &h);
-  if (!h.hit() || h.object != object) return {};
+  Node node;
+  if (!h.hit()) return node;
+  node.object = h.object;
+  node.normal = q.raycaster->facing_normal(h, dir);
   const auto cell = static_cast<std::uint64_t>(y) * 65536u + static_cast<std::uint64_t>(x);
-  return point_ratio(q, origin, dir, h, cell);
+  node.ratio = point_ratio(q, origin, dir, h, cell);
+  return node;
 }
 
 IndirectRatio IndirectField::at(int x, int y, int object, const Eigen::Vector3f& normal) const {
@@ -179,7 +166,10 @@ IndirectRatio IndirectField::at(int x, int y, int object, const Eigen::Vector3f&
         out.phasor[static_cast<std::size_t>(k)] += w * n.ratio.phasor[static_cast<std::size_t>(k)];
     }
   }
-  if (total <= 0) return at_pixel(x, y, object);
+  if (total <= 0) {
+    const Node own = centre_node(request_, x, y);
+    return own.object == object ? own.ratio : IndirectRatio{};
+  }
   out.light /= total;
   for (auto& p : out.phasor) p /= total;
   return out;

@@ -63,7 +63,8 @@ class IndirectField {
     Eigen::Vector3f normal = Eigen::Vector3f::Zero();  ///< towards the camera, world
     IndirectRatio ratio;
   };
-  IndirectRatio at_pixel(int x, int y, int object) const;
+  /// The grid point (or a pixel's own estimate) on the centre ray of pixel (x, y).
+  static Node centre_node(const Request& q, int x, int y);
   const Node& node(int i, int j) const { return nodes_[static_cast<std::size_t>(j * nx_ + i)]; }
   int nx_ = 0, ny_ = 0, frequencies_ = 0, step_ = 1;
   std::vector<int> xs_, ys_;  ///< pixel positions of the grid columns and rows

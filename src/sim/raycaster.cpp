@@ -243,6 +243,11 @@ Eigen::Vector3f Raycaster::normal(const Hit& hit) const {
                                                   hit.part)][static_cast<std::size_t>(hit.face)];
 }
 
+Eigen::Vector3f Raycaster::facing_normal(const Hit& hit, const Eigen::Vector3f& dir) const {
+  const Eigen::Vector3f n = normal(hit);
+  return n.dot(dir) > 0 ? Eigen::Vector3f(-n) : n;
+}
+
 Eigen::Vector3f Raycaster::smooth_normal(const Hit& hit) const {
   const auto o = static_cast<std::size_t>(hit.object), p = static_cast<std::size_t>(hit.part);
   const auto f = static_cast<std::size_t>(hit.face);

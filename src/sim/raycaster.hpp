@@ -44,6 +44,8 @@ class Raycaster {
 
   /// Unit face normal of a hit in the world frame (orientation arbitrary: treat two-sided).
   Eigen::Vector3f normal(const Hit& hit) const;
+  /// normal() turned against `dir`, towards where a ray along `dir` came from.
+  Eigen::Vector3f facing_normal(const Hit& hit, const Eigen::Vector3f& dir) const;
   /// Unit shading normal of a hit in the world frame: the corner normals (faces around a vertex
   /// within 30 deg of the face, area-weighted) interpolated, oriented as normal(); for specular
   /// lobes, which a faceted normal would break into facet flashes.

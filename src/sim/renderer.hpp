@@ -106,7 +106,9 @@ class Renderer {
   void emit_tof(int frame, const MixedImage& mixed, ToFImage& out) const;
   // The multipath and motion artefacts (renderer_artefacts.cpp).
   IndirectField estimate_indirect(const SceneState& state) const;
-  void add_indirect(const IndirectField& indirect, const Image8& mask, MixedImage& mixed) const;
+  /// Multipath on every pixel of the ROI but those `skip` flags (row-major, 1 = left alone).
+  void add_indirect(const IndirectField& indirect, const Image8& mask, MixedImage& mixed,
+                    const std::vector<std::uint8_t>* skip = nullptr) const;
   /// The scene at each raw capture of the frame; a pose equal to the frame's but for rounding
   /// (a held key) is the frame's.
   std::vector<SceneState> capture_states(int frame, const SceneState& at_frame) const;

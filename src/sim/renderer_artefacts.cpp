@@ -56,8 +56,8 @@ IndirectField Renderer::estimate_indirect(const SceneState& state) const {
   return IndirectField::estimate(q);
 }
 
-void Renderer::add_indirect(const IndirectField& indirect, const Image8& mask,
-                            MixedImage& mixed) const {
+void Renderer::add_indirect(const IndirectField& indirect, const Image8& mask, MixedImage& mixed,
+                            const std::vector<std::uint8_t>* skip) const {
   const std::vector<double>& k = model_.wavenumbers_per_mm();
   const int nf = static_cast<int>(k.size());
   const double max_mm = kSearchRange * model_.preset().max_range_mm;
@@ -69,7 +69,7 @@ void Renderer::add_indirect(const IndirectField& indirect, const Image8& mask,
           for (int x = box.min().x(); x <= box.max().x(); ++x) {
             const std::size_t i = pixel_index(mixed, x, y);
             MixedPixel& px = mixed.pixels[i];
-            if (!px.hit || mask(x, y) == 0) continue;
+            if (!px.hit || mask(x, y) == 0 || (skip && (*skip)[i])) continue;
             const IndirectRatio r = pixel_ratio(indirect, mixed, x, y, mask(x, y) - 1);
             if (r.light <= 0) continue;
             FrequencyPhase phases[kMaxFrequencies];
@@ -224,7 +224,18 @@ MixedImage Renderer::mix_captures(const std::vector<SceneState>& states,
   // A pixel that sees the frame's returns at every capture measures what the still sensor does
   // (N-bucket demodulation of equal captures gives back their phase).
   MixedImage mixed = at_frame;
-  if (indirect) add_indirect(*indirect, out.mask, mixed);
+  if (indirect) {
+    // The boxes' pixels are demodulated from the captures below, with their multipath there.
+    std::vector<std::uint8_t> in_box(mixed.pixels.size(), 0);
+    for (const Eigen::AlignedBox2i& b : boxes) {
+      for (int y = b.min().y(); y <= b.max().y(); ++y) {
+        std::fill_n(
+            in_box.begin() + static_cast<std::ptrdiff_t>(pixel_index(mixed, b.min().x(), y)),
+            b.max().x() - b.min().x() + 1, std::uint8_t{1});
+      }
+    }
+    add_indirect(*indirect, out.mask, mixed, &in_box);
+  }
   for (const Eigen::AlignedBox2i& b : boxes) {
     tbb::parallel_for(tbb::blocked_range<int>(b.min().y(), b.max().y() + 1, 8),
                       [&](const tbb::blocked_range<int>& rows) {

@@ -15,10 +15,12 @@ namespace tofnav::sim {
 namespace {
 
 // One return (material, incidence, distance, print): its amplitude, the albedo (for ambient
-// light) and the extra distance of a subsurface return (materials artefact).
+// light), the extra distance of a subsurface return (materials artefact) and the face normal
+// turned towards the camera (multipath).
 struct Shaded {
   double amplitude, albedo, extra_mm;
   bool retro = false;  ///< a retro-reflector's return (it carries no multipath)
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();
 };
 
 // Per-row scratch of the supersampled pixels.
@@ -51,12 +53,6 @@ class Mixer {
     mixed_.albedo[i] = static_cast<float>(albedo);
     mixed_.indirect_gain[i] = static_cast<float>(indirect_gain);
     if (multipath_) mixed_.normal[i] = normal.normalized();
-  }
-  // The surface normal at `hit` turned towards the camera (multipath only).
-  Eigen::Vector3f facing(const Hit& hit, const Eigen::Vector3f& dir) const {
-    if (!multipath_) return Eigen::Vector3f::Zero();
-    const Eigen::Vector3f n = raycaster_.normal(hit);
-    return n.dot(dir) > 0 ? Eigen::Vector3f(-n) : n;
   }
   void centre_pass();
   bool centre_only(int x, int y) const;
@@ -131,7 +127,9 @@ Mixer::Mixer(const ToFModel& model, const Raycaster& raycaster, const RenderOpti
 
 Shaded Mixer::shade(const Hit& hit, const Eigen::Vector3f& dir) const {
   const Material& m = raycaster_.material(hit);
-  const double cos_inc = raycaster_.normal(hit).dot(dir);
+  const Eigen::Vector3f n = raycaster_.normal(hit);
+  const double cos_inc = n.dot(dir);
+  const Eigen::Vector3f facing = cos_inc > 0 ? Eigen::Vector3f(-n) : n;
   double albedo = m.tof_albedo;
   if (m.checker.active()) {
     const double dark =
@@ -141,12 +139,13 @@ Shaded Mixer::shade(const Hit& hit, const Eigen::Vector3f& dir) const {
   }
   if (!materials_ || m.retro_reflective) {
     return {model_.return_amplitude(albedo, cos_inc, hit.t, m.retro_reflective), albedo, 0.0,
-            m.retro_reflective};
+            m.retro_reflective, facing};
   }
   const double diffuse = m.optics.diffuse_albedo >= 0 ? m.optics.diffuse_albedo : albedo;
   const double reflect =
       coaxial_reflectance(m.optics, diffuse, raycaster_.smooth_normal(hit).dot(dir));
-  return {model_.amplitude_of_reflectance(reflect, hit.t), diffuse, m.optics.subsurface_mm};
+  return {model_.amplitude_of_reflectance(reflect, hit.t), diffuse, m.optics.subsurface_mm, false,
+          facing};
 }
 
 // Adaptive pass 1: the centre ray of every pixel of the grown ROI, its hit and its return.
@@ -245,7 +244,7 @@ void Mixer::centre_pixel(int x, int y) {
   px.amplitude = px.light = vignetting * amplitude;
   // Per unit irradiance (1/mm^2): the amplitude of the albedo at 1 mm, frontal.
   emit(x, y, px, albedo, vignetting * model_.amplitude_of_reflectance(albedo, 1.0),
-       facing(hit, ray(x, y)));
+       multipath_ ? raycaster_.facing_normal(hit, ray(x, y)) : Eigen::Vector3f::Zero());
 }
 
 void Mixer::row(int y, RowScratch& s) {
@@ -308,7 +307,7 @@ void Mixer::full_pixels(int y, RowScratch& s) {
       albedo += sh.albedo;
       if (!sh.retro) {
         diffuse += sh.albedo;
-        normal += static_cast<float>(sh.albedo) * facing(hit, s.dirs[i]);
+        normal += static_cast<float>(sh.albedo) * sh.normal;
       }
     }
     const double ray_length = pixel_ray(cam_, x, y).norm();
