@@ -107,7 +107,8 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
     const std::uint32_t i = indices.empty() ? static_cast<std::uint32_t>(k) : indices[k];
     const Eigen::Vector3f p = r * model.points[i] + t;
     const Eigen::Vector3f normal = r * model.normals[i];
-    if (normal.dot(p) > params.max_normal_cos * p.norm()) continue;  // faces away
+    const float range = p.norm();
+    if (normal.dot(p) > params.max_normal_cos * range) continue;  // faces away
     int x, y;
     if (!projector.pixel(p, x, y)) continue;
     const bool anchor = !model.anchor.empty() && model.anchor[i] != 0;
@@ -124,7 +125,7 @@ Verification verify_pose(const Model& model, const std::vector<std::uint32_t>& i
     }
     const float tol = float(tolerance_scale * (params.tolerance_mm + params.tolerance_rel * p.z()));
     const float dz = m.z() - p.z();
-    const float incidence = std::abs(normal.dot(p)) / p.norm();  // |cos|, 0 = grazing
+    const float incidence = std::abs(normal.dot(p)) / range;  // |cos|, 0 = grazing
     if (dz > tol) {
       if (incidence < params.grazing_cos ||
           near_surface(cloud, camera, x, y, p, m.z(), tol, params.discontinuity_neutral)) {
