@@ -5,7 +5,7 @@ set(TOFNAV_FUZZ_TARGETS
     recording_json:sensor groundtruth:sensor png:sensor azure_calibration:sensor mkv:sensor oni:sensor
     marker_geometry:drf plan:nav_io calibration:calib scenario:sim igtl_input:net
     igtl_image:net http:net instrument_model:model model_cache:pose eval_job_result:eval
-    plus_config:eval)
+    plus_config:eval params:pipeline)
 foreach(entry IN LISTS TOFNAV_FUZZ_TARGETS)
   string(REPLACE ":" ";" parts "${entry}")
   list(GET parts 0 name)

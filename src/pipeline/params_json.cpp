@@ -31,6 +31,7 @@ class Fields {
   explicit Fields(PipelineParams& p) {
     tracker(p.pose);
     anchor("drf_anchor", p.drf_anchor);
+    background("background", p.background);
   }
   const std::vector<Field>& all() const { return fields_; }
 
@@ -165,6 +166,21 @@ class Fields {
     add(s, "min_gain", p.slide.min_gain);
     add(g, "focused_flip_search", p.focused_flip_search);
     add(g, "refuse_unverified_turn", p.refuse_unverified_turn);
+  }
+  void background(const std::string& g, BackgroundConfig& p) {
+    add(g, "enabled", p.enabled);
+    const std::string v = g + ".voxels";
+    add(v, "voxel_mm", p.voxels.voxel_mm);
+    add(v, "min_hits", p.voxels.min_hits);
+    add(v, "min_hit_ratio", p.voxels.min_hit_ratio);
+    add(v, "stride_px", p.voxels.stride_px);
+    add(v, "count_window", p.voxels.count_window);
+    add(v, "evict_after", p.voxels.evict_after);
+    add(g, "learn_every", p.learn_every);
+    add(g, "min_learnt", p.min_learnt);
+    add(g, "instrument_margin_mm", p.instrument_margin_mm);
+    add(g, "instrument_hold_ms", p.instrument_hold_ms);
+    add(g, "min_foreground_share", p.min_foreground_share);
   }
   void anchor(const std::string& g, drf::AnchorCheckParams& p) {
     add(g, "enabled", p.enabled);
@@ -376,7 +392,10 @@ std::string pipeline_params_json(const PipelineParams& params) {
 
 Result<PipelineParams> parse_pipeline_params(std::string_view text, std::string_view source,
                                              const PipelineParams& base) {
-  return parse_params(text, source, base);
+  auto p = parse_params(text, source, base);
+  if (!p) return p;
+  if (Status s = validate(p->background); !s) return fail(std::string(source) + ": " + s.error());
+  return p;
 }
 
 Result<PipelineParams> load_pipeline_params(const std::filesystem::path& path,

@@ -13,6 +13,7 @@
 
 #include "core/result.hpp"
 #include "drf/anchor_check.hpp"
+#include "pipeline/pipeline.hpp"
 #include "pose/cloud_match.hpp"
 #include "pose/tracker_params.hpp"
 
@@ -30,11 +31,14 @@ Result<pose::TrackerParams> load_tracker_params(const std::filesystem::path& pat
                                                 const pose::TrackerParams& base = {});
 
 /// What `--params FILE` of track, navigate and serve sets: the instrument tracker's fields at the
-/// top level (as tracker_params_json) and the check of the DRF on the bone under "drf_anchor"
-/// (`{"drf_anchor": {"moved_mm": 2.5}}`).
+/// top level (as tracker_params_json), the check of the DRF on the bone under "drf_anchor"
+/// (`{"drf_anchor": {"moved_mm": 2.5}}`) and the static background under "background"
+/// (`{"background": {"instrument_hold_ms": 500, "voxels": {"voxel_mm": 8}}}`; all but
+/// voxels.max_voxels).
 struct PipelineParams {
   pose::TrackerParams pose;
   drf::AnchorCheckParams drf_anchor;
+  BackgroundConfig background;
 };
 std::string pipeline_params_json(const PipelineParams& params);
 Result<PipelineParams> parse_pipeline_params(std::string_view text, std::string_view source,

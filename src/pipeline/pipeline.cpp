@@ -17,6 +17,13 @@ double ms_since(std::chrono::steady_clock::time_point start) {
       .count();
 }
 
+/// The instrument has a pose whose pixels the background does not learn: tracked, or refused
+/// by a check but not a weak acquisition.
+bool instrument_posed(const FrameResult& r, bool weak_acquisition) {
+  return r.instrument.status == TrackStatus::tracking ||
+         (r.instrument.status == TrackStatus::unverified && !weak_acquisition);
+}
+
 }  // namespace
 
 const ToolPose* FrameResult::tool(const std::string& name) const {
@@ -31,10 +38,33 @@ std::vector<double> row_major(const Eigen::Isometry3d& pose) {
   return {m.begin(), m.end()};
 }
 
+Status validate(const BackgroundConfig& c) {
+  const auto bad = [](const char* field, const char* why) {
+    return fail(std::string("background.") + field + ": " + why);
+  };
+  const segment::VoxelBackgroundParams& v = c.voxels;
+  if (!(v.voxel_mm >= 1 && v.voxel_mm <= 1000)) return bad("voxels.voxel_mm", "outside 1 ... 1000");
+  if (v.min_hits < 1) return bad("voxels.min_hits", "below 1");
+  if (!(v.min_hit_ratio > 0 && v.min_hit_ratio <= 1))
+    return bad("voxels.min_hit_ratio", "outside (0, 1]");
+  if (v.stride_px < 1) return bad("voxels.stride_px", "below 1");
+  if (v.count_window < 2 || v.count_window > 65535)
+    return bad("voxels.count_window", "outside 2 ... 65535");
+  if (v.evict_after < 1) return bad("voxels.evict_after", "below 1");
+  if (c.learn_every < 1) return bad("learn_every", "below 1");
+  if (c.min_learnt < 0) return bad("min_learnt", "negative");
+  if (!(c.instrument_margin_mm >= 0)) return bad("instrument_margin_mm", "negative");
+  if (!(c.instrument_hold_ms >= 0)) return bad("instrument_hold_ms", "negative");
+  if (!(c.min_foreground_share >= 0 && c.min_foreground_share <= 1))
+    return bad("min_foreground_share", "outside 0 ... 1");
+  return ok_status();
+}
+
 Result<Pipeline> Pipeline::create(const sensor::SourceInfo& info, PipelineConfig config) {
   if (info.rig.depth.width <= 0 || info.rig.depth.height <= 0) {
     return fail("pipeline: the source has no depth camera (" + info.description + ")");
   }
+  if (Status s = validate(config.background); !s) return fail("pipeline: " + s.error());
   if (!config.tools.empty()) {
     bool found = false;
     for (const drf::MarkerGeometry& g : config.tools) {
@@ -164,8 +194,13 @@ void Pipeline::process_instrument(const sensor::Frame& frame, const camera::Orga
   r.times.pose_ms = ms_since(t);
 
   t = std::chrono::steady_clock::now();
+  const bool verified = r.instrument.status == TrackStatus::tracking;  // by the tracker
   const bool weak_acquisition =
       check_instrument(frame, cloud, foreground, reference, camera_to_reference, r);
+  if (reference && verified && !weak_acquisition) {  // tracked, or refused by a check here
+    held_model_to_reference_ = camera_to_reference * r.instrument.model_to_camera;
+    held_t_ms_ = frame.t_ms;
+  }
   pace_detection(r);
   if (worker_) {
     learn_background_worker(cloud, r, camera_to_reference, weak_acquisition, reference, found);
@@ -352,14 +387,15 @@ void Pipeline::learn_background_worker(const camera::OrganizedCloud& cloud, cons
     deferred_empty_ = std::move(found);
     found.reset();
   }
-  const bool posed = r.instrument.status == TrackStatus::tracking ||
-                     (r.instrument.status == TrackStatus::unverified && !weak_acquisition);
+  const bool posed = instrument_posed(r, weak_acquisition);
   if (posed && reference && reference_frames_++ % config_.background.learn_every == 0) {
     learn_due_ = true;
   }
   if (job_submitted_) return;  // this frame's heavy step was the job's mask
   if (deferred_empty_) {
-    background_->learn(deferred_empty_->cloud, rig_.depth, *deferred_empty_->camera_to_reference);
+    const Eigen::Isometry3d& pose = *deferred_empty_->camera_to_reference;
+    const auto held = held_instrument_pixels(deferred_empty_->t_ms, pose);
+    background_->learn(deferred_empty_->cloud, rig_.depth, pose, held ? &*held : nullptr);
     deferred_empty_.reset();
     return;
   }
@@ -373,14 +409,23 @@ void Pipeline::learn_background(const camera::OrganizedCloud& cloud, const Frame
                                 const Eigen::Isometry3d& camera_to_reference,
                                 bool weak_acquisition) {
   // Not learnt: the pixels around an instrument pose, unless it is a weak acquisition
-  // refused above (a pose on unlearnt static scene would otherwise keep it unlearnt).
-  const bool posed = r.instrument.status == TrackStatus::tracking ||
-                     (r.instrument.status == TrackStatus::unverified && !weak_acquisition);
-  if (posed) {
+  // refused above (a pose on unlearnt static scene would otherwise keep it unlearnt); else
+  // around where one was posed last, for a while.
+  if (instrument_posed(r, weak_acquisition)) {
     background_->learn(cloud, rig_.depth, camera_to_reference, &instrument_mask(r));
-  } else {
-    background_->learn(cloud, rig_.depth, camera_to_reference);
+    return;
   }
+  const auto held = held_instrument_pixels(r.t_ms, camera_to_reference);
+  background_->learn(cloud, rig_.depth, camera_to_reference, held ? &*held : nullptr);
+}
+
+std::optional<Image8> Pipeline::held_instrument_pixels(
+    double t_ms, const Eigen::Isometry3d& camera_to_reference) const {
+  if (!held_model_to_reference_ || t_ms - held_t_ms_ > config_.background.instrument_hold_ms)
+    return std::nullopt;
+  return instrument_pixels(*config_.instrument,
+                           camera_to_reference.inverse() * *held_model_to_reference_, rig_.depth,
+                           config_.background.instrument_margin_mm);
 }
 
 }  // namespace tofnav::pipeline

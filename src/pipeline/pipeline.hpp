@@ -114,11 +114,18 @@ struct BackgroundConfig {
   int learn_every = 2;               ///< learn every n-th frame with the reference tracked
   int min_learnt = 12;               ///< learnt frames before the mask is used
   double instrument_margin_mm = 20;  ///< around a tracked instrument nothing is learnt
+  /// Nor where the tracker last verified the instrument (in the reference frame; not a weak
+  /// acquisition) up to this long after: a still instrument that a check here refused is not
+  /// learnt as static scene meanwhile (learnt, it could not be found until it moved).
+  double instrument_hold_ms = 1000;
   /// A tracked instrument pose needs at least this share of its supported points on
   /// foreground (the cup seated in the acetabulum has its rim near background; its shaft
   /// and handle are not).
   double min_foreground_share = 0.35;
 };
+
+/// Why `config` cannot run ("background.learn_every: below 1"), naming the field.
+Status validate(const BackgroundConfig& config);
 
 /// Checks of a newly detected instrument pose before it is accepted as `tracking`.
 struct AcquisitionConfig {
@@ -226,6 +233,10 @@ class Pipeline {
   void pace_detection(FrameResult& r);
   void learn_background(const camera::OrganizedCloud& cloud, const FrameResult& r,
                         const Eigen::Isometry3d& camera_to_reference, bool weak_acquisition);
+  /// The pixels around where the instrument was last posed (reference frame), within
+  /// BackgroundConfig::instrument_hold_ms of `t_ms`; nullopt beyond it or without one.
+  std::optional<Image8> held_instrument_pixels(double t_ms,
+                                               const Eigen::Isometry3d& camera_to_reference) const;
   /// Worker mode: a frame whose instrument is not known yet (its detection is pending) is not
   /// learnt, or a still instrument would be learnt as static scene before it is ever found;
   /// a frame the worker found empty is learnt when its outcome arrives. One heavy step per
@@ -249,6 +260,9 @@ class Pipeline {
   bool job_submitted_ = false;  ///< worker mode: this frame handed a detection job over
   bool learn_due_ = false;      ///< worker mode: the cadence's learning waits for a free frame
   std::optional<DetectionFound> deferred_empty_;  ///< worker mode: found empty, to be learnt
+  /// The last instrument pose the tracker verified (instrument_hold_ms), reference frame; its time.
+  std::optional<Eigen::Isometry3d> held_model_to_reference_;
+  double held_t_ms_ = 0;
   int detection_cooldown_ = 0;  ///< frames until detection from scratch may run again
   int failed_detections_ = 0;   ///< detections in a row that found nothing to track
   /// The last accepted instrument axis in the reference frame, and its time.

@@ -10,6 +10,12 @@ tofnav_add_test(acquisition_tests
   DEPS tofnav::pipeline tofnav::sim
   LABELS slow)
 
+# A still impactor refused by a check is not learnt as static scene (scenario in process).
+tofnav_add_test(background_hold_tests
+  SOURCES background_hold_test.cpp
+  DEPS tofnav::pipeline tofnav::sim tofnav::drf
+  LABELS slow)
+
 # `tofnav navigate` under SIGKILL: runs the real binary on a simulated recording.
 tofnav_add_test(navigate_kill_tests
   SOURCES navigate_kill_test.cpp

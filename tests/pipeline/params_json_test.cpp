@@ -152,5 +152,38 @@ TEST(ParamsJson, PipelineParamsTakeTheTrackerAndTheDrfAnchorGroup) {
   EXPECT_EQ(bad.error(), "params.json: drf_anchor.moved_mm: expected a number, got string");
 }
 
+TEST(ParamsJson, TheBackgroundGroupIsTakenAndValuesItCannotRunWithAreRefusedByName) {
+  const auto p = parse_pipeline_params(
+      R"({"background": {"instrument_hold_ms": 250, "voxels": {"voxel_mm": 8, "min_hits": 4}}})",
+      "params.json");
+  ASSERT_TRUE(p.ok()) << p.error();
+  EXPECT_EQ(p->background.instrument_hold_ms, 250);
+  EXPECT_EQ(p->background.voxels.voxel_mm, 8);
+  EXPECT_EQ(p->background.voxels.min_hits, 4);
+  EXPECT_EQ(p->background.learn_every, BackgroundConfig{}.learn_every);
+  const auto back = parse_pipeline_params(pipeline_params_json(*p), "back.json");
+  ASSERT_TRUE(back.ok()) << back.error();
+  EXPECT_EQ(back->background.instrument_hold_ms, 250);
+  const std::pair<const char*, const char*> cases[] = {
+      {R"({"background": {"learn_every": 0}})", "params.json: background.learn_every: below 1"},
+      {R"({"background": {"voxels": {"voxel_mm": 0}}})",
+       "params.json: background.voxels.voxel_mm: outside 1 ... 1000"},
+      {R"({"background": {"voxels": {"count_window": 70000}}})",
+       "params.json: background.voxels.count_window: outside 2 ... 65535"},
+      {R"({"background": {"instrument_hold_ms": -1}})",
+       "params.json: background.instrument_hold_ms: negative"},
+      {R"({"background": {"min_foreground_share": 1.5}})",
+       "params.json: background.min_foreground_share: outside 0 ... 1"},
+      {R"({"background": {"hold_ms": 5}})",
+       "params.json: background.hold_ms: unknown field (known: enabled, voxels, learn_every, "
+       "min_learnt, instrument_margin_mm, instrument_hold_ms, min_foreground_share)"},
+  };
+  for (const auto& [text, error] : cases) {
+    const auto bad = parse_pipeline_params(text, "params.json");
+    ASSERT_FALSE(bad.ok()) << text;
+    EXPECT_EQ(bad.error(), error);
+  }
+}
+
 }  // namespace
 }  // namespace tofnav::pipeline

@@ -154,6 +154,7 @@ int run(const Options& o) {
   pipeline::PipelineParams params = pipeline_params_from(o.params);
   config.pose = std::move(params.pose);
   config.drf_anchor = params.drf_anchor;
+  config.background = params.background;
   auto pipe = pipeline::Pipeline::create(info, std::move(config));
   if (!pipe) throw CommandError{pipe.error()};
 
