@@ -310,8 +310,18 @@ TEST(HttpServer, AClientThatNeverReadsDoesNotBlockPublishingNorTheOtherStreams) 
   const std::vector<json> events = reader.finish();  // the reading stream got the last state
   ASSERT_FALSE(events.empty());
   EXPECT_EQ(events.back().at("index").get<int>(), kStates - 1);
-  // The stuck stream is closed by the write timeout while its client is still connected.
-  EXPECT_TRUE(eventually([&] { return server->event_streams() == 0; }));
+  // The stuck stream is closed by the write timeout while its client is still connected. Its
+  // worker sends only the newest state, so on a loaded machine it may have skipped enough of
+  // the 10 MB not to fill the socket buffers yet: publishing goes on until they are full.
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  for (int i = kStates; server->event_streams() > 0 && std::chrono::steady_clock::now() < deadline;
+       ++i) {
+    json s = state(i, unix_ms());
+    s["padding"] = padding;
+    server->publish_state(s);
+    std::this_thread::sleep_for(1ms);
+  }
+  EXPECT_EQ(server->event_streams(), 0);
   ::close(stuck);
 }
 
