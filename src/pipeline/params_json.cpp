@@ -176,6 +176,8 @@ class Fields {
     add(v, "stride_px", p.voxels.stride_px);
     add(v, "count_window", p.voxels.count_window);
     add(v, "evict_after", p.voxels.evict_after);
+    add(v, "start_frames", p.voxels.start_frames);
+    add(v, "later_min_hits", p.voxels.later_min_hits);
     add(g, "learn_every", p.learn_every);
     add(g, "min_learnt", p.min_learnt);
     add(g, "instrument_margin_mm", p.instrument_margin_mm);

@@ -51,6 +51,8 @@ Status validate(const BackgroundConfig& c) {
   if (v.count_window < 2 || v.count_window > 65535)
     return bad("voxels.count_window", "outside 2 ... 65535");
   if (v.evict_after < 1) return bad("voxels.evict_after", "below 1");
+  if (v.start_frames < 0) return bad("voxels.start_frames", "negative");
+  if (v.later_min_hits < 1) return bad("voxels.later_min_hits", "below 1");
   if (c.learn_every < 1) return bad("learn_every", "below 1");
   if (c.min_learnt < 0) return bad("min_learnt", "negative");
   if (!(c.instrument_margin_mm >= 0)) return bad("instrument_margin_mm", "negative");

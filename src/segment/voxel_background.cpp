@@ -51,7 +51,9 @@ void ReferenceVoxelBackground::count_hits(const camera::OrganizedCloud& cloud,
       const std::int64_t k = key(camera_to_reference * p.cast<double>());
       if (k == last_key) continue;
       last_key = k;
-      Voxel& v = voxels_[k];
+      const auto [at, created] = voxels_.try_emplace(k);
+      Voxel& v = at->second;
+      if (created) v.later = frames_ >= params_.start_frames;
       if (v.last_hit_frame != frames_) {
         v.last_hit_frame = frames_;
         if (v.hits < 65535) ++v.hits;
@@ -119,7 +121,8 @@ void ReferenceVoxelBackground::enforce_cap() {
 }
 
 bool ReferenceVoxelBackground::is_background(const Voxel& v) const {
-  return v.hits >= params_.min_hits && v.hits >= params_.min_hit_ratio * v.seen;
+  return v.hits >= (v.later ? params_.later_min_hits : params_.min_hits) &&
+         v.hits >= params_.min_hit_ratio * v.seen;
 }
 
 void ReferenceVoxelBackground::update_cover(std::int64_t k, Voxel& v) {

@@ -35,6 +35,12 @@ struct VoxelBackgroundParams {
   /// Voxels held at most: beyond it, voxels that are not background are dropped, the longest
   /// unhit first, down to 7/8 of it (background voxels are bounded by the scene's surface).
   std::size_t max_voxels = std::size_t(1) << 18;
+  /// Learnt frames that make the initial background: a voxel first hit after them needs
+  /// `later_min_hits` instead of `min_hits`.
+  int start_frames = 12;
+  /// What appears later and stays still (an instrument held in the cup while its detection
+  /// fails) is static scene after this many hits, not within min_hits (a third of a second).
+  int later_min_hits = 15;
 };
 
 class ReferenceVoxelBackground {
@@ -61,6 +67,7 @@ class ReferenceVoxelBackground {
     std::uint16_t hits = 0, seen = 0;
     std::int32_t last_hit_frame = -1;
     bool background = false;  ///< static: hit in enough of the frames that saw it
+    bool later = false;       ///< first hit after the start frames (later_min_hits)
   };
   std::int64_t key(const Eigen::Vector3d& p) const;
   Eigen::Vector3d center(std::int64_t key) const;

@@ -122,6 +122,42 @@ int pixels_of(const test::Render& r, int id) {
   return int(std::count(r.ids.pixels.begin(), r.ids.pixels.end(), std::uint8_t(id)));
 }
 
+/// The foreground share of a sphere (id 3, an instrument held still) in front of a wall (id 2)
+/// after `held_frames` learnt frames with it, the wall alone learnt for 20 frames before; 200 mm
+/// clear of the wall (no shared cover).
+double held_still_share(const VoxelBackgroundParams& params, int held_frames) {
+  const ScenePlane wall{Eigen::Vector3d(0, 0, -1), -1005, Rgb8{}, 2};
+  const std::vector<SceneSphere> held{{Eigen::Vector3d(0, 0, 600), 200, Rgb8{}, 3}};
+  const camera::RayTable rays(kTinyCam);
+  ReferenceVoxelBackground bg(params);
+  int frame = 0;
+  const auto learn = [&](const std::vector<SceneSphere>& spheres) {
+    bg.learn(
+        camera::backproject(render(kTinyCam, kFixed, {wall}, spheres, 1.5, frame++).depth, rays),
+        kTinyCam, kFixed);
+  };
+  while (frame < 20) learn({});
+  const auto wall_only = render(kTinyCam, kFixed, {wall}, {}, 1.5, 1u << 30);
+  EXPECT_LT(foreground_share(bg, wall_only, 2), 0.05);
+  for (int k = 0; k < held_frames; ++k) learn(held);
+  const auto with_it = render(kTinyCam, kFixed, {wall}, held, 1.5, 1u << 31);
+  EXPECT_GT(pixels_of(with_it, 3), 40);
+  return foreground_share(bg, with_it, 3);
+}
+
+TEST(VoxelBackground, WhatArrivesAfterTheStartAndStaysStillNeedsTheLaterHits) {
+  const VoxelBackgroundParams params;
+  const int later = params.later_min_hits;
+  EXPECT_GT(held_still_share(params, later - 1), 0.95);
+  EXPECT_LT(held_still_share(params, 2 * later), 0.05);
+  // Counted as the start (the rule before later_min_hits), it was static scene within
+  // 2 x min_hits frames.
+  VoxelBackgroundParams all_start = params;
+  all_start.start_frames = 1 << 30;
+  ASSERT_LT(2 * params.min_hits, later - 1);
+  EXPECT_LT(held_still_share(all_start, 2 * params.min_hits), 0.05);
+}
+
 TEST(VoxelBackground, TransientSurfacesAreEvictedSoTheVoxelCountStaysBounded) {
   // A blob at a new random place in each of 20 000 learnt frames, seen by a camera that
   // moves by up to 10 voxels between frames: every frame adds voxels no later frame hits.
