@@ -90,7 +90,8 @@ Pipeline::Pipeline(const sensor::SourceInfo& info, PipelineConfig config)
     : rig_(info.rig),
       rays_(info.rig.depth),
       config_(std::move(config)),
-      anchor_(config_.drf_anchor) {
+      anchor_(config_.drf_anchor),
+      acquisition_(config_.acquisition) {
   if (!config_.tools.empty()) {
     drf_ = std::make_unique<drf::DrfTracker>(config_.tools, config_.reference, rig_.depth,
                                              config_.drf);
@@ -313,61 +314,23 @@ bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::Organi
   }
   // The end-over-end check ran in the tracker (pose::TrackerParams::flip.check_every).
   r.instrument_flip_ratio = r.instrument.flip_ratio;
+  if (r.instrument.status != TrackStatus::tracking) {
+    acquisition_.no_pose();
+    return false;
+  }
   // The instrument axis in the reference frame (in the camera's without one), for the
   // motion gate and the confirmation.
   const Eigen::Vector3d axis = (reference ? camera_to_reference.linear() * r.instrument.axis_camera
                                           : r.instrument.axis_camera)
                                    .normalized();
-  const auto degrees_from = [&](const Eigen::Vector3d& other) {
-    return geometry::angle_between(axis, other) * 180.0 / M_PI;
-  };
-  // The motion gate against the last accepted axis, in the reference frame.
-  if (r.instrument.status == TrackStatus::tracking && reference &&
-      config_.acquisition.max_turn_rate_deg_s > 0) {
-    if (accepted_axis_reference_) {
-      const double step = degrees_from(*accepted_axis_reference_);
-      r.instrument_axis_step_deg = step;
-      const double allowed = config_.acquisition.gate_margin_deg +
-                             config_.acquisition.max_turn_rate_deg_s *
-                                 std::max(0.0, frame.t_ms - accepted_t_ms_) / 1000.0;
-      if (step > allowed) refuse("turn rate", false);  // no hand turns the cup that fast
-    }
-    if (r.instrument.status == TrackStatus::tracking) {
-      accepted_axis_reference_ = axis;
-      accepted_t_ms_ = frame.t_ms;
-    }
-  }
-  // Confirmation by the previous frame's pose: what a navigation display may show.
-  bool weak_acquisition = false;
-  if (r.instrument.status == TrackStatus::tracking) {
-    const double dt = frame.t_ms - previous_t_ms_;
-    const bool agrees_with_previous =
-        config_.acquisition.confirm_step_deg <= 0 ||
-        (previous_axis_ && dt > 0 && dt <= config_.acquisition.confirm_max_gap_ms &&
-         degrees_from(*previous_axis_) <= config_.acquisition.confirm_step_deg +
-                                              config_.acquisition.confirm_rate_deg_s * dt / 1000.0);
-    // Too little of it seen: tracked on, not shown.
-    r.instrument_confirmed =
-        agrees_with_previous &&
-        r.instrument.verification.support_share >= config_.acquisition.min_shown_support_share;
-    // (A pose the tracker confirmed over frames itself is not weak: the frames before
-    // agreed with it, pose::TrackerParams::noisy.confirm.frames.)
-    weak_acquisition = !agrees_with_previous && !r.instrument.confirmed &&
-                       r.instrument.score < config_.acquisition.acquire_min_score;
-    if (weak_acquisition) {
-      // Not yet confirmed, and weak: not taken, not tracked on from, and it confirms
-      // nothing (two weak detections of a cup cut by the image border agree on a pose
-      // 10-14 deg off).
-      refuse("acquisition", true);
-      previous_axis_.reset();
-    } else {
-      previous_axis_ = axis;
-      previous_t_ms_ = frame.t_ms;
-    }
-  } else {
-    previous_axis_.reset();
-  }
-  return weak_acquisition;
+  const AcquisitionGate::Verdict v =
+      acquisition_.judge(axis, frame.t_ms, reference, r.instrument.score,
+                         r.instrument.verification.support_share, r.instrument.confirmed);
+  r.instrument_axis_step_deg = v.axis_step_deg;
+  r.instrument_confirmed = v.confirmed;
+  if (v.refused == "turn rate") refuse(v.refused, false);
+  if (v.refused == "acquisition") refuse(v.refused, true);
+  return v.refused == "acquisition";  // a weak acquisition
 }
 
 void Pipeline::pace_detection(FrameResult& r) {

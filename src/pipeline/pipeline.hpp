@@ -25,6 +25,7 @@
 #include "drf/anchor_check.hpp"
 #include "drf/marker_geometry.hpp"
 #include "drf/tracker.hpp"
+#include "pipeline/acquisition_gate.hpp"
 #include "pipeline/detection_worker.hpp"
 #include "pose/tracker.hpp"
 #include "segment/voxel_background.hpp"
@@ -127,45 +128,6 @@ struct BackgroundConfig {
 /// Why `config` cannot run ("background.learn_every: below 1"), naming the field.
 Status validate(const BackgroundConfig& config);
 
-/// Checks of a newly detected instrument pose before it is accepted as `tracking`.
-struct AcquisitionConfig {
-  // The end-over-end check runs in the tracker: pose::TrackerParams::flip.check_every.
-  /// After `pace_after_failures` detections in a row that found nothing to track, the next
-  /// detections from scratch run on every n-th frame only (tracking from the last pose still
-  /// runs on every frame): while the instrument is away, detection would otherwise dominate
-  /// the frame time. A single failed detection (one frame's noise, a moment of occlusion) is
-  /// retried on the next frame.
-  int redetect_every = 3;
-  int pace_after_failures = 3;
-  /// Motion gate, in the reference frame: the cup's axis cannot turn faster than a hand turns
-  /// it. A pose whose axis is more than `gate_margin_deg` + `max_turn_rate_deg_s` x (time
-  /// since the last accepted pose) away from the last accepted one is not accepted (the
-  /// reversed-axis poses of a half-hidden impactor). 0 = no gate.
-  double max_turn_rate_deg_s = 90;
-  double gate_margin_deg = 20;
-  /// Confirmation: a `tracking` pose is confirmed (FrameResult::instrument_confirmed) when the
-  /// previous frame (at most `confirm_max_gap_ms` before) had a `tracking` pose whose axis lies
-  /// within `confirm_step_deg` + `confirm_rate_deg_s` x the time between them. Only confirmed
-  /// poses give a current navigation reading: one frame of latency after an acquisition, and
-  /// an ICP still converging on a moving cup is not shown. The pose's status is the tracker's
-  /// (and the checks' above): a first acquisition is `tracking`, not yet confirmed.
-  /// confirm_step_deg 0 = every tracked pose is confirmed.
-  double confirm_step_deg = 1.0;
-  double confirm_rate_deg_s = 60;
-  double confirm_max_gap_ms = 100;
-  /// ... and only a pose with at least this share of its camera-facing points supported by
-  /// the depth (pose::Verification::support_share): with most of the instrument hidden the
-  /// tracker may hold it (pose::AcceptParams::min_support_share 0.25), but it is not shown.
-  double min_shown_support_share = 0.3;
-  /// A pose not confirmed (a first acquisition) stays `tracking` only with a verification score
-  /// of at least `acquire_min_score`, or when the tracker confirmed it over frames itself
-  /// (pose::PoseResult::confirmed); a weaker one is `unverified` ("acquisition") and confirms
-  /// nothing. `tofnav track` on azure-nfov recordings (lab 700 mm, occlusion 30 %, handheld,
-  /// thr): the 42 true first acquisitions scored 0.929-0.989, the 6 wrong ones 0.752-0.833 (a
-  /// cup entering the view at the image border 19 deg off, a cup "found" on the pelvis).
-  double acquire_min_score = 0.9;
-};
-
 struct PipelineConfig {
   std::vector<drf::MarkerGeometry> tools;  ///< marker tools; empty = no DRF stage
   std::string reference;                   ///< name of the reference DRF among `tools`
@@ -263,14 +225,9 @@ class Pipeline {
   /// The last instrument pose the tracker verified (instrument_hold_ms), reference frame; its time.
   std::optional<Eigen::Isometry3d> held_model_to_reference_;
   double held_t_ms_ = 0;
-  int detection_cooldown_ = 0;  ///< frames until detection from scratch may run again
-  int failed_detections_ = 0;   ///< detections in a row that found nothing to track
-  /// The last accepted instrument axis in the reference frame, and its time.
-  std::optional<Eigen::Vector3d> accepted_axis_reference_;
-  double accepted_t_ms_ = 0;
-  /// The previous frame's pose axis (reference frame, else camera) for the confirmation.
-  std::optional<Eigen::Vector3d> previous_axis_;
-  double previous_t_ms_ = 0;
+  int detection_cooldown_ = 0;   ///< frames until detection from scratch may run again
+  int failed_detections_ = 0;    ///< detections in a row that found nothing to track
+  AcquisitionGate acquisition_;  ///< motion gate and confirmation over frames
 };
 
 /// Row-major 16 numbers of a pose (the JSON convention of the recording format).

@@ -1,5 +1,5 @@
 tofnav_add_test(pipeline_tests
-  SOURCES frame_loop_test.cpp navigation_run_test.cpp fault_injection_test.cpp
+  SOURCES acquisition_gate_test.cpp frame_loop_test.cpp navigation_run_test.cpp fault_injection_test.cpp
           instrument_checks_test.cpp
           live_source_test.cpp params_json_test.cpp
   DEPS tofnav::pipeline tofnav::nav_io nlohmann_json::nlohmann_json)
