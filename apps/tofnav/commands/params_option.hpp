@@ -1,5 +1,5 @@
 #pragma once
-// `--params FILE` of the commands that run the instrument tracker (track, navigate): its
+// `--params FILE` of the commands that run the instrument tracker (track, navigate, serve): its
 // parameters from a JSON file, partial files allowed (see pipeline/params_json.hpp; `tofnav
 // params` prints every default).
 
@@ -14,9 +14,8 @@ namespace tofnav::app {
 
 inline void add_params_option(CLI::App& cmd, std::string& path) {
   cmd.add_option("--params", path,
-                 "Instrument tracker (and drf_anchor) parameters, JSON (partial files allowed; "
-                 "`tofnav params` "
-                 "prints every default)");
+                 "Instrument tracker (and drf_anchor, background) parameters, JSON (partial "
+                 "files allowed; `tofnav params` prints every default)");
 }
 
 /// The parameters of `path` over the defaults; the defaults when `path` is empty.
