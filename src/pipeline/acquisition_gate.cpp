@@ -20,7 +20,7 @@ AcquisitionGate::Verdict AcquisitionGate::judge(const Eigen::Vector3d& axis, dou
     const double allowed = config_.gate_margin_deg +
                            config_.max_turn_rate_deg_s * std::max(0.0, t_ms - taken_t_ms_) / 1000.0;
     if (*v.axis_step_deg > allowed) {
-      v.refused = "turn rate";
+      v.refused = kTurnRate;
       previous_axis_.reset();
       return v;
     }
@@ -36,8 +36,7 @@ AcquisitionGate::Verdict AcquisitionGate::judge(const Eigen::Vector3d& axis, dou
   // cup cut by the image border agree on a pose 10-14 deg off). (A pose the tracker confirmed
   // over frames itself is not weak: the frames before agreed with it.)
   if (!agrees && !tracker_confirmed && score < config_.acquire_min_score) {
-    v.refused = "acquisition";
-    v.confirmed = false;
+    v.refused = kWeak;  // (not confirmed: it agrees with nothing)
     previous_axis_.reset();
     return v;
   }

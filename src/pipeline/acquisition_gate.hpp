@@ -53,12 +53,15 @@ class AcquisitionGate {
  public:
   explicit AcquisitionGate(const AcquisitionConfig& config) : config_(config) {}
 
+  static constexpr std::string_view kTurnRate = "turn rate";  ///< the gate: tracker reset
+  /// A weak acquisition: the tracker forgets the pose, keeping its averaged depth.
+  static constexpr std::string_view kWeak = "acquisition";
+
   struct Verdict {
-    /// "" (taken), "turn rate" (the gate: the tracker is reset) or "acquisition" (weak: the
-    /// tracker forgets the pose, keeping its averaged depth).
-    std::string_view refused;
+    std::string_view refused;             ///< "" (taken), kTurnRate or kWeak
     bool confirmed = false;               ///< shown: agrees with the previous frame's pose
     std::optional<double> axis_step_deg;  ///< from the last pose taken, when gated
+    bool weak() const { return refused == kWeak; }
   };
 
   /// A pose the tracker verified at `t_ms`: its axis (in the reference frame when `gated`, the

@@ -42,17 +42,7 @@ Status validate(const BackgroundConfig& c) {
   const auto bad = [](const char* field, const char* why) {
     return fail(std::string("background.") + field + ": " + why);
   };
-  const segment::VoxelBackgroundParams& v = c.voxels;
-  if (!(v.voxel_mm >= 1 && v.voxel_mm <= 1000)) return bad("voxels.voxel_mm", "outside 1 ... 1000");
-  if (v.min_hits < 1) return bad("voxels.min_hits", "below 1");
-  if (!(v.min_hit_ratio > 0 && v.min_hit_ratio <= 1))
-    return bad("voxels.min_hit_ratio", "outside (0, 1]");
-  if (v.stride_px < 1) return bad("voxels.stride_px", "below 1");
-  if (v.count_window < 2 || v.count_window > 65535)
-    return bad("voxels.count_window", "outside 2 ... 65535");
-  if (v.evict_after < 1) return bad("voxels.evict_after", "below 1");
-  if (v.start_frames < 0) return bad("voxels.start_frames", "negative");
-  if (v.later_min_hits < 1) return bad("voxels.later_min_hits", "below 1");
+  if (Status s = segment::validate(c.voxels); !s) return fail("background.voxels." + s.error());
   if (c.learn_every < 1) return bad("learn_every", "below 1");
   if (c.min_learnt < 0) return bad("min_learnt", "negative");
   if (!(c.instrument_margin_mm >= 0)) return bad("instrument_margin_mm", "negative");
@@ -328,9 +318,8 @@ bool Pipeline::check_instrument(const sensor::Frame& frame, const camera::Organi
                          r.instrument.verification.support_share, r.instrument.confirmed);
   r.instrument_axis_step_deg = v.axis_step_deg;
   r.instrument_confirmed = v.confirmed;
-  if (v.refused == "turn rate") refuse(v.refused, false);
-  if (v.refused == "acquisition") refuse(v.refused, true);
-  return v.refused == "acquisition";  // a weak acquisition
+  if (!v.refused.empty()) refuse(v.refused, v.weak());
+  return v.weak();
 }
 
 void Pipeline::pace_detection(FrameResult& r) {

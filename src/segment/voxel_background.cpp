@@ -24,6 +24,19 @@ Eigen::Vector3d ReferenceVoxelBackground::center(std::int64_t k) const {
   return {c((k >> (2 * kBits)) & kMask), c((k >> kBits) & kMask), c(k & kMask)};
 }
 
+Status validate(const VoxelBackgroundParams& v) {
+  if (!(v.voxel_mm >= 1 && v.voxel_mm <= 1000)) return fail("voxel_mm: outside 1 ... 1000");
+  if (v.min_hits < 1) return fail("min_hits: below 1");
+  if (!(v.min_hit_ratio > 0 && v.min_hit_ratio <= 1)) return fail("min_hit_ratio: outside (0, 1]");
+  if (v.stride_px < 1) return fail("stride_px: below 1");
+  if (v.count_window < 2 || v.count_window > 65535)
+    return fail("count_window: outside 2 ... 65535");
+  if (v.evict_after < 1) return fail("evict_after: below 1");
+  if (v.start_frames < 0) return fail("start_frames: negative");
+  if (v.later_min_hits < 1) return fail("later_min_hits: below 1");
+  return ok_status();
+}
+
 void ReferenceVoxelBackground::learn(const camera::OrganizedCloud& cloud,
                                      const camera::PinholeCamera& camera,
                                      const Eigen::Isometry3d& camera_to_reference,

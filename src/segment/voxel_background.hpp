@@ -14,6 +14,7 @@
 #include "camera/cloud.hpp"
 #include "camera/pinhole.hpp"
 #include "core/image.hpp"
+#include "core/result.hpp"
 
 namespace tofnav::segment {
 
@@ -42,6 +43,9 @@ struct VoxelBackgroundParams {
   /// fails) is static scene after this many hits, not within min_hits (a third of a second).
   int later_min_hits = 15;
 };
+
+/// Why `params` cannot run ("min_hits: below 1"), naming the field.
+Status validate(const VoxelBackgroundParams& params);
 
 class ReferenceVoxelBackground {
  public:
